@@ -1,0 +1,168 @@
+"""Interfaces of the plugin kinds: rail models, support laws, studies.
+
+Conventions (SPEC section 1): SI units; harmonic time dependence exp(+i omega t); hysteretic
+damping as complex stiffness K (1 + i eta); receptance = displacement / force (m/N). Arrays
+carry a leading frequency axis of length F. A model class is constructed from a mapping of its
+parameters (validated, nothing computed in the constructor) and exposes pure array methods.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["SectionMatrices", "SupportPort", "RailModel", "SupportLaw", "SupportValues", "Study", "Output"]
+
+
+@dataclass(frozen=True)
+class SectionMatrices:
+    """Matrices of the waveguide equation D q'' + G q' + (omega^2 M - K) q = 0 (eq. 2.11, 3.13).
+
+    Each is (n, n) or (F, n, n), complex where loss factors apply; per unit length of rail.
+    ``stiffness`` is the rail's own K_R; a continuous foundation is added by the solver.
+    """
+
+    mass: NDArray
+    d2: NDArray
+    d1: NDArray
+    stiffness: NDArray
+
+
+@dataclass(frozen=True)
+class SupportPort:
+    """Where a support acts on the rail.
+
+    ``vector`` (n,) maps q to the port displacement (v^T q) and a port force P to the generalised
+    force P v. ``kind`` "translational": connected through its share ``pad_fraction`` of the pad
+    to the sleeper mass; "rotational": the pad's rotational stiffness, to ground (eq. 3.28).
+    """
+
+    name: str
+    vector: NDArray
+    kind: Literal["translational", "rotational"] = "translational"
+    pad_fraction: float = 1.0
+
+
+@dataclass(frozen=True)
+class Output:
+    """A response quantity at the rail: observable ``vector`` (n,) of q, with its name and unit."""
+
+    name: str
+    vector: NDArray
+    long_name: str
+    units: str = "m/N"
+
+
+class RailModel(ABC):
+    """A beam-type rail as a waveguide (SPEC section 2).
+
+    Subclasses set the class variables and implement :meth:`matrices`, :meth:`excitation`,
+    :meth:`outputs` and :meth:`support_ports`. ``outputs()[0]`` is the point receptance
+    observable (rail head, vertical; or top of head, lateral).
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    reference: ClassVar[str] = ""
+    dof_names: ClassVar[tuple[str, ...]]
+    #: parameter names this model reads from ``rail.*`` besides ``model``
+    parameter_names: ClassVar[tuple[str, ...]]
+    valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, np.inf)
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.params = dict(params)
+
+    @abstractmethod
+    def matrices(self, omega: NDArray) -> SectionMatrices:
+        """Mass, D, G and rail stiffness K_R at angular frequencies ``omega`` (rad/s)."""
+
+    @abstractmethod
+    def excitation(self) -> NDArray:
+        """Generalised force vector (n,) of a unit external force (eq. 2.27b, B17)."""
+
+    @abstractmethod
+    def outputs(self) -> tuple[Output, ...]:
+        """Observables at the excitation point; the first is the point receptance."""
+
+    @abstractmethod
+    def support_ports(self) -> tuple[SupportPort, ...]:
+        """How pads, sleepers and ballast attach to the rail."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.params})"
+
+
+@dataclass(frozen=True)
+class SupportValues:
+    """Per-support parameters (arrays of length N, SI units per support).
+
+    A continuous foundation uses per-length values: per-support value / spacing (SPEC section 1).
+    """
+
+    pad_stiffness: NDArray
+    pad_loss_factor: NDArray
+    sleeper_mass: NDArray
+    ballast_stiffness: NDArray
+    ballast_loss_factor: NDArray
+    pad_rotational_stiffness: NDArray
+
+    @property
+    def count(self) -> int:
+        """Number of supports N."""
+        return int(np.size(self.pad_stiffness))
+
+    def mean(self) -> SupportValues:
+        """The uniform support whose values are the means over all supports."""
+        return SupportValues(*(np.array([np.mean(v)]) for v in self.__dict__.values()))
+
+    def scaled(self, factor: float) -> SupportValues:
+        """Stiffnesses and masses times ``factor`` (e.g. 1/spacing for per-length values)."""
+        return SupportValues(
+            self.pad_stiffness * factor,
+            self.pad_loss_factor,
+            self.sleeper_mass * factor,
+            self.ballast_stiffness * factor,
+            self.ballast_loss_factor,
+            self.pad_rotational_stiffness * factor,
+        )
+
+
+class SupportLaw(ABC):
+    """Dynamic stiffness of a support as seen from the rail's support ports."""
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    reference: ClassVar[str] = ""
+
+    @abstractmethod
+    def dynamic_stiffness(
+        self, omega: NDArray, values: SupportValues, ports: tuple[SupportPort, ...]
+    ) -> NDArray:
+        """Port dynamic stiffness matrices, shape (F, N, p, p), N/m per support (or N/m^2 per length).
+
+        ``p`` is the number of ports; supports are independent of each other.
+        """
+
+    def sleeper_transfer(self, omega: NDArray, values: SupportValues, ports: tuple[SupportPort, ...]) -> NDArray:
+        """Sleeper displacement per port displacement, shape (F, N, p) (eq. 2.19); zeros if no sleeper."""
+        return np.zeros((np.size(omega), values.count, len(ports)), dtype=complex)
+
+
+class Study(ABC):
+    """A computation from a composed configuration to an :class:`xarray.Dataset`."""
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+
+    @abstractmethod
+    def run(self, cfg: Any, progress: bool = False) -> Any:
+        """Run the study for configuration ``cfg``; return an xarray Dataset (SPEC section 10)."""
+
+    def summary(self, dataset: Any) -> dict[str, float]:
+        """Scalar summary metrics of a result (logged to MLflow); empty by default."""
+        return {}

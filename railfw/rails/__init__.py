@@ -1,0 +1,1 @@
+"""Built-in rail models, registered in the ``railfw.rails`` entry-point group."""

@@ -1,0 +1,152 @@
+"""Discretely supported rail by Green's function superposition (thesis ch. 2.5, 3.5, 4.5, 5.3).
+
+Each support n at z_n is replaced by the unknown port forces -Z_n y_n, with y_n = B^T q(z_n) the
+rail displacement at the support's ports (eq. 2.36, 4.15). At the supports (eq. 2.43, 4.16, 5.2)
+
+    y_m + sum_n B^T g(z_m - z_n) B Z_n y_n = B^T g(z_m - z_F) f,
+
+one dense complex system of size N p per frequency, solved stacked over frequency. Any support
+positions work (random spacing). When the layout, the support values and the projected Green's
+functions are all symmetric about the excitation point the system is folded to its half
+(y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the dense solve.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw.kernels.waveguide import WaveguideModes, green_matrix, waveguide_modes
+from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
+
+__all__ = ["DiscreteGreenSolver", "mirror_index"]
+
+#: positions closer than this (m) count as equal when looking for repeated separations
+_POSITION_RESOLUTION = 1e-9
+
+
+def _green_at(modes: WaveguideModes, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
+    """Projected Green's function at an array of separations, evaluated once per distinct value.
+
+    Returns shape (F, *separations.shape, a, b). Uniform layouts have only O(N) distinct
+    separations, so the exponentials cost O(N) instead of O(N^2) per frequency.
+    """
+    keys = np.round(separations / _POSITION_RESOLUTION).astype(np.int64)
+    unique_keys, inverse = np.unique(keys.ravel(), return_inverse=True)
+    values = green_matrix(modes, unique_keys * _POSITION_RESOLUTION, outputs=outputs, inputs=inputs)
+    gathered = values[:, inverse]
+    return gathered.reshape(values.shape[0], *separations.shape, *values.shape[2:])
+
+
+def mirror_index(positions: NDArray) -> NDArray[np.intp] | None:
+    """Index of the support mirrored about z = 0 for each support, or None if there is none."""
+    keys = np.round(positions / _POSITION_RESOLUTION).astype(np.int64)
+    lookup = {key: i for i, key in enumerate(keys)}
+    if len(lookup) != keys.size:
+        return None
+    mirror = [lookup.get(-key) for key in keys]
+    if any(m is None for m in mirror):
+        return None
+    return np.array(mirror, dtype=np.intp)
+
+
+def _values_symmetric(problem: TrackProblem, mirror: NDArray[np.intp]) -> bool:
+    values = problem.values
+    return all(np.array_equal(arr, arr[mirror]) for arr in values.__dict__.values())
+
+
+def _green_even(modes: WaveguideModes, probe: float, outputs: NDArray, inputs: NDArray) -> bool:
+    pair = green_matrix(modes, np.array([probe, -probe]), outputs=outputs, inputs=inputs)
+    scale = np.max(np.abs(pair)) or 1.0
+    return bool(np.max(np.abs(pair[:, 0] - pair[:, 1])) <= 1e-9 * scale)
+
+
+class DiscreteGreenSolver(TrackSolver):
+    """Green's function superposition for arbitrary support positions (dense stacked solve).
+
+    Parameters
+    ----------
+    symmetry : "auto" folds symmetric problems to half size; "off" always solves the full system.
+    """
+
+    def __init__(self, symmetry: Literal["auto", "off"] = "auto") -> None:
+        self.symmetry = symmetry
+
+    def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
+        rail = problem.rail
+        mats = rail.matrices(omega)
+        modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, mats.stiffness)
+        ports = rail.support_ports()
+        b = problem.port_matrix()  # (n, p)
+        force = rail.excitation()[:, None]  # (n, 1)
+        outputs = problem.output_matrix()  # (n, o)
+        z = np.asarray(problem.positions, dtype=float)
+        stiffness = problem.support_law.dynamic_stiffness(omega, problem.values, ports)  # (F, N, p, p)
+
+        mirror = self._mirror(problem, modes, b, force, outputs)
+        if mirror is None:
+            port_disp = self._solve_full(modes, z, b, force, stiffness)
+        else:
+            port_disp = self._solve_folded(modes, z, b, force, stiffness, mirror)
+
+        support_force = np.einsum("fnpq,fnq->fnp", stiffness, port_disp)  # Z_n y_n, (F, N, p)
+        point = self._observe(modes, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
+        transfer = self._observe(modes, np.asarray(positions, float), z, outputs[:, :1], b, force, support_force)
+        return TrackResponse(point, transfer[..., 0], port_disp)
+
+    def _mirror(self, problem, modes, b, force, outputs) -> NDArray[np.intp] | None:
+        if self.symmetry == "off":
+            return None
+        mirror = mirror_index(np.asarray(problem.positions, dtype=float))
+        if mirror is None or not _values_symmetric(problem, mirror):
+            return None
+        probe = float(problem.spacing) * 0.731  # any separation not a multiple of the spacing
+        even = _green_even(modes, probe, b, b) and _green_even(modes, probe, b, force) and _green_even(
+            modes, probe, outputs, b
+        )
+        return mirror if even else None
+
+    @staticmethod
+    def _solve_full(modes, z, b, force, stiffness) -> NDArray:
+        num_f, num_s, num_p = stiffness.shape[:3]
+        coupling = _green_at(modes, z[:, None] - z[None, :], b, b)  # (F, N, N, p, p)
+        rhs = _green_at(modes, z, b, force)[..., 0]  # (F, N, p)
+        return _solve_system(coupling, stiffness, rhs)
+
+    @staticmethod
+    def _solve_folded(modes, z, b, force, stiffness, mirror) -> NDArray:
+        half = np.flatnonzero(z >= -_POSITION_RESOLUTION / 2)
+        partner = mirror[half]
+        zh = z[half]
+        coupling = _green_at(modes, zh[:, None] - zh[None, :], b, b)
+        folded = _green_at(modes, zh[:, None] - z[partner][None, :], b, b)
+        distinct = partner != half  # the support at z = 0 has no separate mirror image
+        coupling = coupling + folded * distinct[None, None, :, None, None]
+        rhs = _green_at(modes, zh, b, force)[..., 0]
+        y_half = _solve_system(coupling, stiffness[:, half], rhs)
+        full = np.empty((stiffness.shape[0], z.size, stiffness.shape[2]), dtype=complex)
+        full[:, half] = y_half
+        full[:, partner] = y_half
+        return full
+
+    @staticmethod
+    def _observe(modes, at, z, outputs, b, force, support_force) -> NDArray:
+        """Outputs at positions ``at``: C^T g(x) f - sum_n C^T g(x - z_n) B Z_n y_n (eq. 2.42, 4.15)."""
+        direct = _green_at(modes, at, outputs, force)[..., 0]  # (F, P, o)
+        from_supports = _green_at(modes, at[:, None] - z[None, :], outputs, b)  # (F, P, N, o, p)
+        return direct - np.einsum("fxnop,fnp->fxo", from_supports, support_force)
+
+
+def _solve_system(coupling: NDArray, stiffness: NDArray, rhs: NDArray) -> NDArray:
+    """Solve (I + H Z) y = h stacked over frequency; H (F, N, N, p, p), Z (F, N, p, p), h (F, N, p)."""
+    num_f, num_s, _, num_p, _ = coupling.shape
+    if num_p == 1:
+        system = coupling[..., 0, 0] * stiffness[:, None, :, 0, 0]
+    else:
+        system = np.einsum("fmnac,fncb->fmanb", coupling, stiffness).reshape(num_f, num_s * num_p, num_s * num_p)
+    size = num_s * num_p
+    system[:, np.arange(size), np.arange(size)] += 1.0
+    solution = np.linalg.solve(system, rhs.reshape(num_f, size)[..., None])[..., 0]
+    return solution.reshape(num_f, num_s, num_p)

@@ -1,0 +1,1 @@
+"""Built-in support laws, registered in the ``railfw.supports`` entry-point group."""
