@@ -11,12 +11,24 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["SectionMatrices", "SupportPort", "RailModel", "SupportLaw", "SupportValues", "Study", "Output"]
+__all__ = [
+    "GreenFunction", "SectionMatrices", "SupportPort", "RailModel", "SupportLaw", "SupportValues", "Study", "Output",
+]
+
+
+class GreenFunction(Protocol):
+    """Green's function matrix of an infinite uniform rail at F fixed frequencies.
+
+    ``g(separation, outputs, inputs)`` returns C^T g(z - z') B with shape (F, P, a, b) for
+    separations (P,) in m, observables ``outputs`` (n, a) and generalised forces ``inputs`` (n, b).
+    """
+
+    def __call__(self, separation: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray: ...
 
 
 @dataclass(frozen=True)
@@ -50,12 +62,17 @@ class SupportPort:
 
 @dataclass(frozen=True)
 class Output:
-    """A response quantity at the rail: observable ``vector`` (n,) of q, with its name and unit."""
+    """A response quantity at the rail: observable ``vector`` (n,) of q, with its name and unit.
+
+    Outputs sharing a ``group`` are stacked into one Dataset variable named after the group with
+    an ``output`` dimension (e.g. cross receptances); ungrouped outputs get a variable each.
+    """
 
     name: str
     vector: NDArray
     long_name: str
     units: str = "m/N"
+    group: str | None = None
 
 
 class RailModel(ABC):
@@ -77,9 +94,33 @@ class RailModel(ABC):
     def __init__(self, params: Mapping[str, Any]) -> None:
         self.params = dict(params)
 
-    @abstractmethod
     def matrices(self, omega: NDArray) -> SectionMatrices:
-        """Mass, D, G and rail stiffness K_R at angular frequencies ``omega`` (rad/s)."""
+        """Mass, D, G and rail stiffness K_R at angular frequencies ``omega`` (rad/s).
+
+        Models with a closed-form Green's function may skip this and override
+        :meth:`green_function` instead (they then have no dispersion or cut-on analysis).
+        """
+        from railfw.errors import ModelDomainError
+
+        raise ModelDomainError(f"rail model {self.name!r} does not provide waveguide matrices")
+
+    def green_function(self, omega: NDArray, foundation: NDArray | None = None) -> GreenFunction:
+        """Green's function of the free rail, or of the rail on a continuous foundation.
+
+        ``foundation`` (F, p, p): per-length dynamic stiffness at the support ports (N/m^2), added
+        to K as B Z B^T (eq. 2.23). The default uses the generic waveguide engine (SPEC section 2).
+        """
+        import functools
+
+        from railfw.kernels.waveguide import green_matrix, waveguide_modes
+
+        mats = self.matrices(omega)
+        stiffness = np.asarray(mats.stiffness, dtype=complex)
+        if foundation is not None:
+            b = np.stack([port.vector for port in self.support_ports()], axis=1).astype(float)
+            stiffness = stiffness + np.einsum("ia,fab,jb->fij", b, foundation, b)
+        modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, stiffness)
+        return functools.partial(green_matrix, modes)
 
     @abstractmethod
     def excitation(self) -> NDArray:

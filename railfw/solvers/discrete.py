@@ -18,7 +18,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from railfw.kernels.waveguide import WaveguideModes, green_matrix, waveguide_modes
+from railfw.interfaces import GreenFunction
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
 __all__ = ["DiscreteGreenSolver", "mirror_index"]
@@ -27,7 +27,7 @@ __all__ = ["DiscreteGreenSolver", "mirror_index"]
 _POSITION_RESOLUTION = 1e-9
 
 
-def _green_at(modes: WaveguideModes, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
+def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
     """Projected Green's function at an array of separations, evaluated once per distinct value.
 
     Returns shape (F, *separations.shape, a, b). Uniform layouts have only O(N) distinct
@@ -35,7 +35,7 @@ def _green_at(modes: WaveguideModes, separations: NDArray, outputs: NDArray, inp
     """
     keys = np.round(separations / _POSITION_RESOLUTION).astype(np.int64)
     unique_keys, inverse = np.unique(keys.ravel(), return_inverse=True)
-    values = green_matrix(modes, unique_keys * _POSITION_RESOLUTION, outputs=outputs, inputs=inputs)
+    values = green(unique_keys * _POSITION_RESOLUTION, outputs, inputs)
     gathered = values[:, inverse]
     return gathered.reshape(values.shape[0], *separations.shape, *values.shape[2:])
 
@@ -57,8 +57,8 @@ def _values_symmetric(problem: TrackProblem, mirror: NDArray[np.intp]) -> bool:
     return all(np.array_equal(arr, arr[mirror]) for arr in values.__dict__.values())
 
 
-def _green_even(modes: WaveguideModes, probe: float, outputs: NDArray, inputs: NDArray) -> bool:
-    pair = green_matrix(modes, np.array([probe, -probe]), outputs=outputs, inputs=inputs)
+def _green_even(green: GreenFunction, probe: float, outputs: NDArray, inputs: NDArray) -> bool:
+    pair = green(np.array([probe, -probe]), outputs, inputs)
     scale = np.max(np.abs(pair)) or 1.0
     return bool(np.max(np.abs(pair[:, 0] - pair[:, 1])) <= 1e-9 * scale)
 
@@ -76,8 +76,7 @@ class DiscreteGreenSolver(TrackSolver):
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         rail = problem.rail
-        mats = rail.matrices(omega)
-        modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, mats.stiffness)
+        green = rail.green_function(omega)
         ports = rail.support_ports()
         b = problem.port_matrix()  # (n, p)
         force = rail.excitation()[:, None]  # (n, 1)
@@ -85,46 +84,46 @@ class DiscreteGreenSolver(TrackSolver):
         z = np.asarray(problem.positions, dtype=float)
         stiffness = problem.support_law.dynamic_stiffness(omega, problem.values, ports)  # (F, N, p, p)
 
-        mirror = self._mirror(problem, modes, b, force, outputs)
+        mirror = self._mirror(problem, green, b, force, outputs)
         if mirror is None:
-            port_disp = self._solve_full(modes, z, b, force, stiffness)
+            port_disp = self._solve_full(green, z, b, force, stiffness)
         else:
-            port_disp = self._solve_folded(modes, z, b, force, stiffness, mirror)
+            port_disp = self._solve_folded(green, z, b, force, stiffness, mirror)
 
         support_force = np.einsum("fnpq,fnq->fnp", stiffness, port_disp)  # Z_n y_n, (F, N, p)
-        point = self._observe(modes, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
-        transfer = self._observe(modes, np.asarray(positions, float), z, outputs[:, :1], b, force, support_force)
+        point = self._observe(green, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
+        transfer = self._observe(green, np.asarray(positions, float), z, outputs[:, :1], b, force, support_force)
         return TrackResponse(point, transfer[..., 0], port_disp)
 
-    def _mirror(self, problem, modes, b, force, outputs) -> NDArray[np.intp] | None:
+    def _mirror(self, problem, green, b, force, outputs) -> NDArray[np.intp] | None:
         if self.symmetry == "off":
             return None
         mirror = mirror_index(np.asarray(problem.positions, dtype=float))
         if mirror is None or not _values_symmetric(problem, mirror):
             return None
         probe = float(problem.spacing) * 0.731  # any separation not a multiple of the spacing
-        even = _green_even(modes, probe, b, b) and _green_even(modes, probe, b, force) and _green_even(
-            modes, probe, outputs, b
+        even = _green_even(green, probe, b, b) and _green_even(green, probe, b, force) and _green_even(
+            green, probe, outputs, b
         )
         return mirror if even else None
 
     @staticmethod
-    def _solve_full(modes, z, b, force, stiffness) -> NDArray:
+    def _solve_full(green, z, b, force, stiffness) -> NDArray:
         num_f, num_s, num_p = stiffness.shape[:3]
-        coupling = _green_at(modes, z[:, None] - z[None, :], b, b)  # (F, N, N, p, p)
-        rhs = _green_at(modes, z, b, force)[..., 0]  # (F, N, p)
+        coupling = _green_at(green, z[:, None] - z[None, :], b, b)  # (F, N, N, p, p)
+        rhs = _green_at(green, z, b, force)[..., 0]  # (F, N, p)
         return _solve_system(coupling, stiffness, rhs)
 
     @staticmethod
-    def _solve_folded(modes, z, b, force, stiffness, mirror) -> NDArray:
+    def _solve_folded(green, z, b, force, stiffness, mirror) -> NDArray:
         half = np.flatnonzero(z >= -_POSITION_RESOLUTION / 2)
         partner = mirror[half]
         zh = z[half]
-        coupling = _green_at(modes, zh[:, None] - zh[None, :], b, b)
-        folded = _green_at(modes, zh[:, None] - z[partner][None, :], b, b)
+        coupling = _green_at(green, zh[:, None] - zh[None, :], b, b)
+        folded = _green_at(green, zh[:, None] - z[partner][None, :], b, b)
         distinct = partner != half  # the support at z = 0 has no separate mirror image
         coupling = coupling + folded * distinct[None, None, :, None, None]
-        rhs = _green_at(modes, zh, b, force)[..., 0]
+        rhs = _green_at(green, zh, b, force)[..., 0]
         y_half = _solve_system(coupling, stiffness[:, half], rhs)
         full = np.empty((stiffness.shape[0], z.size, stiffness.shape[2]), dtype=complex)
         full[:, half] = y_half
@@ -132,10 +131,10 @@ class DiscreteGreenSolver(TrackSolver):
         return full
 
     @staticmethod
-    def _observe(modes, at, z, outputs, b, force, support_force) -> NDArray:
+    def _observe(green, at, z, outputs, b, force, support_force) -> NDArray:
         """Outputs at positions ``at``: C^T g(x) f - sum_n C^T g(x - z_n) B Z_n y_n (eq. 2.42, 4.15)."""
-        direct = _green_at(modes, at, outputs, force)[..., 0]  # (F, P, o)
-        from_supports = _green_at(modes, at[:, None] - z[None, :], outputs, b)  # (F, P, N, o, p)
+        direct = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
+        from_supports = _green_at(green, at[:, None] - z[None, :], outputs, b)  # (F, P, N, o, p)
         return direct - np.einsum("fxnop,fnp->fxo", from_supports, support_force)
 
 
