@@ -45,7 +45,8 @@ class TrackResponse:
 
     point : (F, n_out) every output observable at the excitation point, m/N.
     transfer : (F, P) the primary observable at the requested positions, m/N.
-    port_displacement : (F, N, p) rail displacement at each support port (zeros if continuous).
+    port_displacement : (F, N, p) rail displacement at each support's ports; for a continuous
+        foundation (F, 1, p), the rail at its ports at the excitation point.
     """
 
     point: NDArray

@@ -25,5 +25,5 @@ class ContinuousSolver(TrackSolver):
         outputs = problem.output_matrix()
         point = green(np.zeros(1), outputs, force)[:, 0, :, 0]
         transfer = green(np.asarray(positions, float), outputs[:, :1], force)[:, :, 0, 0]
-        ports = len(problem.rail.support_ports())
-        return TrackResponse(point, transfer, np.zeros((omega.size, 0, ports), dtype=complex))
+        at_ports = green(np.zeros(1), problem.port_matrix(), force)[:, :, :, 0]  # (F, 1, p) at z = 0
+        return TrackResponse(point, transfer, at_ports)

@@ -1,0 +1,36 @@
+# railfw primary configuration. Every value is SI (m, kg, N, Pa, Hz); per support for discrete tracks.
+# The default study is the thesis's chapter 5 uniform track (point/transfer receptance, decay rates).
+defaults:
+  - rail: ch5_timoshenko
+  - track: ch5_ballasted
+  - study: receptance
+  - tracking: default
+  - _self_
+
+frequency:
+  start: 50.0       # Hz
+  stop: 1500.0      # Hz (inclusive)
+  num: 1451
+  spacing: linear   # linear | log
+
+n_jobs: 2           # frequency-chunk worker processes (1 inside a parallel sweep job)
+seed: 0
+progress: auto      # auto (when stderr is a terminal) | true | false
+
+solver:
+  symmetry: auto    # auto: fold symmetric problems to half size; off: always the full system
+
+paths:
+  runs_dir: ${oc.env:RAILFW_RUNS_DIR,runs}
+
+hydra:
+  run:
+    dir: ${paths.runs_dir}/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+  sweep:
+    dir: ${paths.runs_dir}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false
+  callbacks:
+    mlflow_sweep:
+      _target_: railfw.tracking.SweepCallback

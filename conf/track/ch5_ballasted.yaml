@@ -1,0 +1,14 @@
+# Ballasted track of thesis chapter 5: soft pads, unloaded, concrete monobloc sleepers.
+support: discrete          # discrete | continuous (per-length values = per-support / spacing)
+law: pad_sleeper_ballast   # support law plugin (railfw.supports)
+spacing: 0.6               # m
+num_supports: 200          # < 0.2 dB from the converged point receptance (docs/convergence.md)
+pad:
+  stiffness: 68.8e6        # N/m per support
+  loss_factor: 0.25
+  rotational_stiffness: 0.0  # N m/rad per support (lateral models)
+sleeper:
+  mass: 150.0              # kg per support (half sleeper)
+ballast:
+  stiffness: 151e6         # N/m per support
+  loss_factor: 0.6

@@ -1,0 +1,43 @@
+"""One-third-octave bands (IEC 61260-1, base 10) and band averaging of narrow-band spectra.
+
+Exact mid-band frequencies f_m = 1000 * 10^(n/10) Hz, band edges f_m * 10^(+-1/20).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["third_octave_bands", "nominal_label", "band_average"]
+
+_NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
+
+
+def third_octave_bands(f_low: float, f_high: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Centre, lower and upper frequencies (Hz) of the bands whose nominal centres lie in [f_low, f_high]."""
+    n_low = int(np.ceil(10 * np.log10(f_low / 1000.0) - 0.05))  # tolerance: nominal 50 Hz is 50.1 Hz
+    n_high = int(np.floor(10 * np.log10(f_high / 1000.0) + 0.05))
+    centre = 1000.0 * 10.0 ** (np.arange(n_low, n_high + 1) / 10.0)
+    return centre, centre * 10 ** (-1 / 20), centre * 10 ** (1 / 20)
+
+
+def nominal_label(centre: float) -> str:
+    """Nominal band label, e.g. 1000 -> '1000', 3981 -> '4000', 31.6 -> '31.5'."""
+    exponent = int(np.floor(np.log10(centre) + 1e-9))
+    mantissa = centre / 10**exponent
+    nominal = min(_NOMINAL, key=lambda m: abs(np.log10(m / mantissa))) * 10**exponent
+    return f"{nominal:g}"
+
+
+def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.float64]:
+    """Mean of ``values`` (..., F) over the narrow-band frequencies inside each band, (..., B).
+
+    Bands without a frequency point give NaN. ``values`` would typically be |A|^2.
+    """
+    f = np.asarray(frequency, dtype=float)
+    v = np.asarray(values, dtype=float)
+    inside = (f[None, :] >= np.asarray(lower)[:, None]) & (f[None, :] < np.asarray(upper)[:, None])  # (B, F)
+    counts = inside.sum(axis=1)
+    sums = v @ inside.T.astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)

@@ -1,0 +1,157 @@
+"""Double Timoshenko beam rail for vertical vibration (thesis ch. 2, eq. 2.1-2.8; SPEC section 2.2).
+
+The rail head (with the web) and the rail foot are two Timoshenko beams along the rail, joined by
+a distributed spring k_f (N/m^2) that represents foot flapping (the foot bending as a cantilever
+in the cross-section). With q = (u_h, Phi_h, u_f, Phi_f) the free rail obeys eq. (2.11)
+
+    D q'' + G q' + (omega^2 M - K_R) q = 0,
+
+    M   = rho diag(A_h, I_h, A_f, I_f)                                            (eq. 2.4)
+    D   = diag(G A_h kappa_h, E I_h, G A_f kappa_f, E I_f)                        (eq. 2.5)
+    G   = blockdiag([[0, -G A_h kappa_h], [G A_h kappa_h, 0]], same for the foot)  (eq. 2.6)
+    K_R = [[k_f, 0, -k_f, 0], [0, G A_h kappa_h, 0, 0],
+           [-k_f, 0, k_f, 0], [0, 0, 0, G A_f kappa_f]]                            (eq. 2.7)
+
+Rail damping makes E, G and k_f complex with (1 + i eta_r) (ch. 2.5.1). The unit vertical force
+acts on the head, F = (1, 0, 0, 0) (eq. 2.27b). The pad is split in halves under the head (u_h)
+and the foot (u_f) (eq. 2.18-2.21, 2.37): two translational support ports with pad fraction 1/2,
+so the generic pad-sleeper-ballast law yields exactly Z_11, Z_13, Z_33 of eq. (2.21)/(2.37).
+
+=========  ==============================  ==================================
+symbol     parameter (``rail.*``)          unit
+=========  ==============================  ==================================
+E          ``E``                           Pa
+G          ``G``                           Pa
+rho        ``density``                     kg/m^3
+eta_r      ``loss_factor``                 -
+A_h        ``head_area``                   m^2 (head and web)
+I_h        ``head_second_moment``          m^4
+kappa_h    ``head_shear_coefficient``      -
+A_f        ``foot_area``                   m^2 (equivalent flapping area)
+I_f        ``foot_second_moment``          m^4 (about the foot's own axis)
+kappa_f    ``foot_shear_coefficient``      -
+k_f        ``foot_stiffness``              N/m^2 (foot-flapping spring per length)
+=========  ==============================  ==================================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw.interfaces import Output, RailModel, SectionMatrices, SupportPort
+from railfw.kernels.timoshenko import timoshenko_section
+
+__all__ = ["DoubleTimoshenkoRail", "UIC60_DOUBLE", "double_timoshenko_section"]
+
+#: UIC 60 rail as a double Timoshenko beam (thesis ch. 2.2, SPEC 2.2); the foot-flapping cut-on
+#: of these values (k = 0 problem) is 5576 Hz. ``loss_factor`` 0.01 is the rail damping of the
+#: discretely supported track (ch. 2.5.3); the continuous-track wave study of ch. 2.4 uses 0.
+UIC60_DOUBLE: dict[str, float] = {
+    "E": 2.1e11,
+    "G": 0.77e11,
+    "density": 7850.0,
+    "loss_factor": 0.01,
+    "head_area": 7.09e-3,
+    "head_second_moment": 30.40e-6,
+    "head_shear_coefficient": 0.45,
+    "foot_area": 0.60e-3,
+    "foot_second_moment": 0.118e-6,
+    "foot_shear_coefficient": 0.85,
+    "foot_stiffness": 5.33e9,
+}
+
+
+def double_timoshenko_section(
+    youngs: complex, shear: complex, density: float,
+    head_area: float, head_second_moment: float, head_kappa: float,
+    foot_area: float, foot_second_moment: float, foot_kappa: float, foot_stiffness: complex,
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """M, D, G, K_R (4 x 4, complex) of the double Timoshenko beam, eq. (2.4)-(2.7).
+
+    ``youngs``, ``shear`` and ``foot_stiffness`` may be complex (loss factor included).
+    """
+    head = timoshenko_section(youngs, shear, density, head_area, head_second_moment, head_kappa)
+    foot = timoshenko_section(youngs, shear, density, foot_area, foot_second_moment, foot_kappa)
+    mats = []
+    for h, f in zip(head, foot, strict=True):
+        block = np.zeros((4, 4), dtype=complex)
+        block[:2, :2] = h
+        block[2:, 2:] = f
+        mats.append(block)
+    mass, d2, d1, stiffness = mats
+    coupling = np.array([[1.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 0.0], [-1.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
+    stiffness = stiffness + foot_stiffness * coupling
+    return mass, d2, d1, stiffness
+
+
+class DoubleTimoshenkoRail(RailModel):
+    """Head (+web) and foot Timoshenko beams joined by a foot-flapping spring, q = (u_h, Phi_h, u_f, Phi_f).
+
+    Parameters (``rail.*``, SI): ``E``, ``G``, ``density``, ``loss_factor`` (eta_r on E, G and
+    k_f), ``head_area``, ``head_second_moment``, ``head_shear_coefficient``, ``foot_area``,
+    ``foot_second_moment``, ``foot_shear_coefficient``, ``foot_stiffness`` (k_f, N/m^2).
+    See :data:`UIC60_DOUBLE` for the thesis's UIC 60 values.
+    """
+
+    name: ClassVar[str] = "double_timoshenko"
+    description: ClassVar[str] = "double Timoshenko beam (head + foot, foot flapping), vertical (eq. 2.1-2.8)"
+    reference: ClassVar[str] = "Wu, thesis ch. 2"
+    dof_names: ClassVar[tuple[str, ...]] = ("u_h", "phi_h", "u_f", "phi_f")
+    parameter_names: ClassVar[tuple[str, ...]] = (
+        "E", "G", "density", "loss_factor",
+        "head_area", "head_second_moment", "head_shear_coefficient",
+        "foot_area", "foot_second_moment", "foot_shear_coefficient", "foot_stiffness",
+    )
+    valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, 6500.0)
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        super().__init__(params)
+        self.youngs = p.positive(params, "E", "rail", 1e9, 1e13, "Pa")
+        self.shear = p.positive(params, "G", "rail", 1e9, 1e13, "Pa")
+        self.density = p.positive(params, "density", "rail", 100.0, 30000.0, "kg/m^3")
+        self.loss_factor = p.fraction(params, "loss_factor", "rail")
+        self.head_area = p.positive(params, "head_area", "rail", 1e-5, 1.0, "m^2")
+        self.head_second_moment = p.positive(params, "head_second_moment", "rail", 1e-10, 1e-1, "m^4")
+        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", "rail", 0.0, 1.0, "")
+        self.foot_area = p.positive(params, "foot_area", "rail", 1e-6, 1.0, "m^2")
+        self.foot_second_moment = p.positive(params, "foot_second_moment", "rail", 1e-12, 1e-1, "m^4")
+        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", "rail", 0.0, 1.0, "")
+        self.foot_stiffness = p.positive(params, "foot_stiffness", "rail", 1e6, 1e13, "N/m^2")
+
+    def complex_moduli(self) -> tuple[complex, complex, complex]:
+        """E (1 + i eta_r), G (1 + i eta_r) in Pa and k_f (1 + i eta_r) in N/m^2."""
+        factor = 1 + 1j * self.loss_factor
+        return self.youngs * factor, self.shear * factor, self.foot_stiffness * factor
+
+    def matrices(self, omega: NDArray) -> SectionMatrices:
+        youngs, shear, foot_stiffness = self.complex_moduli()
+        return SectionMatrices(
+            *double_timoshenko_section(
+                youngs, shear, self.density,
+                self.head_area, self.head_second_moment, self.head_shear_coefficient,
+                self.foot_area, self.foot_second_moment, self.foot_shear_coefficient, foot_stiffness,
+            )
+        )
+
+    def excitation(self) -> NDArray:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+
+    def outputs(self) -> tuple[Output, ...]:
+        return (
+            Output("receptance", np.array([1.0, 0.0, 0.0, 0.0]), "vertical point receptance of the rail head"),
+            Output(
+                "foot_response", np.array([0.0, 0.0, 1.0, 0.0]),
+                "vertical foot displacement at the forcing point per unit force",
+            ),
+        )
+
+    def support_ports(self) -> tuple[SupportPort, ...]:
+        return (
+            SupportPort("head", np.array([1.0, 0.0, 0.0, 0.0]), "translational", 0.5),
+            SupportPort("foot", np.array([0.0, 0.0, 1.0, 0.0]), "translational", 0.5),
+        )

@@ -1,0 +1,212 @@
+"""Multiple beam rail model for lateral vibration (thesis ch. 3, App. B, App. C; SPEC section 2.3).
+
+Head and foot are Timoshenko beams in lateral bending with torsion; the web is a continuum of
+vertical beams bending laterally between them. q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f);
+the matrices are built by :func:`railfw.kernels.multi_beam.multi_beam_section`.
+
+Parameters (``rail.*``, SI units)
+---------------------------------
+=========================  ======  ==========================================================
+key                        unit    meaning
+=========================  ======  ==========================================================
+``E``                      Pa      Young's modulus (made complex with (1 + i loss_factor))
+``G``                      Pa      shear modulus (made complex with (1 + i loss_factor))
+``density``                kg/m^3  density rho
+``loss_factor``            -       rail loss factor eta_r
+``head_area``              m^2     A_h, head cross-sectional area
+``head_second_moment``     m^4     I_h, head second moment for lateral bending
+``head_polar_moment``      m^4     I_ph, head polar moment of area (torsional rotary inertia)
+``head_torsion_constant``  m^4     J_h, head torsion constant (before the web share, see below)
+``foot_area``              m^2     A_f
+``foot_second_moment``     m^4     I_f
+``foot_polar_moment``      m^4     I_pf
+``foot_torsion_constant``  m^4     J_f
+``head_shear_coefficient`` -       kappa_h
+``foot_shear_coefficient`` -       kappa_f
+``web_area``               m^2     A_w = t_w h_w, web area in the rail cross-section
+``web_second_moment``      m^4/m   I_w = t_w^3/12, web second moment per unit rail length
+``web_torsion_constant``   m^4     J_w, used only if ``include_web_torsion``
+``web_height``             m       h_w, length of the web beams
+``head_half_height``       m       h_h/2, head centre to head top (force) and to web top
+``foot_half_height``       m       h_f/2, foot centre to web bottom and to foot underside (pad)
+``include_web_torsion``    bool    true: torsion constants J_h + J_w/3, J_f + 2 J_w/3 (ch. 3,
+                                   multiple beam I/II); false: J_h, J_f used as given (App. C)
+=========================  ======  ==========================================================
+
+Presets: :data:`UIC60_LATERAL` (multiple beam I, I_w + 10 %), :data:`UIC60_LATERAL_IW`
+(multiple beam II, I_w as is), :data:`UIC60_LATERAL_TUNED` (App. C, Table C1, tuned version).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw.errors import ConfigError
+from railfw.interfaces import Output, RailModel, SectionMatrices, SupportPort
+from railfw.kernels.multi_beam import (
+    effective_torsion_constants,
+    foot_underside_vector,
+    multi_beam_section,
+    top_of_head_vector,
+)
+
+__all__ = ["MultiBeamRail", "UIC60_LATERAL", "UIC60_LATERAL_IW", "UIC60_LATERAL_TUNED"]
+
+#: Multiple beam I (thesis ch. 3.2.4, SPEC 2.3): simplified UIC 60, I_w increased by 10 %.
+UIC60_LATERAL: dict[str, Any] = {
+    "model": "multi_beam",
+    "E": 2.1e11,
+    "G": 0.77e11,
+    "density": 7850.0,
+    "loss_factor": 0.01,
+    "head_area": 2.847e-3,
+    "head_second_moment": 1.264e-6,
+    "head_polar_moment": 1.625e-6,
+    "head_torsion_constant": 0.9549e-6,
+    "foot_area": 2.625e-3,
+    "foot_second_moment": 4.921e-6,
+    "foot_polar_moment": 4.988e-6,
+    "foot_torsion_constant": 0.2471e-6,
+    "head_shear_coefficient": 0.85,
+    "foot_shear_coefficient": 0.85,
+    "web_area": 2.166e-3,
+    "web_second_moment": 0.630e-6,
+    "web_torsion_constant": 0.2338e-6,
+    "web_height": 0.114,
+    "head_half_height": 0.0195,
+    "foot_half_height": 0.00875,
+    "include_web_torsion": True,
+}
+
+#: Multiple beam II: as I with the web second moment not increased (I_w = 0.5716e-6).
+UIC60_LATERAL_IW: dict[str, Any] = {**UIC60_LATERAL, "web_second_moment": 0.5716e-6}
+
+#: Tuned parameters of App. C (Table C1, "tuned version"); J_h, J_f already include the web, so
+#: J_w (kept for reference) is not added.
+UIC60_LATERAL_TUNED: dict[str, Any] = {
+    **UIC60_LATERAL,
+    "web_second_moment": 0.572e-6,
+    "web_height": 0.095,
+    "head_half_height": 0.024,
+    "foot_half_height": 0.014,
+    "head_torsion_constant": 1.240e-6,
+    "foot_torsion_constant": 0.806e-6,
+    "include_web_torsion": False,
+}
+
+
+def _flag(params: Mapping[str, Any], key: str, default: bool) -> bool:
+    value = params.get(key, default)
+    if value is None:
+        return default
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in ("true", "false", "yes", "no", "1", "0"):
+        return value.strip().lower() in ("true", "yes", "1")
+    if isinstance(value, int | np.integer) and value in (0, 1):
+        return bool(value)
+    raise ConfigError(f"rail.{key}", value, "must be true or false")
+
+
+class MultiBeamRail(RailModel):
+    """Lateral vibration of a rail: head and foot Timoshenko beams joined by a web of vertical beams.
+
+    q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f) (eq. 3.5). The external force acts laterally at
+    the top of the head (B17); the pad acts at the foot underside (translational port) and through
+    its rotational stiffness on theta_f (rotational port), eq. 3.6-3.7, 3.27-3.28.
+    """
+
+    name: ClassVar[str] = "multi_beam"
+    description: ClassVar[str] = "multiple beam model, lateral: head/foot Timoshenko beams + web beams (ch. 3)"
+    reference: ClassVar[str] = "Wu, thesis ch. 3 and App. B, C"
+    dof_names: ClassVar[tuple[str, ...]] = ("v_h", "psi_h", "theta_h", "v_f", "psi_f", "theta_f")
+    parameter_names: ClassVar[tuple[str, ...]] = (
+        "E", "G", "density", "loss_factor",
+        "head_area", "head_second_moment", "head_polar_moment", "head_torsion_constant",
+        "foot_area", "foot_second_moment", "foot_polar_moment", "foot_torsion_constant",
+        "head_shear_coefficient", "foot_shear_coefficient",
+        "web_area", "web_second_moment", "web_torsion_constant", "web_height",
+        "head_half_height", "foot_half_height", "include_web_torsion",
+    )
+    valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, 5000.0)
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        super().__init__(params)
+        r = "rail"
+        self.youngs = p.positive(params, "E", r, 1e9, 1e13, "Pa")
+        self.shear = p.positive(params, "G", r, 1e9, 1e13, "Pa")
+        self.density = p.positive(params, "density", r, 100.0, 30000.0, "kg/m^3")
+        self.loss_factor = p.fraction(params, "loss_factor", r)
+        self.head_area = p.positive(params, "head_area", r, 1e-6, 1e-1, "m^2")
+        self.head_second_moment = p.positive(params, "head_second_moment", r, 1e-12, 1e-3, "m^4")
+        self.head_polar_moment = p.positive(params, "head_polar_moment", r, 1e-12, 1e-3, "m^4")
+        self.head_torsion_constant = p.positive(params, "head_torsion_constant", r, 1e-12, 1e-3, "m^4")
+        self.foot_area = p.positive(params, "foot_area", r, 1e-6, 1e-1, "m^2")
+        self.foot_second_moment = p.positive(params, "foot_second_moment", r, 1e-12, 1e-3, "m^4")
+        self.foot_polar_moment = p.positive(params, "foot_polar_moment", r, 1e-12, 1e-3, "m^4")
+        self.foot_torsion_constant = p.positive(params, "foot_torsion_constant", r, 1e-12, 1e-3, "m^4")
+        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", r, 0.0, 1.0, "")
+        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", r, 0.0, 1.0, "")
+        self.web_area = p.positive(params, "web_area", r, 1e-6, 1e-1, "m^2")
+        self.web_second_moment = p.positive(params, "web_second_moment", r, 1e-12, 1e-3, "m^4/m")
+        self.include_web_torsion = _flag(params, "include_web_torsion", True)
+        if self.include_web_torsion or params.get("web_torsion_constant") is not None:
+            self.web_torsion_constant = p.non_negative(params, "web_torsion_constant", r, 1e-3, "m^4")
+        else:  # not needed when the head and foot constants already include the web
+            self.web_torsion_constant = 0.0
+        self.web_height = p.positive(params, "web_height", r, 1e-3, 1.0, "m")
+        self.head_half_height = p.non_negative(params, "head_half_height", r, 0.5, "m")
+        self.foot_half_height = p.non_negative(params, "foot_half_height", r, 0.5, "m")
+
+    def complex_moduli(self) -> tuple[complex, complex]:
+        """E (1 + i eta_r) and G (1 + i eta_r), Pa."""
+        factor = 1 + 1j * self.loss_factor
+        return self.youngs * factor, self.shear * factor
+
+    def torsion_constants(self) -> tuple[float, float]:
+        """Head and foot torsion constants used in D, m^4 (web share added if ``include_web_torsion``)."""
+        return effective_torsion_constants(
+            self.head_torsion_constant, self.foot_torsion_constant, self.web_torsion_constant, self.include_web_torsion
+        )
+
+    def matrices(self, omega: NDArray) -> SectionMatrices:
+        youngs, shear = self.complex_moduli()
+        head_j, foot_j = self.torsion_constants()
+        return SectionMatrices(
+            *multi_beam_section(
+                youngs, shear, self.density,
+                self.head_area, self.head_second_moment, self.head_polar_moment, head_j,
+                self.foot_area, self.foot_second_moment, self.foot_polar_moment, foot_j,
+                self.head_shear_coefficient, self.foot_shear_coefficient,
+                self.web_area, self.web_second_moment, self.web_height,
+                self.head_half_height, self.foot_half_height,
+            )
+        )
+
+    def excitation(self) -> NDArray:
+        """Unit lateral force at the top of the head: (1, 0, h_h/2, 0, 0, 0) (eq. 3.18d, B17)."""
+        return top_of_head_vector(self.head_half_height)
+
+    def outputs(self) -> tuple[Output, ...]:
+        """Point receptance at the top of the head (eq. 3.26), then the cross receptances of Fig. 3.11/3.14."""
+        e = np.eye(6)
+        group = "cross_receptance"
+        return (
+            Output("receptance", top_of_head_vector(self.head_half_height), "lateral point receptance at the top of the head"),
+            Output("head_displacement", e[0], "lateral displacement of the head centre per unit force", "m/N", group),
+            Output("head_rotation", e[2], "rotation of the head about the rail axis per unit force", "rad/N", group),
+            Output("foot_displacement", e[3], "lateral displacement of the foot centre per unit force", "m/N", group),
+            Output("foot_rotation", e[5], "rotation of the foot about the rail axis per unit force", "rad/N", group),
+        )
+
+    def support_ports(self) -> tuple[SupportPort, ...]:
+        """Pad at the foot underside, b = e4 - (h_f/2) e6, and the pad rotational stiffness on theta_f (eq. 3.6, 3.27)."""
+        return (
+            SupportPort("lateral", foot_underside_vector(self.foot_half_height), "translational", 1.0),
+            SupportPort("rotation", np.eye(6)[5], "rotational", 0.0),
+        )

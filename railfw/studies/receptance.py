@@ -1,0 +1,200 @@
+"""Receptance study: point and transfer receptances, decay rates of a track (thesis ch. 2, 4.5, 5.3, 6.2).
+
+Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
+
+- ``study.excitation``: ``midspan`` | ``sleeper``
+- ``study.positions``: extra transfer-receptance positions, m from the excitation
+- ``study.decay_spans``: spans n of the thesis decay rate (level drop over n d, divided by n d)
+- ``study.tdr``: also compute the EN 15461-style track decay rate (needs supports beyond 66 bays)
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw.analysis import level_db, peaks
+from railfw.errors import ConfigError
+from railfw.frequency import frequency_axis
+from railfw.interfaces import Study
+from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
+from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
+from railfw.results import data_array
+from railfw.solvers import TrackProblem, TrackResponse, TrackSolver, solver_for
+from railfw.sweep import frequency_chunks, map_chunks
+from railfw.track import build_track
+
+__all__ = ["ReceptanceStudy", "solve_track"]
+
+#: supports needed beyond the farthest response position (spans) before a response counts as converged
+COVERAGE_MARGIN_SPANS = 10
+
+
+def _solve_chunk(solver: TrackSolver, problem: TrackProblem, positions: NDArray, frequency: NDArray) -> TrackResponse:
+    return solver.solve(2 * np.pi * frequency, problem, positions)
+
+
+def _bytes_per_frequency(problem: TrackProblem, num_positions: int) -> float:
+    ports = len(problem.rail.support_ports())
+    unknowns = problem.positions.size * ports if problem.support == "discrete" else ports
+    return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
+
+
+def solve_track(
+    problem: TrackProblem, frequency: NDArray, positions: NDArray, n_jobs: int = 1, symmetry: str = "auto",
+    progress: bool = False,
+) -> TrackResponse:
+    """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes."""
+    solver = solver_for(problem, symmetry)
+    chunks = frequency_chunks(frequency.size, _bytes_per_frequency(problem, positions.size))
+    parts = map_chunks(
+        functools.partial(_solve_chunk, solver, problem, positions), frequency, chunks, n_jobs, progress,
+        description=f"{problem.rail.name} on {problem.support} supports",
+    )
+    return TrackResponse(*(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement")))
+
+
+def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
+    raw = study.get("positions") or []
+    try:
+        values = np.asarray(list(raw), dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError("study.positions", raw, "must be a list of positions in m") from None
+    if not np.all(np.isfinite(values)) or np.any(np.abs(values) > 1000):
+        raise ConfigError("study.positions", list(raw), "positions must be finite, in m, within 1000 m")
+    return values
+
+
+class ReceptanceStudy(Study):
+    """Point receptance, transfer receptances and decay rates of a rail on its supports."""
+
+    name: ClassVar[str] = "receptance"
+    description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        study = cfg["study"]
+        excitation = str(study.get("excitation"))
+        problem = build_track(cfg["rail"], cfg["track"], excitation)
+        frequency = frequency_axis(cfg["frequency"])
+        n_jobs = p.integer(cfg, "n_jobs", low=-1, high=1024)
+        symmetry = p.choice(cfg.get("solver", {}), "symmetry", ("auto", "off"), "solver")
+        spans = p.integer(study, "decay_spans", "study", low=1, high=10_000)
+        with_tdr = bool(study.get("tdr", True))
+        d = problem.spacing
+        decay_distance = spans * d
+        tdr_x = en15461_positions(d) if with_tdr else np.zeros(0)
+        requested = _positions(study)
+        positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
+        self._check_coverage(problem, positions, with_tdr, requested)
+
+        response = solve_track(problem, frequency, positions, n_jobs, symmetry, progress)
+        return self._dataset(cfg, problem, frequency, positions, response, decay_distance, tdr_x, excitation)
+
+    @staticmethod
+    def _check_coverage(problem: TrackProblem, positions: NDArray, with_tdr: bool, requested: NDArray) -> None:
+        if problem.support != "discrete":
+            return
+        reach = np.max(np.abs(problem.positions))
+        needed = np.max(np.abs(positions)) + COVERAGE_MARGIN_SPANS * problem.spacing
+        if reach < needed:
+            minimum = int(np.ceil(2 * needed / problem.spacing)) + 1
+            why = "the EN 15461 positions reach 66 bays" if with_tdr else "the response positions"
+            raise ConfigError(
+                "track.num_supports", int(problem.positions.size),
+                f"too few supports: {why} ({np.max(np.abs(positions)):.1f} m) need at least {minimum} "
+                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it or set study.tdr=false",
+            )
+
+    def _dataset(self, cfg, problem, frequency, positions, response, decay_distance, tdr_x, excitation) -> xr.Dataset:
+        rail = problem.rail
+        outputs = rail.outputs()
+        point = response.point
+        primary = point[:, 0]
+        transfer = response.transfer
+        ds = xr.Dataset(
+            coords={
+                "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
+                "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
+            }
+        )
+        ds["receptance"] = data_array(primary, ("frequency",), outputs[0].units, outputs[0].long_name)
+        ds["transfer_receptance"] = data_array(
+            transfer.T, ("position", "frequency"), outputs[0].units, f"transfer {outputs[0].long_name}"
+        )
+        groups: dict[str, list[int]] = {}
+        for i, out in enumerate(outputs[1:], start=1):
+            if out.group is None:
+                ds[out.name] = data_array(point[:, i], ("frequency",), out.units, out.long_name)
+            else:
+                groups.setdefault(out.group, []).append(i)
+        for group, idx in groups.items():
+            ds[group] = data_array(
+                point[:, idx].T, ("output", "frequency"), ",".join(outputs[i].units for i in idx),
+                f"{group.replace('_', ' ')} at the excitation point",
+            ).assign_coords(output=[outputs[i].name for i in idx])
+            ds.coords["output"].attrs.update(units="1", long_name="response quantity")
+        decay_index = int(np.argmin(np.abs(positions - decay_distance)))
+        ds["decay_rate"] = data_array(
+            level_decay_rate(primary, transfer[:, decay_index], decay_distance), ("frequency",), "dB/m",
+            f"decay rate over {decay_distance:g} m (level drop / distance)",
+        )
+        self._add_sleeper(ds, problem, frequency, response)
+        if tdr_x.size:
+            self._add_tdr(ds, frequency, positions, transfer, tdr_x)
+        ds.attrs.update(
+            study=self.name, rail_model=rail.name, support=problem.support, excitation=excitation,
+            num_supports=int(problem.positions.size) if problem.support == "discrete" else 0,
+            spacing=float(problem.spacing), decay_distance=float(decay_distance),
+        )
+        return ds
+
+    @staticmethod
+    def _add_sleeper(ds: xr.Dataset, problem: TrackProblem, frequency: NDArray, response: TrackResponse) -> None:
+        ports = problem.rail.support_ports()
+        values = problem.values if problem.support == "discrete" else problem.values.mean()
+        nearest = int(np.argmin(np.abs(problem.positions))) if problem.support == "discrete" else 0
+        ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, values, ports)  # (F, N, p)
+        if not np.any(ratio):
+            return
+        index = nearest if ratio.shape[1] > 1 else 0
+        sleeper = np.einsum("fp,fp->f", ratio[:, index], response.port_displacement[:, nearest])
+        where = "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
+        ds["sleeper_receptance"] = data_array(
+            sleeper, ("frequency",), "m/N", f"sleeper displacement {where} per unit force (eq. 2.18b)"
+        )
+
+    @staticmethod
+    def _add_tdr(ds: xr.Dataset, frequency: NDArray, positions: NDArray, transfer: NDArray, tdr_x: NDArray) -> None:
+        idx = np.searchsorted(positions, np.round(tdr_x, 9))
+        squared = np.abs(transfer[:, idx]) ** 2  # (F, 29)
+        ds["tdr_narrowband"] = data_array(
+            track_decay_rate(squared, tdr_x), ("frequency",), "dB/m", "track decay rate, narrow band (EN 15461 positions)"
+        )
+        centre, lower, upper = third_octave_bands(frequency[0], frequency[-1])
+        banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
+        ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
+        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
+        ds["tdr"] = data_array(track_decay_rate(banded, tdr_x), ("band",), "dB/m", "track decay rate (EN 15461 style)")
+
+    def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        frequency = dataset["frequency"].values
+        level = level_db(dataset["receptance"].values)
+        found = peaks(frequency, dataset["receptance"].values, prominence_db=1.0)
+        metrics = {
+            "max_receptance_db": float(level.max()),
+            "max_receptance_frequency": float(frequency[np.argmax(level)]),
+            "first_peak_frequency": float(found[0]) if found.size else float("nan"),
+            "mean_decay_rate": float(np.mean(dataset["decay_rate"].values)),
+            "max_decay_rate_frequency": float(frequency[np.argmax(dataset["decay_rate"].values)]),
+        }
+        if "tdr" in dataset:
+            for label, value in zip(dataset["band_label"].values, dataset["tdr"].values, strict=True):
+                if np.isfinite(value):
+                    metrics[f"tdr_{label}Hz"] = float(value)
+        return metrics

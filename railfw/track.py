@@ -1,0 +1,81 @@
+"""Assembling a :class:`~railfw.solvers.TrackProblem` from the ``rail`` and ``track`` config nodes.
+
+Support positions are measured from the excitation point (z = 0). Mid-span excitation: N supports
+at z = (n - (N-1)/2) d, N even. Above a sleeper: a support at z = 0 and the layout symmetric,
+so N is odd (an even ``track.num_supports`` gets one more support; the Dataset records the
+actual number).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw import registry
+from railfw.errors import ConfigError
+from railfw.interfaces import RailModel, SupportLaw, SupportValues
+from railfw.solvers.base import TrackProblem
+
+__all__ = ["build_rail", "build_support_values", "support_positions", "build_track", "EXCITATIONS"]
+
+EXCITATIONS = ("midspan", "sleeper")
+
+
+def build_rail(node: Mapping[str, Any]) -> RailModel:
+    """The rail model named by ``rail.model`` with its parameters (validated)."""
+    name = node.get("model")
+    cls = registry.load("rails", str(name), config_key="rail.model")
+    params = {k: v for k, v in node.items() if k != "model"}
+    return cls(params)
+
+
+def _sub(node: Mapping[str, Any], key: str) -> Mapping[str, Any]:
+    value = node.get(key)
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"track.{key}", value, "must be a mapping (e.g. stiffness, loss_factor)")
+    return value
+
+
+def build_support_values(node: Mapping[str, Any], count: int) -> SupportValues:
+    """Per-support values (N,) from ``track.pad``, ``track.sleeper``, ``track.ballast`` (per support, SI)."""
+    pad, sleeper, ballast = _sub(node, "pad"), _sub(node, "sleeper"), _sub(node, "ballast")
+    ones = np.ones(count)
+    return SupportValues(
+        pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad", 1e5, 1e11, "N/m"),
+        pad_loss_factor=ones * p.fraction(pad, "loss_factor", "track.pad", high=5.0),
+        sleeper_mass=ones * p.non_negative(sleeper, "mass", "track.sleeper", high=5000.0, unit="kg"),
+        ballast_stiffness=ones * p.positive(ballast, "stiffness", "track.ballast", 1e5, 1e11, "N/m"),
+        ballast_loss_factor=ones * p.fraction(ballast, "loss_factor", "track.ballast", high=5.0),
+        pad_rotational_stiffness=ones * p.non_negative(
+            pad, "rotational_stiffness", "track.pad", high=1e10, unit="N m/rad"
+        ) if pad.get("rotational_stiffness") is not None else np.zeros(count),
+    )
+
+
+def support_positions(count: int, spacing: float, excitation: str) -> NDArray[np.float64]:
+    """Uniform support positions (m) relative to the excitation point, symmetric about it."""
+    if excitation == "midspan":
+        n = count + count % 2
+        return (np.arange(n) - (n - 1) / 2) * spacing
+    n = count + (1 - count % 2)
+    return (np.arange(n) - (n - 1) // 2) * spacing
+
+
+def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], excitation: str) -> TrackProblem:
+    """Validate the rail and track config nodes and assemble the track problem."""
+    if excitation not in EXCITATIONS:
+        raise ConfigError("study.excitation", excitation, f"must be one of {', '.join(EXCITATIONS)}")
+    rail = build_rail(rail_node)
+    support = p.choice(track_node, "support", ("discrete", "continuous"), "track")
+    spacing = p.positive(track_node, "spacing", "track", 0.2, 2.0, "m")
+    count = p.integer(track_node, "num_supports", "track", low=1, high=100_000)
+    law_name = str(track_node.get("law", "pad_sleeper_ballast"))
+    law_cls = registry.load("supports", law_name, config_key="track.law")
+    law: SupportLaw = law_cls()
+    positions = support_positions(count, spacing, excitation)
+    values = build_support_values(track_node, positions.size)
+    return TrackProblem(rail, law, values, positions, support, spacing)
