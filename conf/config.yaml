@@ -33,4 +33,4 @@ hydra:
     chdir: false
   callbacks:
     mlflow_sweep:
-      _target_: railfw.tracking.SweepCallback
+      _target_: railfw.hydra_callbacks.SweepCallback

@@ -1,0 +1,5 @@
+"""``python -m railfw [overrides]``: same as the ``railfw`` command."""
+
+from railfw.cli import main
+
+main()

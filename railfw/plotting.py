@@ -1,0 +1,71 @@
+"""Plots of study results (matplotlib, Agg backend; imported only when a plot is written)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["plot_receptance", "plot_result"]
+
+
+def _figure(rows: int):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.6 * rows + 0.6), sharex=True, constrained_layout=True)
+    return plt, fig, np.atleast_1d(axes)
+
+
+def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
+    """Magnitude and phase of the point receptance (and further point outputs), decay rates."""
+    plt, fig, (ax_mag, ax_phase, ax_decay) = _figure(3)
+    f = ds["frequency"].values
+    ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance", color="k")
+    for name in ("foot_response", "sleeper_receptance"):
+        if name in ds:
+            ax_mag.loglog(f, np.abs(ds[name].values), label=name.replace("_", " "), lw=0.9)
+    shown = [x for x in (0.9, 1.8, 3.6) if x in ds["position"].values]
+    for x in shown:
+        ax_mag.loglog(f, np.abs(ds["transfer_receptance"].sel(position=x).values), lw=0.8, ls="--", label=f"transfer {x:g} m")
+    ax_mag.set_ylabel("|receptance| (m/N)")
+    ax_mag.legend(fontsize=7, ncol=2)
+    ax_mag.grid(True, which="both", alpha=0.3)
+    ax_phase.semilogx(f, np.degrees(np.angle(ds["receptance"].values)), color="k")
+    ax_phase.set_ylabel("phase (deg)")
+    ax_phase.set_ylim(-185, 5)
+    ax_phase.grid(True, which="both", alpha=0.3)
+    ax_decay.semilogx(f, ds["decay_rate"].values, color="k", label=ds["decay_rate"].attrs["long_name"])
+    if "tdr" in ds:
+        ax_decay.step(ds["band"].values, ds["tdr"].values, where="mid", color="C3", label="TDR, one-third octaves")
+    ax_decay.set_yscale("log")
+    ax_decay.set_ylabel("decay (dB/m)")
+    ax_decay.set_xlabel("frequency (Hz)")
+    ax_decay.legend(fontsize=7)
+    ax_decay.grid(True, which="both", alpha=0.3)
+    fig.suptitle(title or _title(ds), fontsize=9)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _title(ds: xr.Dataset) -> str:
+    attrs = ds.attrs
+    n = attrs.get("num_supports")
+    supports = f"{n} discrete supports" if attrs.get("support") == "discrete" else "continuous support"
+    return f"{attrs.get('rail_model')} rail, {supports}, excitation {attrs.get('excitation')}"
+
+
+def plot_result(ds: xr.Dataset, path: str | Path) -> Path:
+    """The standard plot of a result, chosen by its ``study`` attribute."""
+    from railfw import registry
+
+    study = registry.load("studies", str(ds.attrs.get("study", "receptance")))
+    plotter = getattr(study, "plot", None)
+    if plotter is not None:
+        return plotter(ds, path)
+    return plot_receptance(ds, path)
