@@ -324,8 +324,8 @@ def test_discrete_midspan_pinned_pinned_and_troughs(discrete, record_property):
     f, level = _band(discrete, "midspan", "low")
     low_peaks = peak_frequencies(f, 10 ** (level[:, 0] / 20))
     report(record_property, "discrete_midspan_hz",
-           dict(pinned_pinned=pp, trough=trough, pinned_pinned_3=pp3, foot_trough=foot_trough,
-                flapping_peak=flapping_peak, low_peaks=low_peaks.tolist()))
+           dict(pinned_pinned=float(pp), trough=float(trough), pinned_pinned_3=float(pp3),
+                foot_trough=float(foot_trough), flapping_peak=float(flapping_peak), low_peaks=low_peaks.tolist()))
     assert pp == pytest.approx(1050.0, rel=0.03)
     assert trough == pytest.approx(2800.0, rel=0.03)
     assert pp3 == pytest.approx(4600.0, rel=0.03)
@@ -344,7 +344,8 @@ def test_discrete_above_sleeper_troughs(discrete, record_property):
     f, level = _band(discrete, "sleeper", "pinned_pinned")
     # above a sleeper the pinned-pinned frequency shows as a dip, not as a peak
     pp_dip = f[np.argmin(level[:, 0])]
-    report(record_property, "discrete_sleeper_hz", dict(trough=trough, foot_trough=foot_trough, pinned_pinned_dip=pp_dip))
+    report(record_property, "discrete_sleeper_hz",
+           dict(trough=float(trough), foot_trough=float(foot_trough), pinned_pinned_dip=float(pp_dip)))
     assert trough == pytest.approx(2800.0, rel=0.03)
     assert foot_trough == pytest.approx(5700.0, rel=0.03)
     assert pp_dip == pytest.approx(1050.0, rel=0.06)
@@ -357,3 +358,14 @@ def test_discrete_above_sleeper_troughs(discrete, record_property):
     np.testing.assert_allclose(peaks_slp, peaks_mid, rtol=0.05)
     at_peaks = np.isin(f, peaks_mid)
     assert np.max(np.abs(mid[at_peaks, 0] - slp[at_peaks, 0])) < 3.0
+
+
+def test_discrete_two_port_symmetry_folding_is_exact():
+    """The folded (symmetric) and the full dense solve agree for the two-port rail."""
+    rail = double_rail(0.01)
+    omega = 2 * np.pi * np.array([80.0, 1050.0, 2800.0, 5600.0])
+    for positions in (LAYOUTS["midspan"][30:50], LAYOUTS["sleeper"][30:51]):
+        problem = TrackProblem(rail, PadSleeperBallast(), ch2_supports(positions.size), positions, "discrete", SPACING)
+        folded = DiscreteGreenSolver("auto").solve(omega, problem, np.array([0.0, 1.3])).point
+        full = DiscreteGreenSolver("off").solve(omega, problem, np.array([0.0, 1.3])).point
+        np.testing.assert_allclose(folded, full, rtol=1e-9)

@@ -98,7 +98,8 @@ def test_section_structure(rail):
     j_h, j_f = 0.9549e-6 + 0.2338e-6 / 3, 0.2471e-6 + 2 * 0.2338e-6 / 3
     assert np.allclose(
         np.diag(d2),
-        [shear * 2.847e-3 * 0.85, youngs * 1.264e-6, shear * j_h, shear * 2.625e-3 * 0.85, youngs * 4.921e-6, shear * j_f],
+        [shear * 2.847e-3 * 0.85, youngs * 1.264e-6, shear * j_h,
+         shear * 2.625e-3 * 0.85, youngs * 4.921e-6, shear * j_f],
     )
     assert d1[0, 1] == pytest.approx(-shear * 2.847e-3 * 0.85) and d1[3, 4] == pytest.approx(-shear * 2.625e-3 * 0.85)
     assert np.count_nonzero(d1) == 4
