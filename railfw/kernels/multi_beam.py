@@ -146,7 +146,8 @@ def effective_torsion_constants(
 ) -> tuple[float, float]:
     """Torsion constants used in D: (J_h + J_w/3, J_f + 2 J_w/3) if ``include_web`` (ch. 3.2.4), else as given."""
     if include_web:
-        return head_torsion_constant + web_torsion_constant / 3.0, foot_torsion_constant + 2.0 * web_torsion_constant / 3.0
+        head = head_torsion_constant + web_torsion_constant / 3.0
+        return head, foot_torsion_constant + 2.0 * web_torsion_constant / 3.0
     return head_torsion_constant, foot_torsion_constant
 
 

@@ -197,7 +197,10 @@ class MultiBeamRail(RailModel):
         e = np.eye(6)
         group = "cross_receptance"
         return (
-            Output("receptance", top_of_head_vector(self.head_half_height), "lateral point receptance at the top of the head"),
+            Output(
+                "receptance", top_of_head_vector(self.head_half_height),
+                "lateral point receptance at the top of the head",
+            ),
             Output("head_displacement", e[0], "lateral displacement of the head centre per unit force", "m/N", group),
             Output("head_rotation", e[2], "rotation of the head about the rail axis per unit force", "rad/N", group),
             Output("foot_displacement", e[3], "lateral displacement of the foot centre per unit force", "m/N", group),
@@ -205,7 +208,7 @@ class MultiBeamRail(RailModel):
         )
 
     def support_ports(self) -> tuple[SupportPort, ...]:
-        """Pad at the foot underside, b = e4 - (h_f/2) e6, and the pad rotational stiffness on theta_f (eq. 3.6, 3.27)."""
+        """Pad at the foot underside, b = e4 - (h_f/2) e6, and its rotational stiffness on theta_f (eq. 3.6, 3.27)."""
         return (
             SupportPort("lateral", foot_underside_vector(self.foot_half_height), "translational", 1.0),
             SupportPort("rotation", np.eye(6)[5], "rotational", 0.0),

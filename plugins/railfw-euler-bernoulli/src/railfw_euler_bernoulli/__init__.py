@@ -1,0 +1,14 @@
+"""Euler-Bernoulli rail for railfw: a third-party rail plugin with a closed-form Green's function.
+
+Installing the distribution registers :class:`~railfw_euler_bernoulli.rail.EulerBernoulliRail`
+as ``euler_bernoulli`` in the ``railfw.rails`` entry-point group; select it with
+``rail.model=euler_bernoulli``.
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from railfw_euler_bernoulli.rail import EulerBernoulliRail  # noqa: E402
+
+__all__ = ["__version__", "EulerBernoulliRail"]
