@@ -1,0 +1,64 @@
+"""Public API: compose + run_study return the Dataset of SPEC section 10, identically for any n_jobs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import railfw
+from railfw.results import open_result, save_result, validate_dataset
+
+SMALL = ["frequency.num=120", "frequency.stop=1500"]
+
+
+@pytest.fixture(scope="module")
+def default_result():
+    return railfw.run_study(railfw.compose(["n_jobs=1", *SMALL]))
+
+
+def test_result_follows_the_schema(default_result):
+    ds = default_result
+    validate_dataset(ds)
+    assert ds["receptance"].dims == ("frequency",) and np.iscomplexobj(ds["receptance"].values)
+    assert ds["transfer_receptance"].dims == ("position", "frequency")
+    assert ds["decay_rate"].dims == ("frequency",) and ds["decay_rate"].attrs["units"] == "dB/m"
+    assert ds["tdr"].dims == ("band",)
+    assert ds["frequency"].attrs["units"] == "Hz" and ds["position"].attrs["units"] == "m"
+    for x in (0.9, 1.8, 3.6, 15.0):  # requested positions and the 25-span decay position
+        assert x in ds["position"].values
+    assert ds.attrs["num_supports"] == 200 and ds.attrs["config_hash"]
+
+
+def test_point_receptance_equals_transfer_at_zero(default_result):
+    ds = default_result
+    np.testing.assert_allclose(ds["transfer_receptance"].sel(position=0.0), ds["receptance"], rtol=1e-12)
+
+
+def test_results_identical_for_one_and_two_jobs(default_result):
+    two = railfw.run_study(railfw.compose(["n_jobs=2", *SMALL]))
+    for name in ("receptance", "transfer_receptance", "decay_rate", "tdr"):
+        np.testing.assert_array_equal(two[name].values, default_result[name].values)
+
+
+def test_netcdf_round_trip_keeps_complex_values_and_units(default_result, tmp_path):
+    path = save_result(default_result, tmp_path / "result.nc")
+    back = open_result(path)
+    xr.testing.assert_identical(back["receptance"], default_result["receptance"])
+    assert back["transfer_receptance"].attrs["units"] == "m/N"
+    plain = xr.open_dataset(path, engine="h5netcdf")  # any NetCDF reader sees real variables
+    assert "receptance__real" in plain and "receptance__imag" in plain
+    plain.close()
+
+
+def test_run_study_has_no_tracking_side_effects(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    railfw.run_study(railfw.compose(["n_jobs=1", "frequency.num=10", "study.tdr=false",
+                                     "track.num_supports=80"]))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_continuous_support_uses_per_length_values():
+    ds = railfw.run_study(railfw.compose(["n_jobs=1", "track.support=continuous", "frequency.num=30"]))
+    assert ds.attrs["support"] == "continuous" and ds.attrs["num_supports"] == 0
+    assert np.all(ds["receptance"].values.imag < 0)

@@ -1,0 +1,80 @@
+"""Every config option composes; bad input stops before computation with the offending key named."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import railfw
+from railfw.errors import ConfigError, PluginError
+
+CONF = Path(railfw.CONFIG_DIR)
+
+
+def _options(group: str) -> list[str]:
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("group", ["rail", "track", "study", "tracking"])
+def test_every_group_option_composes(group):
+    for option in _options(group):
+        cfg = railfw.compose([f"{group}={option}"])
+        assert cfg[group] is not None
+
+
+@pytest.mark.parametrize("experiment", sorted(str(p.relative_to(CONF / "experiment").with_suffix(""))
+                                              for p in (CONF / "experiment").rglob("*.yaml")))
+def test_every_experiment_composes(experiment):
+    cfg = railfw.compose([f"+experiment={experiment}"])
+    assert cfg.frequency.num > 0
+
+
+def test_default_is_the_chapter_5_uniform_track():
+    cfg = railfw.compose()
+    assert cfg.rail.model == "timoshenko" and cfg.rail.density == 8000.0
+    assert cfg.track.pad.stiffness == 68.8e6 and cfg.track.ballast.stiffness == 151e6
+    assert (cfg.frequency.start, cfg.frequency.stop, cfg.frequency.num) == (50.0, 1500.0, 1451)
+    assert cfg.study.name == "receptance"
+
+
+@pytest.mark.parametrize(
+    ("override", "key"),
+    [
+        ("track.pad.stiffness=-68.8e6", "track.pad.stiffness"),
+        ("track.pad.stiffness=0", "track.pad.stiffness"),
+        ("track.ballast.stiffness=nan", "track.ballast.stiffness"),
+        ("track.spacing=0", "track.spacing"),
+        ("track.spacing=600", "track.spacing"),  # millimetres instead of metres
+        ("track.sleeper.mass=-1", "track.sleeper.mass"),
+        ("track.pad.loss_factor=-0.1", "track.pad.loss_factor"),
+        ("rail.E=2.1e5", "rail.E"),
+        ("rail.density=nan", "rail.density"),
+        ("frequency.num=0", "frequency.num"),
+        ("frequency.stop=10", "frequency.stop"),
+        ("study.excitation=quarter", "study.excitation"),
+        ("track.support=floating", "track.support"),
+        ("track.num_supports=20", "track.num_supports"),
+        ("n_jobs=two", "n_jobs"),
+    ],
+)
+def test_bad_input_names_the_key(override, key, monkeypatch):
+    import railfw.sweep
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("computation started before validation")
+
+    monkeypatch.setattr(railfw.sweep, "map_chunks", forbidden)
+    monkeypatch.setattr("railfw.studies.receptance.map_chunks", forbidden)
+    with pytest.raises(ConfigError) as info:
+        railfw.run_study(railfw.compose([override]))
+    assert str(info.value).startswith(f"{key}=")
+
+
+@pytest.mark.parametrize(("override", "key"), [("rail.model=timoshenk", "rail.model"),
+                                               ("track.law=springs", "track.law"),
+                                               ("study.name=noise", "study.name")])
+def test_unknown_plugin_names_the_key_and_the_choices(override, key):
+    with pytest.raises(PluginError) as info:
+        railfw.run_study(railfw.compose([override]))
+    assert key in str(info.value) and "registered:" in str(info.value)
