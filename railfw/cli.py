@@ -86,6 +86,12 @@ def main() -> None:
     logging.getLogger("alembic").setLevel(logging.WARNING)
     task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
     task()
+    from railfw import tracking
+
+    if tracking.SWEEP_FAILURES:
+        print(f"railfw: error: {len(tracking.SWEEP_FAILURES)} sweep job(s) failed: "
+              f"{', '.join(tracking.SWEEP_FAILURES)} (see their MLflow runs and cli.log files)", file=sys.stderr)
+        raise SystemExit(1)
 
 
 def list_plugins_main(argv: list[str] | None = None) -> int:

@@ -26,6 +26,8 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
+#: run names of failed jobs of the sweeps finished in this process (the CLI exits non-zero)
+SWEEP_FAILURES: list[str] = []
 #: environment variable carrying the sweep's parent run id to the jobs
 PARENT_RUN_ENV = "RAILFW_MLFLOW_PARENT_RUN_ID"
 _MAX_PARAM_LENGTH = 500
@@ -156,7 +158,7 @@ def start_sweep(config: Any) -> tuple[str, str] | None:
 
 
 def finish_sweep(uri: str, run_id: str) -> None:
-    """Close the parent run: FAILED if any job failed (then raise, so the sweep exits non-zero)."""
+    """Close the parent run: FAILED if any job failed (recorded in :data:`SWEEP_FAILURES`)."""
     from mlflow.tracking import MlflowClient
 
     client = MlflowClient(tracking_uri=uri)
@@ -166,7 +168,6 @@ def finish_sweep(uri: str, run_id: str) -> None:
     failed = [child.info.run_name for child in children if child.info.status != "FINISHED"]
     client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
     os.environ.pop(PARENT_RUN_ENV, None)
+    SWEEP_FAILURES.extend(failed)
     if failed:
-        from railfw.errors import RailfwError
-
-        raise RailfwError(f"{len(failed)} of {len(children)} sweep jobs failed: {', '.join(failed)}")
+        log.error("%d of %d sweep jobs failed: %s", len(failed), len(children), ", ".join(failed))
