@@ -16,15 +16,7 @@ __all__ = ["stamp", "plugin_versions"]
 
 def plugin_versions() -> dict[str, str]:
     """Distribution name -> version of every distribution providing railfw plugins."""
-    from importlib.metadata import entry_points
-
-    found: dict[str, str] = {}
-    for group in registry.GROUPS.values():
-        for ep in entry_points(group=group):
-            dist = getattr(ep, "dist", None)
-            if dist is not None:
-                found[dist.name] = dist.version
-    return found
+    return registry.distributions()
 
 
 def stamp(ds: xr.Dataset, config: dict[str, Any]) -> xr.Dataset:

@@ -17,7 +17,7 @@ from typing import Any
 
 from railfw.errors import PluginError
 
-__all__ = ["GROUPS", "available", "load", "refresh", "describe"]
+__all__ = ["GROUPS", "available", "load", "refresh", "describe", "distributions"]
 
 #: short kind -> entry-point group
 GROUPS: dict[str, str] = {
@@ -100,6 +100,17 @@ def describe(kind: str) -> list[tuple[str, str, str]]:
             text = f"BROKEN: {exc.__cause__}"
         rows.append((name, f"{_distribution(ep)}: {ep.value}", text))
     return rows
+
+
+def distributions() -> dict[str, str]:
+    """Name -> version of every distribution that provides plugins in any group."""
+    found: dict[str, str] = {}
+    for group in GROUPS.values():
+        for ep in _entry_points(group).values():
+            dist = getattr(ep, "dist", None)
+            if dist is not None:
+                found[dist.name] = dist.version
+    return found
 
 
 def refresh() -> None:

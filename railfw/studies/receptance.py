@@ -134,11 +134,13 @@ class ReceptanceStudy(Study):
             else:
                 groups.setdefault(out.group, []).append(i)
         for group, idx in groups.items():
+            units = [outputs[i].units for i in idx]
             ds[group] = data_array(
-                point[:, idx].T, ("output", "frequency"), ",".join(outputs[i].units for i in idx),
+                point[:, idx].T, ("output", "frequency"), units[0] if len(set(units)) == 1 else "see output_units",
                 f"{group.replace('_', ' ')} at the excitation point",
             ).assign_coords(output=[outputs[i].name for i in idx])
             ds.coords["output"].attrs.update(units="1", long_name="response quantity")
+            ds.coords["output_units"] = data_array(units, ("output",), "1", "units of each response quantity")
         decay_index = int(np.argmin(np.abs(positions - decay_distance)))
         ds["decay_rate"] = data_array(
             level_decay_rate(primary, transfer[:, decay_index], decay_distance), ("frequency",), "dB/m",

@@ -1,0 +1,76 @@
+"""Time the chapter 5 track's point receptance against numpy's bare stacked solve (issue target).
+
+Usage: ``python3 benchmarks/bench_receptance.py [--repeat 5]``
+
+Prints, for the thesis's chapter 5 uniform track (80 supports, 1451 frequencies 50-1500 Hz):
+- the point receptance through railfw's solver (per solver variant),
+- the whole in-process study (``railfw.run_study``: validation, solve, transfer receptances,
+  decay rate, Dataset), single process,
+- ``numpy.linalg.solve`` alone on the same stacked (1451, 80, 80) complex systems,
+all with one BLAS thread (threadpoolctl), the best of ``--repeat`` runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+import railfw
+from railfw.solvers import DiscreteGreenSolver
+from railfw.track import build_track
+
+OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.tdr=false", "n_jobs=1"]
+
+
+def best_of(repeat: int, func) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args()
+    cfg = railfw.compose(OVERRIDES)
+    plain = railfw.api.resolved_config(cfg)
+    problem = build_track(plain["rail"], plain["track"], "midspan")
+    omega = 2 * np.pi * np.linspace(50.0, 1500.0, 1451)
+    none = np.zeros(0)
+    rng = np.random.default_rng(0)
+    size = problem.positions.size
+    systems = rng.standard_normal((omega.size, size, size)) + 1j * rng.standard_normal((omega.size, size, size))
+    systems += size * np.eye(size)
+    rhs = rng.standard_normal((omega.size, size, 1)) + 0j
+
+    variants = {
+        "point receptance, dense Green's superposition (full 80x80)": lambda: DiscreteGreenSolver("off").solve(
+            omega, problem, none),
+        "point receptance, dense, symmetric folding (40x40)": lambda: DiscreteGreenSolver("auto").solve(
+            omega, problem, none),
+    }
+    try:
+        from railfw.solvers.wave import WaveScatteringSolver
+
+        variants["point receptance, wave scattering (O(N))"] = lambda: WaveScatteringSolver().solve(omega, problem, none)
+    except ImportError:
+        pass
+    with threadpool_limits(limits=1):
+        bare = best_of(args.repeat, lambda: np.linalg.solve(systems, rhs))
+        print(f"numpy.linalg.solve, stacked (1451, {size}, {size}) complex: {bare * 1e3:8.1f} ms")
+        for label, func in variants.items():
+            t = best_of(args.repeat, func)
+            print(f"{label:<62} {t * 1e3:8.1f} ms  ({t / bare:.2f} x bare solve)")
+        whole = best_of(args.repeat, lambda: railfw.run_study(cfg))
+        print(f"{'whole study: railfw.run_study (ch5, 80 supports, 1 process)':<62} {whole * 1e3:8.1f} ms  "
+              f"({whole / bare:.2f} x bare solve)")
+
+
+if __name__ == "__main__":
+    main()
