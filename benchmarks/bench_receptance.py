@@ -70,6 +70,13 @@ def main() -> None:
         whole = best_of(args.repeat, lambda: railfw.run_study(cfg))
         print(f"{'whole study: railfw.run_study (ch5, 80 supports, 1 process)':<62} {whole * 1e3:8.1f} ms  "
               f"({whole / bare:.2f} x bare solve)")
+        dense = railfw.compose([*OVERRIDES, "solver.name=dense"])
+        t = best_of(args.repeat, lambda: railfw.run_study(dense))
+        print(f"{'whole study, dense folded solver (ch5, 80 supports, 1 process)':<62} {t * 1e3:8.1f} ms  "
+              f"({t / bare:.2f} x bare solve)")
+        default = railfw.compose(["n_jobs=1"])
+        t = best_of(args.repeat, lambda: railfw.run_study(default))
+        print(f"{'default study (200 supports, EN 15461 TDR, 1 process)':<62} {t * 1e3:8.1f} ms")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,9 @@ seed: 0
 progress: auto      # auto (when stderr is a terminal) | true | false
 
 solver:
-  symmetry: auto    # auto: fold symmetric problems to half size; off: always the full system
+  name: auto        # auto | wave (O(N) scattering) | dense (Green's function superposition, any rail)
+  far_field: free   # free: rail unsupported beyond the N supports (thesis) | periodic: supports continue for ever
+  symmetry: auto    # dense solver: fold symmetric problems to half size (auto) or not (off)
 
 paths:
   runs_dir: ${oc.env:RAILFW_RUNS_DIR,runs}

@@ -62,3 +62,22 @@ def test_continuous_support_uses_per_length_values():
     ds = railfw.run_study(railfw.compose(["n_jobs=1", "track.support=continuous", "frequency.num=30"]))
     assert ds.attrs["support"] == "continuous" and ds.attrs["num_supports"] == 0
     assert np.all(ds["receptance"].values.imag < 0)
+
+
+def test_wave_and_dense_solvers_give_the_same_study():
+    common = ["n_jobs=1", "frequency.num=80", "study.excitation=sleeper"]
+    wave = railfw.run_study(railfw.compose([*common, "solver.name=wave"]))
+    dense = railfw.run_study(railfw.compose([*common, "solver.name=dense"]))
+    assert (wave.attrs["solver"], dense.attrs["solver"]) == ("WaveScatteringSolver", "DiscreteGreenSolver")
+    np.testing.assert_allclose(wave["receptance"], dense["receptance"], rtol=1e-9)
+    np.testing.assert_allclose(wave["tdr"], dense["tdr"], rtol=1e-7)
+
+
+def test_periodic_far_field_needs_no_coverage_and_rejects_the_dense_solver():
+    ds = railfw.run_study(railfw.compose(["n_jobs=1", "frequency.num=40", "track.num_supports=20",
+                                          "solver.far_field=periodic"]))
+    assert ds.attrs["far_field"] == "periodic" and np.isfinite(ds["tdr"].values).all()
+    from railfw.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="solver.far_field"):
+        railfw.run_study(railfw.compose(["solver.name=dense", "solver.far_field=periodic"]))

@@ -1,14 +1,40 @@
-"""Track response solvers: discrete supports by Green's function superposition, continuous foundation."""
+"""Track response solvers: discrete supports (Green's function superposition or wave scattering), continuous."""
 
+from __future__ import annotations
+
+from railfw.interfaces import RailModel
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 from railfw.solvers.continuous import ContinuousSolver
 from railfw.solvers.discrete import DiscreteGreenSolver
+from railfw.solvers.wave import WaveScatteringSolver
 
-__all__ = ["TrackProblem", "TrackResponse", "TrackSolver", "ContinuousSolver", "DiscreteGreenSolver", "solver_for"]
+__all__ = [
+    "TrackProblem", "TrackResponse", "TrackSolver", "ContinuousSolver", "DiscreteGreenSolver",
+    "WaveScatteringSolver", "solver_for", "SOLVER_NAMES", "FAR_FIELDS",
+]
+
+SOLVER_NAMES = ("auto", "wave", "dense")
+FAR_FIELDS = ("free", "periodic")
 
 
-def solver_for(problem: TrackProblem, symmetry: str = "auto") -> TrackSolver:
-    """The solver for a track: continuous foundation or discrete Green's function superposition."""
+def has_waveguide_matrices(rail: RailModel) -> bool:
+    """Whether the rail model gives M, D, G, K_R (else only its own Green's function)."""
+    return type(rail).matrices is not RailModel.matrices
+
+
+def solver_for(problem: TrackProblem, name: str = "auto", far_field: str = "free", symmetry: str = "auto") -> TrackSolver:
+    """The solver for a track.
+
+    Continuous foundation: :class:`ContinuousSolver`. Discrete supports: ``"wave"`` scattering
+    (O(N), ``far_field`` free or periodic), ``"dense"`` Green's function superposition (any rail,
+    finite layout only), ``"auto"``: wave scattering when the rail has waveguide matrices.
+    """
     if problem.support == "continuous":
         return ContinuousSolver()
+    if name == "wave" or (name == "auto" and has_waveguide_matrices(problem.rail)):
+        return WaveScatteringSolver(far_field=far_field)
+    if far_field != "free":
+        from railfw.errors import ConfigError
+
+        raise ConfigError("solver.far_field", far_field, "the dense solver models the finite layout only; use free")
     return DiscreteGreenSolver(symmetry=symmetry)

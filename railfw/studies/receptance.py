@@ -26,7 +26,7 @@ from railfw.interfaces import Study
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.results import data_array
-from railfw.solvers import TrackProblem, TrackResponse, TrackSolver, solver_for
+from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
 from railfw.sweep import frequency_chunks, map_chunks
 from railfw.track import build_track
 
@@ -46,12 +46,25 @@ def _bytes_per_frequency(problem: TrackProblem, num_positions: int) -> float:
     return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
 
 
+def solver_options(cfg: Mapping[str, Any]) -> dict[str, str]:
+    """Validated ``solver.*`` options: name, far_field, symmetry."""
+    node = cfg.get("solver") or {}
+    return {
+        "name": p.choice({"name": "auto", **node}, "name", SOLVER_NAMES, "solver"),
+        "far_field": p.choice({"far_field": "free", **node}, "far_field", FAR_FIELDS, "solver"),
+        "symmetry": p.choice({"symmetry": "auto", **node}, "symmetry", ("auto", "off"), "solver"),
+    }
+
+
 def solve_track(
-    problem: TrackProblem, frequency: NDArray, positions: NDArray, n_jobs: int = 1, symmetry: str = "auto",
-    progress: bool = False,
+    problem: TrackProblem, frequency: NDArray, positions: NDArray, n_jobs: int = 1,
+    solver: Mapping[str, str] | None = None, progress: bool = False,
 ) -> TrackResponse:
-    """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes."""
-    solver = solver_for(problem, symmetry)
+    """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
+
+    ``solver``: options of :func:`railfw.solvers.solver_for` (name, far_field, symmetry).
+    """
+    solver = solver_for(problem, **(solver or {}))
     chunks = frequency_chunks(frequency.size, _bytes_per_frequency(problem, positions.size))
     parts = map_chunks(
         functools.partial(_solve_chunk, solver, problem, positions), frequency, chunks, n_jobs, progress,
@@ -83,7 +96,7 @@ class ReceptanceStudy(Study):
         problem = build_track(cfg["rail"], cfg["track"], excitation)
         frequency = frequency_axis(cfg["frequency"])
         n_jobs = p.integer(cfg, "n_jobs", low=-1, high=1024)
-        symmetry = p.choice(cfg.get("solver", {}), "symmetry", ("auto", "off"), "solver")
+        solver = solver_options(cfg)
         spans = p.integer(study, "decay_spans", "study", low=1, high=10_000)
         with_tdr = bool(study.get("tdr", True))
         d = problem.spacing
@@ -91,13 +104,17 @@ class ReceptanceStudy(Study):
         tdr_x = en15461_positions(d) if with_tdr else np.zeros(0)
         requested = _positions(study)
         positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
-        self._check_coverage(problem, positions, with_tdr, requested)
-
-        response = solve_track(problem, frequency, positions, n_jobs, symmetry, progress)
-        return self._dataset(cfg, problem, frequency, positions, response, decay_distance, tdr_x, excitation)
+        if solver["far_field"] == "free":
+            self._check_coverage(problem, positions, with_tdr)
+        chosen = solver_for(problem, **solver)  # rejects impossible solver choices before computing
+        response = solve_track(problem, frequency, positions, n_jobs, solver, progress)
+        ds = self._dataset(problem, frequency, positions, response, decay_distance, tdr_x, excitation)
+        ds.attrs.update(solver=type(chosen).__name__,
+                        far_field=solver["far_field"] if problem.support == "discrete" else "none")
+        return ds
 
     @staticmethod
-    def _check_coverage(problem: TrackProblem, positions: NDArray, with_tdr: bool, requested: NDArray) -> None:
+    def _check_coverage(problem: TrackProblem, positions: NDArray, with_tdr: bool) -> None:
         if problem.support != "discrete":
             return
         reach = np.max(np.abs(problem.positions))
@@ -108,10 +125,11 @@ class ReceptanceStudy(Study):
             raise ConfigError(
                 "track.num_supports", int(problem.positions.size),
                 f"too few supports: {why} ({np.max(np.abs(positions)):.1f} m) need at least {minimum} "
-                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it or set study.tdr=false",
+                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it, set study.tdr=false or "
+                "solver.far_field=periodic",
             )
 
-    def _dataset(self, cfg, problem, frequency, positions, response, decay_distance, tdr_x, excitation) -> xr.Dataset:
+    def _dataset(self, problem, frequency, positions, response, decay_distance, tdr_x, excitation) -> xr.Dataset:
         rail = problem.rail
         outputs = rail.outputs()
         point = response.point

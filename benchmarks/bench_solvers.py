@@ -1,0 +1,82 @@
+"""Timings of the discrete-support solvers on the chapter-5 track, single-threaded.
+
+Run ``python3 benchmarks/bench_solvers.py [--repeat R]``. Every solver gets the same problem:
+1451 frequencies (50 ... 1500 Hz, step 1 Hz), the point receptance and the transfer receptance
+at 41 positions (0 ... 20 m), N supports at 0.6 m with the excitation at mid-span. Times are the
+best of R runs, with BLAS/LAPACK limited to one thread (threadpoolctl), in seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import timeit
+from collections.abc import Callable
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from railfw.interfaces import SupportValues
+from railfw.rails.timoshenko import TimoshenkoRail
+from railfw.solvers.base import TrackProblem
+from railfw.solvers.discrete import DiscreteGreenSolver
+from railfw.solvers.wave import WaveScatteringSolver
+from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
+
+SPACING = 0.6  # m
+OMEGA = 2 * np.pi * np.arange(50.0, 1500.0 + 1e-9, 1.0)  # rad/s, 1451 frequencies
+POSITIONS = np.round(np.linspace(0.0, 20.0, 41), 6)  # m
+RAIL = {
+    "E": 2.1e11, "G": 0.77e11, "density": 8000.0, "area": 7.69e-3, "second_moment": 30.55e-6,
+    "shear_coefficient": 0.4, "loss_factor": 0.01,
+}
+
+
+def chapter5_track(count: int) -> TrackProblem:
+    """``count`` chapter-5 supports at 0.6 m, excitation at mid-span."""
+    full = lambda value: np.full(count, value, dtype=float)  # noqa: E731
+    values = SupportValues(full(68.8e6), full(0.25), full(150.0), full(151e6), full(0.6), full(0.0))
+    positions = (np.arange(count) - count / 2 + 0.5) * SPACING
+    return TrackProblem(TimoshenkoRail(RAIL), PadSleeperBallast(), values, positions, "discrete", SPACING)
+
+
+def best_time(run: Callable[[], object], repeat: int) -> float:
+    """Best wall time of ``repeat`` calls, s."""
+    return min(timeit.repeat(run, number=1, repeat=repeat))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="runs per case; the best is reported")
+    args = parser.parse_args()
+
+    track80, track1000 = chapter5_track(80), chapter5_track(1000)
+    rng = np.random.default_rng(0)
+    size = 80
+    systems = rng.standard_normal((OMEGA.size, size, size)) + 1j * rng.standard_normal((OMEGA.size, size, size))
+    rhs = rng.standard_normal((OMEGA.size, size, 1)) + 0j
+
+    cases: list[tuple[str, Callable[[], object]]] = [
+        ("dense full, N=80 (DiscreteGreenSolver symmetry=off)",
+         lambda: DiscreteGreenSolver(symmetry="off").solve(OMEGA, track80, POSITIONS)),
+        ("dense folded, N=80 (DiscreteGreenSolver default)",
+         lambda: DiscreteGreenSolver().solve(OMEGA, track80, POSITIONS)),
+        ("wave, N=80, free far field", lambda: WaveScatteringSolver().solve(OMEGA, track80, POSITIONS)),
+        ("wave, N=80, periodic far field",
+         lambda: WaveScatteringSolver(far_field="periodic").solve(OMEGA, track80, POSITIONS)),
+        ("np.linalg.solve, random (1451, 80, 80) complex", lambda: np.linalg.solve(systems, rhs)),
+        ("wave, N=1000, free far field", lambda: WaveScatteringSolver().solve(OMEGA, track1000, POSITIONS)),
+        ("wave, N=1000, periodic far field",
+         lambda: WaveScatteringSolver(far_field="periodic").solve(OMEGA, track1000, POSITIONS)),
+    ]
+    print(f"{OMEGA.size} frequencies, {POSITIONS.size} transfer positions, best of {args.repeat}, 1 thread")
+    with threadpool_limits(1):
+        for label, run in cases:
+            print(f"  {label:<55s} {best_time(run, args.repeat):8.3f} s")
+        dense = DiscreteGreenSolver().solve(OMEGA, track80, POSITIONS)
+        wave = WaveScatteringSolver().solve(OMEGA, track80, POSITIONS)
+    error = np.max(np.abs(wave.point - dense.point) / np.abs(dense.point))
+    print(f"  wave vs dense point receptance, N=80: max relative difference {error:.1e}")
+
+
+if __name__ == "__main__":
+    main()
