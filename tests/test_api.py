@@ -74,7 +74,7 @@ def test_wave_and_dense_solvers_give_the_same_study():
 
 
 def test_periodic_far_field_needs_no_coverage_and_rejects_the_dense_solver():
-    ds = railfw.run_study(railfw.compose(["n_jobs=1", "frequency.num=40", "track.num_supports=20",
+    ds = railfw.run_study(railfw.compose(["n_jobs=1", "frequency.num=300", "track.num_supports=20",
                                           "solver.far_field=periodic"]))
     assert ds.attrs["far_field"] == "periodic" and np.isfinite(ds["tdr"].values).all()
     from railfw.errors import ConfigError
