@@ -44,15 +44,16 @@ def build_support_values(node: Mapping[str, Any], count: int) -> SupportValues:
     """Per-support values (N,) from ``track.pad``, ``track.sleeper``, ``track.ballast`` (per support, SI)."""
     pad, sleeper, ballast = _sub(node, "pad"), _sub(node, "sleeper"), _sub(node, "ballast")
     ones = np.ones(count)
+    rotational = 0.0
+    if pad.get("rotational_stiffness") is not None:
+        rotational = p.non_negative(pad, "rotational_stiffness", "track.pad", high=1e10, unit="N m/rad")
     return SupportValues(
         pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad", 1e5, 1e11, "N/m"),
         pad_loss_factor=ones * p.fraction(pad, "loss_factor", "track.pad", high=5.0),
         sleeper_mass=ones * p.non_negative(sleeper, "mass", "track.sleeper", high=5000.0, unit="kg"),
         ballast_stiffness=ones * p.positive(ballast, "stiffness", "track.ballast", 1e5, 1e11, "N/m"),
         ballast_loss_factor=ones * p.fraction(ballast, "loss_factor", "track.ballast", high=5.0),
-        pad_rotational_stiffness=ones * p.non_negative(
-            pad, "rotational_stiffness", "track.pad", high=1e10, unit="N m/rad"
-        ) if pad.get("rotational_stiffness") is not None else np.zeros(count),
+        pad_rotational_stiffness=ones * rotational,
     )
 
 
