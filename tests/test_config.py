@@ -7,6 +7,8 @@ from pathlib import Path
 import pytest
 
 import railfw
+import railfw.studies.receptance
+import railfw.sweep
 from railfw.errors import ConfigError, PluginError
 
 CONF = Path(railfw.CONFIG_DIR)
@@ -59,13 +61,11 @@ def test_default_is_the_chapter_5_uniform_track():
     ],
 )
 def test_bad_input_names_the_key(override, key, monkeypatch):
-    import railfw.sweep
-
     def forbidden(*args, **kwargs):
         raise AssertionError("computation started before validation")
 
+    monkeypatch.setattr(railfw.studies.receptance, "map_chunks", forbidden)
     monkeypatch.setattr(railfw.sweep, "map_chunks", forbidden)
-    monkeypatch.setattr("railfw.studies.receptance.map_chunks", forbidden)
     with pytest.raises(ConfigError) as info:
         railfw.run_study(railfw.compose([override]))
     assert str(info.value).startswith(f"{key}=")
