@@ -21,9 +21,22 @@ def _figure(rows: int):
 
 
 def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
-    """Magnitude and phase of the point receptance (and further point outputs), decay rates."""
-    plt, fig, (ax_mag, ax_phase, ax_decay) = _figure(3)
+    """Magnitude and phase of the point receptance (and further point outputs), decay rates.
+
+    Cross receptances (multiple beam) get a panel of their own, one curve per output.
+    """
+    cross = "cross_receptance" in ds
+    plt, fig, axes = _figure(4 if cross else 3)
+    ax_mag, ax_phase, ax_decay = axes[0], axes[1], axes[-1]
     f = ds["frequency"].values
+    if cross:
+        ax_cross = axes[2]
+        for name, units in zip(ds["output"].values, ds["output_units"].values, strict=True):
+            ax_cross.loglog(f, np.abs(ds["cross_receptance"].sel(output=name).values), lw=0.9,
+                            label=f"{name.replace('_', ' ')} ({units})")
+        ax_cross.set_ylabel("|cross receptance|")
+        ax_cross.legend(fontsize=7, ncol=2)
+        ax_cross.grid(True, which="both", alpha=0.3)
     ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance", color="k")
     for name in ("foot_response", "sleeper_receptance"):
         if name in ds:

@@ -81,3 +81,14 @@ def test_periodic_far_field_needs_no_coverage_and_rejects_the_dense_solver():
 
     with pytest.raises(ConfigError, match="solver.far_field"):
         railfw.run_study(railfw.compose(["solver.name=dense", "solver.far_field=periodic"]))
+
+
+def test_plot_of_a_lateral_result_has_a_cross_receptance_panel(tmp_path):
+    from railfw.plotting import plot_result
+
+    ds = railfw.run_study(railfw.compose(["n_jobs=1", "rail=uic60_lateral", "frequency.num=40",
+                                          "track.pad.rotational_stiffness=0.654e6"]))
+    assert ds["cross_receptance"].dims == ("output", "frequency")
+    assert list(ds["output_units"].values) == ["m/N", "rad/N", "m/N", "rad/N"]
+    path = plot_result(ds, tmp_path / "lateral.png")
+    assert path.stat().st_size > 20_000
