@@ -134,6 +134,11 @@ class RailModel(ABC):
     def support_ports(self) -> tuple[SupportPort, ...]:
         """How pads, sleepers and ballast attach to the rail."""
 
+    @classmethod
+    def has_waveguide_matrices(cls) -> bool:
+        """Whether the model gives M, D, G, K_R (else only its own Green's function)."""
+        return cls.matrices is not RailModel.matrices
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.params})"
 

@@ -35,14 +35,17 @@ def data_array(values: Any, dims: tuple[str, ...], units: str, long_name: str, *
 
 
 def validate_dataset(ds: xr.Dataset) -> None:
-    """Raise ValueError if the dataset breaks the result schema (units, long names, fixed dims)."""
+    """Raise ValueError if the dataset breaks the result schema (units, long names, fixed dims).
+
+    The fixed dims are the trailing ones: a study may add leading dims (e.g. ``excitation``).
+    """
     problems = []
     for name, var in {**ds.data_vars, **ds.coords}.items():
         for attr in ("units", "long_name"):
             if attr not in var.attrs:
                 problems.append(f"{name}: missing attribute {attr!r}")
     for name, (dims, units) in VARIABLES.items():
-        if name in ds and (ds[name].dims != dims or ds[name].attrs.get("units") != units):
+        if name in ds and (ds[name].dims[-len(dims):] != dims or ds[name].attrs.get("units") != units):
             problems.append(f"{name}: expected dims {dims} and units {units!r}, got {ds[name].dims} {ds[name].attrs.get('units')!r}")
     if "frequency" in ds.coords and ds.coords["frequency"].attrs.get("units") != "Hz":
         problems.append("frequency: units must be 'Hz'")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from railfw.interfaces import RailModel
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 from railfw.solvers.continuous import ContinuousSolver
 from railfw.solvers.discrete import DiscreteGreenSolver
@@ -17,11 +16,6 @@ SOLVER_NAMES = ("auto", "wave", "dense")
 FAR_FIELDS = ("free", "periodic")
 
 
-def has_waveguide_matrices(rail: RailModel) -> bool:
-    """Whether the rail model gives M, D, G, K_R (else only its own Green's function)."""
-    return type(rail).matrices is not RailModel.matrices
-
-
 def solver_for(problem: TrackProblem, name: str = "auto", far_field: str = "free", symmetry: str = "auto") -> TrackSolver:
     """The solver for a track.
 
@@ -31,7 +25,7 @@ def solver_for(problem: TrackProblem, name: str = "auto", far_field: str = "free
     """
     if problem.support == "continuous":
         return ContinuousSolver()
-    if name == "wave" or (name == "auto" and has_waveguide_matrices(problem.rail)):
+    if name == "wave" or (name == "auto" and problem.rail.has_waveguide_matrices()):
         return WaveScatteringSolver(far_field=far_field)
     if far_field != "free":
         from railfw.errors import ConfigError

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
@@ -30,7 +31,7 @@ from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse
 from railfw.sweep import frequency_chunks, map_chunks
 from railfw.track import build_track
 
-__all__ = ["ReceptanceStudy", "solve_track"]
+__all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
 
 #: supports needed beyond the farthest response position (spans) before a response counts as converged
 COVERAGE_MARGIN_SPANS = 10
@@ -84,6 +85,20 @@ def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
     return values
 
 
+@dataclass(frozen=True)
+class ReceptancePlan:
+    """A validated receptance computation: the track, frequencies (Hz), response positions (m)."""
+
+    problem: TrackProblem
+    frequency: NDArray
+    positions: NDArray
+    decay_distance: float
+    tdr_positions: NDArray
+    excitation: str
+    n_jobs: int
+    solver: dict[str, str]
+
+
 class ReceptanceStudy(Study):
     """Point receptance, transfer receptances and decay rates of a rail on its supports."""
 
@@ -91,6 +106,10 @@ class ReceptanceStudy(Study):
     description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        return self.compute(self.prepare(cfg), progress)
+
+    def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
+        """Validate the whole configuration and assemble the problem; computes nothing."""
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
@@ -99,18 +118,23 @@ class ReceptanceStudy(Study):
         solver = solver_options(cfg)
         spans = p.integer(study, "decay_spans", "study", low=1, high=10_000)
         with_tdr = bool(study.get("tdr", True))
-        d = problem.spacing
-        decay_distance = spans * d
-        tdr_x = en15461_positions(d) if with_tdr else np.zeros(0)
+        decay_distance = spans * problem.spacing
+        tdr_x = en15461_positions(problem.spacing) if with_tdr else np.zeros(0)
         requested = _positions(study)
         positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
         if solver["far_field"] == "free":
             self._check_coverage(problem, positions, with_tdr)
-        chosen = solver_for(problem, **solver)  # rejects impossible solver choices before computing
-        response = solve_track(problem, frequency, positions, n_jobs, solver, progress)
-        ds = self._dataset(problem, frequency, positions, response, decay_distance, tdr_x, excitation)
-        ds.attrs.update(solver=type(chosen).__name__,
-                        far_field=solver["far_field"] if problem.support == "discrete" else "none")
+        solver_for(problem, **solver)  # rejects impossible solver choices
+        return ReceptancePlan(problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, solver)
+
+    def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
+        """Solve a prepared plan and build its Dataset."""
+        problem = plan.problem
+        response = solve_track(problem, plan.frequency, plan.positions, plan.n_jobs, plan.solver, progress)
+        ds = self._dataset(problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions,
+                           plan.excitation)
+        ds.attrs.update(solver=type(solver_for(problem, **plan.solver)).__name__,
+                        far_field=plan.solver["far_field"] if problem.support == "discrete" else "none")
         return ds
 
     @staticmethod

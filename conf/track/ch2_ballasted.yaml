@@ -1,0 +1,10 @@
+# Track C of thesis chapter 2 (sec. 2.4-2.5, after Thompson's measurements [95]): UIC 60 rail, 'medium'
+# pads, concrete monobloc sleepers. Per support K_p 350 MN/m (eta_p 0.25), K_b 50 MN/m (eta_b 1.0),
+# M_s 162 kg, d 0.6 m -- the same values as chapter 6 (ch6_ballasted), so they are reused here.
+# Continuous equivalent (per-support / spacing): k_p 583.3 MN/m^2, k_b 83.3 MN/m^2, m_s 270 kg/m.
+# The pad is split in halves under head and foot by the double Timoshenko rail (eq. 2.21, 2.37).
+# num_supports stays 200 (enough for the EN 15461 decay positions); the thesis presets set 80
+# (2N = 80 at mid-span, 2N + 1 = 81 above a sleeper, as in sec. 2.5.3) with study.tdr=false.
+defaults:
+  - ch6_ballasted
+  - _self_

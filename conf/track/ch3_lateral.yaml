@@ -1,0 +1,19 @@
+# Lateral track of thesis chapter 3 (sec. 3.3.3, 3.5.3; track C of [95]), for the multiple beam rail.
+# Per support: lateral pad K_p 50 MN/m, ballast K_b 80 MN/m, pad rotational K_pr 0.654 MN m/rad,
+# sleeper M_s 162 kg, d 0.6 m; eta_p 0.25 (lateral and rotational), eta_b 0.6 (rail: eta_r 0.01).
+# Continuous equivalent (per-support / spacing): k_p 83.3 MN/m^2, k_pr 1.09 MN m/rad per m,
+# k_b 133.3 MN/m^2, m_s 270 kg/m. The pad acts at the foot underside (eq. 3.6-3.7, 3.27-3.28).
+# num_supports 200 as the other tracks; the thesis presets set 80 (81 above a sleeper) with study.tdr=false.
+support: discrete
+law: pad_sleeper_ballast
+spacing: 0.6                  # m
+num_supports: 200
+pad:
+  stiffness: 50e6             # N/m per support, lateral
+  loss_factor: 0.25
+  rotational_stiffness: 0.654e6  # N m/rad per support
+sleeper:
+  mass: 162.0                 # kg per support
+ballast:
+  stiffness: 80e6             # N/m per support, lateral
+  loss_factor: 0.6

@@ -1,0 +1,174 @@
+"""Excitation comparison: the receptance study at mid-span and above a sleeper, side by side.
+
+Thesis Fig. 2.12-2.13 (double beam) and 3.12-3.15 (multiple beam): the same discretely supported
+track excited at mid-span and above a sleeper. Each excitation is one run of
+:class:`~railfw.studies.receptance.ReceptanceStudy` (its validation, solvers and variables
+unchanged); the Datasets are concatenated along a new ``excitation`` dimension.
+
+Config: everything the receptance study reads (``study.positions``, ``study.decay_spans``,
+``study.tdr``, ``track.*``, ...) plus
+
+- ``study.excitations``: list of ``midspan`` | ``sleeper`` (default ``[midspan, sleeper]``);
+  ``study.excitation`` must be left unset (null).
+
+Support layouts follow :func:`railfw.track.support_positions`: with ``track.num_supports`` = 80
+mid-span excitation has 80 supports and excitation above a sleeper 81, as in the thesis (2N and
+2N + 1); the Dataset records both in the ``num_supports`` coordinate.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+
+from railfw.errors import ConfigError
+from railfw.interfaces import Study
+from railfw.results import data_array
+from railfw.studies.receptance import ReceptanceStudy
+from railfw.track import EXCITATIONS
+
+__all__ = ["ExcitationComparisonStudy", "DEFAULT_EXCITATIONS"]
+
+DEFAULT_EXCITATIONS = ("midspan", "sleeper")
+_LINE_STYLES = ("-", ":", "--", "-.")
+
+
+def _excitations(study: Mapping[str, Any]) -> list[str]:
+    raw = study.get("excitations")
+    if raw is None:
+        return list(DEFAULT_EXCITATIONS)
+    if isinstance(raw, str) or not isinstance(raw, list | tuple):
+        raise ConfigError("study.excitations", raw, f"must be a list of {', '.join(EXCITATIONS)}")
+    values = [str(v) for v in raw]
+    if not values or len(set(values)) != len(values) or any(v not in EXCITATIONS for v in values):
+        raise ConfigError(
+            "study.excitations", list(raw), f"must be a non-empty list of distinct {', '.join(EXCITATIONS)}"
+        )
+    return values
+
+
+def _merge_attrs(parts: list[xr.Dataset], excitations: list[str], name: str) -> dict[str, Any]:
+    """Attributes of variable ``name``: common values kept, differing ones joined per excitation."""
+    attrs = dict(parts[0][name].attrs)
+    for key in attrs:
+        values = [part[name].attrs.get(key) for part in parts]
+        if any(v != values[0] for v in values[1:]):
+            attrs[key] = "; ".join(f"{e}: {v}" for e, v in zip(excitations, values, strict=True))
+    return attrs
+
+
+class ExcitationComparisonStudy(Study):
+    """Receptance study for several excitation positions, concatenated along ``excitation``."""
+
+    name: ClassVar[str] = "excitation_comparison"
+    description: ClassVar[str] = "receptance study at mid-span and above a sleeper in one Dataset (2.5.3, 3.5.3)"
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        study = cfg["study"]
+        excitations = _excitations(study)
+        if study.get("excitation") is not None:
+            raise ConfigError("study.excitation", study.get("excitation"),
+                              "is not used by the excitation_comparison study; set study.excitations instead")
+        single = ReceptanceStudy()
+        plans = [single.prepare(self._config(cfg, e)) for e in excitations]  # all validated before computing
+        parts = [single.compute(plan, progress=progress) for plan in plans]
+        return self._combine(parts, excitations)
+
+    @staticmethod
+    def _config(cfg: Mapping[str, Any], excitation: str) -> dict[str, Any]:
+        study = {k: v for k, v in cfg["study"].items() if k != "excitations"}
+        return {**cfg, "study": {**study, "name": ReceptanceStudy.name, "excitation": excitation}}
+
+    def _combine(self, parts: list[xr.Dataset], excitations: list[str]) -> xr.Dataset:
+        names = [str(n) for n in parts[0].variables]
+        attrs = {n: _merge_attrs(parts, excitations, n) for n in names if all(n in part.variables for part in parts)}
+        ds = xr.concat(parts, dim="excitation", data_vars="all", coords="minimal", compat="override",
+                       combine_attrs="override", join="exact")
+        for n, a in attrs.items():
+            if n in ds.variables:
+                ds[n].attrs = a
+        ds = ds.assign_coords(
+            excitation=data_array(
+                excitations, ("excitation",), "1", "excitation position (mid-span or above a sleeper)"
+            ),
+            num_supports=data_array([int(part.attrs["num_supports"]) for part in parts], ("excitation",), "1",
+                                    "number of discrete supports (0: continuous foundation)"),
+        )
+        ds.attrs = {k: v for k, v in parts[0].attrs.items() if k not in ("excitation", "num_supports")}
+        ds.attrs.update(study=self.name, excitation=", ".join(excitations))
+        return ds
+
+    def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        """The receptance study's metrics per excitation, prefixed ``<excitation>_``."""
+        single = ReceptanceStudy()
+        metrics: dict[str, float] = {}
+        for excitation in dataset["excitation"].values:
+            part = dataset.sel(excitation=excitation)
+            metrics.update({f"{excitation}_{k}": v for k, v in single.summary(part).items()})
+        return metrics
+
+    @staticmethod
+    def plot(ds: xr.Dataset, path: str | Path) -> Path:
+        """Point receptances of every excitation overlaid (and foot / cross receptances), decay rates."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        f = ds["frequency"].values
+        excitations = [str(e) for e in ds["excitation"].values]
+        styles = dict(zip(excitations, _LINE_STYLES, strict=False))
+        extra = []
+        if "foot_response" in ds:
+            extra.append(("foot response |u_f / F| (m/N)", [("foot_response", None)]))
+        if "cross_receptance" in ds:
+            units = ds["output_units"].values if "output_units" in ds.coords else ["m/N"] * ds.sizes["output"]
+            for unit in dict.fromkeys(str(u) for u in units):
+                outs = [str(o) for o, u in zip(ds["output"].values, units, strict=True) if str(u) == unit]
+                extra.append((f"cross receptance ({unit})", [("cross_receptance", o) for o in outs]))
+        rows = 3 + len(extra)
+        fig, axes = plt.subplots(rows, 1, figsize=(8, 2.3 * rows + 0.8), sharex=True, constrained_layout=True)
+        ax_mag, ax_phase, *ax_extra, ax_decay = axes
+        for e in excitations:
+            alpha = ds["receptance"].sel(excitation=e).values
+            ax_mag.semilogy(f, np.abs(alpha), color="k", ls=styles[e], lw=1.0, label=e)
+            ax_phase.plot(f, np.degrees(np.angle(alpha)), color="k", ls=styles[e], lw=1.0, label=e)
+            decay = ds["decay_rate"].sel(excitation=e).values
+            ax_decay.semilogy(f, decay, color="k", ls=styles[e], lw=1.0,
+                              label=f"{e}: decay over {ds.attrs['decay_distance']:g} m")
+            if "tdr" in ds:
+                ax_decay.step(ds["band"].values, ds["tdr"].sel(excitation=e).values, where="mid", color="C3",
+                              ls=styles[e], label=f"{e}: TDR, one-third octaves")
+        for ax, (ylabel, series) in zip(ax_extra, extra, strict=True):
+            for c, (var, output) in enumerate(series):
+                for e in excitations:
+                    values = ds[var].sel(excitation=e)
+                    if output is not None:
+                        values = values.sel(output=output)
+                    label = f"{output.replace('_', ' ') if output else var.replace('_', ' ')}, {e}"
+                    ax.semilogy(f, np.abs(values.values), color=f"C{c}", ls=styles[e], lw=1.0, label=label)
+            ax.set_ylabel(ylabel, fontsize=8)
+            ax.legend(fontsize=6.5, ncol=2)
+            ax.grid(True, which="both", alpha=0.3)
+        ax_mag.set_ylabel("|point receptance| (m/N)", fontsize=8)
+        ax_mag.legend(fontsize=7)
+        ax_phase.set_ylabel("phase (deg)", fontsize=8)
+        ax_phase.set_ylim(-185, 5)
+        ax_decay.set_ylabel("decay (dB/m)", fontsize=8)
+        ax_decay.set_xlabel("frequency (Hz)")
+        ax_decay.legend(fontsize=6.5)
+        for ax in axes:
+            ax.grid(True, which="both", alpha=0.3)
+        supports = ", ".join(f"{e} {n}" for e, n in zip(excitations, ds["num_supports"].values, strict=True))
+        names = {"-": "solid", ":": "dotted", "--": "dashed", "-.": "dash-dot"}
+        keys = ", ".join(f"{names[styles[e]]} {e}" for e in excitations)
+        fig.suptitle(f"{ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} supports ({supports}), "
+                     f"d = {ds.attrs.get('spacing'):g} m; {keys}", fontsize=9)
+        path = Path(path)
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path
