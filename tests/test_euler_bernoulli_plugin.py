@@ -1,9 +1,9 @@
 """The third-party Euler-Bernoulli rail plugin (plugins/railfw-euler-bernoulli) inside railfw.
 
 Skipped unless the plugin is installed (``pip install -e plugins/railfw-euler-bernoulli``). Checks
-discovery through the registry, the closed form against a numerical inverse Fourier transform, the
-comparison with the built-in Timoshenko rail on the chapter-6 track (discrete and continuous),
-passivity and symmetry through the solvers, and parameter errors.
+discovery through the registry, the comparison with the built-in Timoshenko rail on the chapter-6
+track (discrete and continuous), passivity and symmetry through the solvers. The closed form on its
+own (ODE, inverse Fourier transform, branch, parameter errors) is covered by the plugin's tests.
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ import pytest
 pytest.importorskip("railfw_euler_bernoulli")
 
 from railfw import registry  # noqa: E402
-from railfw.errors import ConfigError  # noqa: E402
 from railfw.interfaces import SectionMatrices, SupportValues  # noqa: E402
 from railfw.kernels.timoshenko import timoshenko_section  # noqa: E402
 from railfw.rails.timoshenko import TimoshenkoRail  # noqa: E402
@@ -113,26 +112,6 @@ def _wavenumber_integral(receptance_of_xi, z: float, scale: float) -> complex:
             tail = quad(integrand, cut, np.inf, weight="cos", wvar=z, epsabs=1e-22)[0]
         total += unit * (near + tail)
     return total / np.pi
-
-
-@pytest.mark.parametrize("frequency", [30.0, 400.0, 2500.0])
-@pytest.mark.parametrize("supported", [False, True])
-def test_closed_form_matches_numerical_inverse_fourier_transform(euler_bernoulli, frequency, supported):
-    rail = euler_bernoulli(RAIL)
-    omega = np.array([2 * np.pi * frequency])
-    foundation = foundation_stiffness(omega, _problem(rail, "continuous")) if supported else None
-    separations = np.array([0.0, 0.25, 1.3, -2.0])
-    closed = rail.green_function(omega, foundation)(separations, np.ones((1, 1)), np.ones((1, 1)))[0, :, 0, 0]
-    ei = RAIL["E"] * RAIL["second_moment"] * (1 + 1j * RAIL["loss_factor"])
-    mass = RAIL["density"] * RAIL["area"]
-    z_f = 0.0 if foundation is None else foundation[0, 0, 0]
-    k4 = (mass * omega[0] ** 2 - z_f) / ei
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # quad's notes on the ~1e-20 m/N tail
-        numeric = np.array([
-            _wavenumber_integral(lambda xi: 1.0 / (ei * (xi**4 - k4)), abs(z), abs(k4) ** 0.25) for z in separations
-        ])
-    np.testing.assert_allclose(closed, numeric, rtol=0, atol=1e-7 * abs(closed[0]))
 
 
 # --- (3) against the Timoshenko rail on the chapter-6 track ------------------------------------------------
@@ -246,13 +225,3 @@ def test_discrete_folding_and_symmetry(euler_bernoulli):
     np.testing.assert_allclose(folded.point, full.point, rtol=1e-10)
     np.testing.assert_allclose(folded.transfer, full.transfer, rtol=1e-9, atol=1e-22)
     np.testing.assert_allclose(full.transfer, full.transfer[:, ::-1], rtol=1e-9, atol=1e-22)
-
-
-# --- (5) parameter errors --------------------------------------------------------------------------------
-
-
-@pytest.mark.parametrize(("key", "value"), [("E", -2.1e11), ("density", float("nan")), ("loss_factor", -0.01)])
-def test_bad_parameters_raise_config_error(euler_bernoulli, key, value):
-    with pytest.raises(ConfigError, match=rf"rail\.{key}=") as err:
-        euler_bernoulli(dict(RAIL, **{key: value}))
-    assert err.value.key == f"rail.{key}"
