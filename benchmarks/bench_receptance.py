@@ -51,14 +51,18 @@ def main() -> None:
 
     variants = {
         "point receptance, dense Green's superposition (full 80x80)": lambda: DiscreteGreenSolver("off").solve(
-            omega, problem, none),
+            omega, problem, none
+        ),
         "point receptance, dense, symmetric folding (40x40)": lambda: DiscreteGreenSolver("auto").solve(
-            omega, problem, none),
+            omega, problem, none
+        ),
     }
     try:
         from railfw.solvers.wave import WaveScatteringSolver
 
-        variants["point receptance, wave scattering (O(N))"] = lambda: WaveScatteringSolver().solve(omega, problem, none)
+        variants["point receptance, wave scattering (O(N))"] = lambda: WaveScatteringSolver().solve(
+            omega, problem, none
+        )
     except ImportError:
         pass
     with threadpool_limits(limits=1):
@@ -68,12 +72,16 @@ def main() -> None:
             t = best_of(args.repeat, func)
             print(f"{label:<62} {t * 1e3:8.1f} ms  ({t / bare:.2f} x bare solve)")
         whole = best_of(args.repeat, lambda: railfw.run_study(cfg))
-        print(f"{'whole study: railfw.run_study (ch5, 80 supports, 1 process)':<62} {whole * 1e3:8.1f} ms  "
-              f"({whole / bare:.2f} x bare solve)")
+        print(
+            f"{'whole study: railfw.run_study (ch5, 80 supports, 1 process)':<62} {whole * 1e3:8.1f} ms  "
+            f"({whole / bare:.2f} x bare solve)"
+        )
         dense = railfw.compose([*OVERRIDES, "solver.name=dense"])
         t = best_of(args.repeat, lambda: railfw.run_study(dense))
-        print(f"{'whole study, dense folded solver (ch5, 80 supports, 1 process)':<62} {t * 1e3:8.1f} ms  "
-              f"({t / bare:.2f} x bare solve)")
+        print(
+            f"{'whole study, dense folded solver (ch5, 80 supports, 1 process)':<62} {t * 1e3:8.1f} ms  "
+            f"({t / bare:.2f} x bare solve)"
+        )
         default = railfw.compose(["n_jobs=1"])
         t = best_of(args.repeat, lambda: railfw.run_study(default))
         print(f"{'default study (200 supports, EN 15461 TDR, 1 process)':<62} {t * 1e3:8.1f} ms")

@@ -8,7 +8,6 @@ logs them to MLflow (see :mod:`railfw.tracking`).
 from __future__ import annotations
 
 import logging
-import os
 import sys
 from pathlib import Path
 from typing import Any

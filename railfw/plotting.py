@@ -32,8 +32,12 @@ def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) 
     if cross:
         ax_cross = axes[2]
         for name, units in zip(ds["output"].values, ds["output_units"].values, strict=True):
-            ax_cross.loglog(f, np.abs(ds["cross_receptance"].sel(output=name).values), lw=0.9,
-                            label=f"{name.replace('_', ' ')} ({units})")
+            ax_cross.loglog(
+                f,
+                np.abs(ds["cross_receptance"].sel(output=name).values),
+                lw=0.9,
+                label=f"{name.replace('_', ' ')} ({units})",
+            )
         ax_cross.set_ylabel("|cross receptance|")
         ax_cross.legend(fontsize=7, ncol=2)
         ax_cross.grid(True, which="both", alpha=0.3)
@@ -43,7 +47,9 @@ def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) 
             ax_mag.loglog(f, np.abs(ds[name].values), label=name.replace("_", " "), lw=0.9)
     shown = [x for x in (0.9, 1.8, 3.6) if x in ds["position"].values]
     for x in shown:
-        ax_mag.loglog(f, np.abs(ds["transfer_receptance"].sel(position=x).values), lw=0.8, ls="--", label=f"transfer {x:g} m")
+        ax_mag.loglog(
+            f, np.abs(ds["transfer_receptance"].sel(position=x).values), lw=0.8, ls="--", label=f"transfer {x:g} m"
+        )
     ax_mag.set_ylabel("|receptance| (m/N)")
     ax_mag.legend(fontsize=7, ncol=2)
     ax_mag.grid(True, which="both", alpha=0.3)

@@ -43,7 +43,7 @@ def _distribution(ep: EntryPoint) -> str:
     return getattr(dist, "name", None) or "unknown distribution"
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _entry_points(group: str) -> dict[str, EntryPoint]:
     found: dict[str, EntryPoint] = {}
     for ep in entry_points(group=group):
@@ -59,7 +59,7 @@ def _entry_points(group: str) -> dict[str, EntryPoint]:
     return found
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _load(group: str, name: str) -> Any:
     ep = _entry_points(group)[name]
     try:

@@ -45,8 +45,10 @@ def validate_dataset(ds: xr.Dataset) -> None:
             if attr not in var.attrs:
                 problems.append(f"{name}: missing attribute {attr!r}")
     for name, (dims, units) in VARIABLES.items():
-        if name in ds and (ds[name].dims[-len(dims):] != dims or ds[name].attrs.get("units") != units):
-            problems.append(f"{name}: expected dims {dims} and units {units!r}, got {ds[name].dims} {ds[name].attrs.get('units')!r}")
+        if name in ds and (ds[name].dims[-len(dims) :] != dims or ds[name].attrs.get("units") != units):
+            problems.append(
+                f"{name}: expected dims {dims} and units {units!r}, got {ds[name].dims} {ds[name].attrs.get('units')!r}"
+            )
     if "frequency" in ds.coords and ds.coords["frequency"].attrs.get("units") != "Hz":
         problems.append("frequency: units must be 'Hz'")
     if problems:

@@ -17,7 +17,7 @@ FAST = ["frequency.num=60", "track.num_supports=160"]
 def _railfw(args, runs_dir: Path, cwd: Path, env_extra=None, check=True):
     env = {**os.environ, "RAILFW_RUNS_DIR": str(runs_dir), **(env_extra or {})}
     env.pop("MLFLOW_TRACKING_URI", None) if "MLFLOW_TRACKING_URI" not in (env_extra or {}) else None
-    proc = subprocess.run([sys.executable, "-m", "railfw", *args], cwd=cwd, env=env, capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "railfw", *args], cwd=cwd, env=env, capture_output=True, check=False,
                           text=True, timeout=300)
     if check and proc.returncode != 0:
         raise AssertionError(f"railfw {' '.join(args)} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")

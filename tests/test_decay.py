@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import CH6_RAIL, CH6_SUPPORT, make_problem
 
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import (
@@ -17,8 +18,6 @@ from railfw.kernels.decay import (
 from railfw.kernels.waveguide import wavenumbers
 from railfw.solvers import ContinuousSolver
 from railfw.solvers.continuous import foundation_stiffness
-
-from conftest import CH6_RAIL, CH6_SUPPORT, make_problem
 
 
 def test_en15461_positions_and_weights():

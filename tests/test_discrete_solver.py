@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import CH6_RAIL, CH6_SUPPORT, make_problem
 
 from railfw.analysis import level_db
 from railfw.solvers import ContinuousSolver, DiscreteGreenSolver
 from railfw.track import support_positions
-
-from conftest import CH5_RAIL, CH5_SUPPORT, CH6_RAIL, CH6_SUPPORT, make_problem
 
 FREQ = np.arange(50.0, 1501.0, 5.0)
 OMEGA = 2 * np.pi * FREQ

@@ -155,7 +155,7 @@ def test_bending_wave_decay_levels_off_near_0_4_db_per_m():
     decay = ds["decay_rate_per_wave"].sel(wave=1).values
     band = decay[(f >= 2500) & (f <= 6500)]
     print(f"bending decay 2.5-6.5 kHz: min {band.min():.3f}, mean {band.mean():.3f}, max {band.max():.3f} dB/m")
-    assert 0.25 < band.mean() < 0.5 and 0.25 < band.min() and band.max() < 0.5
+    assert 0.25 < band.mean() < 0.5 and band.min() > 0.25 and band.max() < 0.5
     # the single Timoshenko beam keeps falling (Fig. 2.15): no foot flapping to load the pads
     single = _study(*DOUBLE_SUPPORTED_DAMPED, "rail=uic60_timoshenko")
     assert _at(single, "decay_rate_per_wave", 6000, 1) < 0.2 < _at(ds, "decay_rate_per_wave", 6000, 1)

@@ -229,7 +229,7 @@ def test_continuous_foot_to_head_ratio(continuous, record_property):
     assert freq[i] == pytest.approx(5600.0, rel=0.03)
     low = freq < 2000
     report(record_property, "continuous_foot_head_ratio_below_2k", (float(ratio[low].min()), float(ratio[low].max())))
-    assert 0.8 < ratio[low].min() and ratio[low].max() < 1.25  # "very similar below 2000 Hz"
+    assert ratio[low].min() > 0.8 and ratio[low].max() < 1.25  # "very similar below 2000 Hz"
 
 
 @pytest.mark.parametrize("eta", [0.0, 0.01])
@@ -274,7 +274,7 @@ def test_bending_wave_decay_levels_off_without_rail_damping(record_property):
     report(record_property, "single_timoshenko_decay_db_per_m", {f: round(float(single[i]), 3) for f, i in sel.items()})
     band = double[(freq >= 2500) & (freq <= 6500)]
     report(record_property, "bending_decay_2500_6500", (float(band.min()), float(band.mean()), float(band.max())))
-    assert 0.25 < band.min() and band.max() < 0.5  # levels off around 0.4 dB/m (Fig. 2.8)
+    assert band.min() > 0.25 and band.max() < 0.5  # levels off around 0.4 dB/m (Fig. 2.8)
     assert np.mean(band) == pytest.approx(0.4, abs=0.08)
     # whereas the single Timoshenko beam keeps falling (Fig. 2.15)
     assert single[sel[6000]] < 0.2 < single[sel[2000]]

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+from conftest import uniform_values
 
 from railfw.interfaces import SupportPort
 from railfw.kernels.supports import pad_sleeper_ballast_stiffness, sleeper_displacement_ratio
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
-
-from conftest import uniform_values
 
 OMEGA = 2 * np.pi * np.linspace(10, 5000, 200)
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from railfw.kernels.timoshenko import timoshenko_green_closed_form, timoshenko_section
-from railfw.kernels.waveguide import cuton_frequencies, green_matrix, wavenumbers, waveguide_modes
+from railfw.kernels.waveguide import cuton_frequencies, green_matrix, waveguide_modes, wavenumbers
 
 RAIL = dict(density=7850.0, area=7.69e-3, second_moment=30.55e-6, kappa=0.4)
 FREQ = np.linspace(20.0, 6000.0, 400)

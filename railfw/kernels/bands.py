@@ -13,7 +13,9 @@ __all__ = ["third_octave_bands", "nominal_label", "band_average"]
 _NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 
 
-def third_octave_bands(f_low: float, f_high: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def third_octave_bands(
+    f_low: float, f_high: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Centre, lower and upper frequencies (Hz) of the bands whose nominal centres lie in [f_low, f_high]."""
     n_low = int(np.ceil(10 * np.log10(f_low / 1000.0) - 0.05))  # tolerance: nominal 50 Hz is 50.1 Hz
     n_high = int(np.floor(10 * np.log10(f_high / 1000.0) + 0.05))

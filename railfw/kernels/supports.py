@@ -30,7 +30,9 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = ["pad_sleeper_ballast_stiffness", "sleeper_displacement_ratio"]
 
 
-def _sleeper_terms(omega: ArrayLike, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor):
+def _sleeper_terms(
+    omega: ArrayLike, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+):
     w = np.asarray(omega, dtype=float)[:, None]
     pad = np.asarray(pad_stiffness, dtype=float) * (1 + 1j * np.asarray(pad_loss_factor))
     ballast = np.asarray(ballast_stiffness, dtype=float) * (1 + 1j * np.asarray(ballast_loss_factor))
@@ -60,7 +62,9 @@ def pad_sleeper_ballast_stiffness(
     pad_rotational : (N,) pad rotational stiffness K_pr, N m/rad.
     """
     fractions = np.asarray(pad_fractions, dtype=float)
-    pad, sleeper = _sleeper_terms(omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor)
+    pad, sleeper = _sleeper_terms(
+        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+    )
     k = pad[:, None] * fractions[None, :]  # (N, p)
     denominator = pad[None, :] * fractions.sum() + sleeper  # (F, N)
     z = np.einsum("np,pq->npq", k, np.eye(fractions.size))[None] - (
@@ -84,6 +88,8 @@ def sleeper_displacement_ratio(
 ) -> NDArray[np.complex128]:
     """Sleeper displacement per unit port displacement, (F, N, p): k_i / (sum k + K_b' - M_s w^2), eq. (2.19)."""
     fractions = np.asarray(pad_fractions, dtype=float)
-    pad, sleeper = _sleeper_terms(omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor)
+    pad, sleeper = _sleeper_terms(
+        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+    )
     denominator = pad[None, :] * fractions.sum() + sleeper
     return pad[None, :, None] * fractions[None, None, :] / denominator[:, :, None]

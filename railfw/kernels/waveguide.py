@@ -123,7 +123,9 @@ def _direction_key(exponents: NDArray[np.complex128]) -> NDArray[np.float64]:
     return np.where(undamped, np.sign(exponents.imag) * 1e-300, real)
 
 
-def waveguide_modes(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike) -> WaveguideModes:
+def waveguide_modes(
+    omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike
+) -> WaveguideModes:
     """Eigen-decomposition of A (eq. 2.17) sorted into right- and left-going waves.
 
     The residue of (sI - A)^-1 at lambda_j is v_j w_j^T with V = [v_j], W = V^-1 (rows w_j);

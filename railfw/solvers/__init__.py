@@ -8,15 +8,24 @@ from railfw.solvers.discrete import DiscreteGreenSolver
 from railfw.solvers.wave import WaveScatteringSolver
 
 __all__ = [
-    "TrackProblem", "TrackResponse", "TrackSolver", "ContinuousSolver", "DiscreteGreenSolver",
-    "WaveScatteringSolver", "solver_for", "SOLVER_NAMES", "FAR_FIELDS",
+    "TrackProblem",
+    "TrackResponse",
+    "TrackSolver",
+    "ContinuousSolver",
+    "DiscreteGreenSolver",
+    "WaveScatteringSolver",
+    "solver_for",
+    "SOLVER_NAMES",
+    "FAR_FIELDS",
 ]
 
 SOLVER_NAMES = ("auto", "wave", "dense")
 FAR_FIELDS = ("free", "periodic")
 
 
-def solver_for(problem: TrackProblem, name: str = "auto", far_field: str = "free", symmetry: str = "auto") -> TrackSolver:
+def solver_for(
+    problem: TrackProblem, name: str = "auto", far_field: str = "free", symmetry: str = "auto"
+) -> TrackSolver:
     """The solver for a track.
 
     Continuous foundation: :class:`ContinuousSolver`. Discrete supports: ``"wave"`` scattering

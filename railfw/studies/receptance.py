@@ -58,8 +58,12 @@ def solver_options(cfg: Mapping[str, Any]) -> dict[str, str]:
 
 
 def solve_track(
-    problem: TrackProblem, frequency: NDArray, positions: NDArray, n_jobs: int = 1,
-    solver: Mapping[str, str] | None = None, progress: bool = False,
+    problem: TrackProblem,
+    frequency: NDArray,
+    positions: NDArray,
+    n_jobs: int = 1,
+    solver: Mapping[str, str] | None = None,
+    progress: bool = False,
 ) -> TrackResponse:
     """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
 
@@ -68,10 +72,16 @@ def solve_track(
     solver = solver_for(problem, **(solver or {}))
     chunks = frequency_chunks(frequency.size, _bytes_per_frequency(problem, positions.size))
     parts = map_chunks(
-        functools.partial(_solve_chunk, solver, problem, positions), frequency, chunks, n_jobs, progress,
+        functools.partial(_solve_chunk, solver, problem, positions),
+        frequency,
+        chunks,
+        n_jobs,
+        progress,
         description=f"{problem.rail.name} on {problem.support} supports",
     )
-    return TrackResponse(*(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement")))
+    return TrackResponse(
+        *(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement"))
+    )
 
 
 def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
@@ -131,10 +141,13 @@ class ReceptanceStudy(Study):
         """Solve a prepared plan and build its Dataset."""
         problem = plan.problem
         response = solve_track(problem, plan.frequency, plan.positions, plan.n_jobs, plan.solver, progress)
-        ds = self._dataset(problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions,
-                           plan.excitation)
-        ds.attrs.update(solver=type(solver_for(problem, **plan.solver)).__name__,
-                        far_field=plan.solver["far_field"] if problem.support == "discrete" else "none")
+        ds = self._dataset(
+            problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
+        )
+        ds.attrs.update(
+            solver=type(solver_for(problem, **plan.solver)).__name__,
+            far_field=plan.solver["far_field"] if problem.support == "discrete" else "none",
+        )
         return ds
 
     @staticmethod
@@ -147,7 +160,8 @@ class ReceptanceStudy(Study):
             minimum = int(np.ceil(2 * needed / problem.spacing)) + 1
             why = "the EN 15461 positions reach 66 bays" if with_tdr else "the response positions"
             raise ConfigError(
-                "track.num_supports", int(problem.positions.size),
+                "track.num_supports",
+                int(problem.positions.size),
                 f"too few supports: {why} ({np.max(np.abs(positions)):.1f} m) need at least {minimum} "
                 f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it, set study.tdr=false or "
                 "solver.far_field=periodic",
@@ -178,23 +192,31 @@ class ReceptanceStudy(Study):
         for group, idx in groups.items():
             units = [outputs[i].units for i in idx]
             ds[group] = data_array(
-                point[:, idx].T, ("output", "frequency"), units[0] if len(set(units)) == 1 else "see output_units",
+                point[:, idx].T,
+                ("output", "frequency"),
+                units[0] if len(set(units)) == 1 else "see output_units",
                 f"{group.replace('_', ' ')} at the excitation point",
             ).assign_coords(output=[outputs[i].name for i in idx])
             ds.coords["output"].attrs.update(units="1", long_name="response quantity")
             ds.coords["output_units"] = data_array(units, ("output",), "1", "units of each response quantity")
         decay_index = int(np.argmin(np.abs(positions - decay_distance)))
         ds["decay_rate"] = data_array(
-            level_decay_rate(primary, transfer[:, decay_index], decay_distance), ("frequency",), "dB/m",
+            level_decay_rate(primary, transfer[:, decay_index], decay_distance),
+            ("frequency",),
+            "dB/m",
             f"decay rate over {decay_distance:g} m (level drop / distance)",
         )
         self._add_sleeper(ds, problem, frequency, response)
         if tdr_x.size:
             self._add_tdr(ds, frequency, positions, transfer, tdr_x)
         ds.attrs.update(
-            study=self.name, rail_model=rail.name, support=problem.support, excitation=excitation,
+            study=self.name,
+            rail_model=rail.name,
+            support=problem.support,
+            excitation=excitation,
             num_supports=int(problem.positions.size) if problem.support == "discrete" else 0,
-            spacing=float(problem.spacing), decay_distance=float(decay_distance),
+            spacing=float(problem.spacing),
+            decay_distance=float(decay_distance),
         )
         return ds
 
@@ -208,7 +230,9 @@ class ReceptanceStudy(Study):
             return
         index = nearest if ratio.shape[1] > 1 else 0
         sleeper = np.einsum("fp,fp->f", ratio[:, index], response.port_displacement[:, nearest])
-        where = "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
+        where = (
+            "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
+        )
         ds["sleeper_receptance"] = data_array(
             sleeper, ("frequency",), "m/N", f"sleeper displacement {where} per unit force (eq. 2.18b)"
         )
@@ -218,7 +242,10 @@ class ReceptanceStudy(Study):
         idx = np.searchsorted(positions, np.round(tdr_x, 9))
         squared = np.abs(transfer[:, idx]) ** 2  # (F, 29)
         ds["tdr_narrowband"] = data_array(
-            track_decay_rate(squared, tdr_x), ("frequency",), "dB/m", "track decay rate, narrow band (EN 15461 positions)"
+            track_decay_rate(squared, tdr_x),
+            ("frequency",),
+            "dB/m",
+            "track decay rate, narrow band (EN 15461 positions)",
         )
         centre, lower, upper = third_octave_bands(frequency[0], frequency[-1])
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
