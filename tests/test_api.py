@@ -92,3 +92,9 @@ def test_plot_of_a_lateral_result_has_a_cross_receptance_panel(tmp_path):
     assert list(ds["output_units"].values) == ["m/N", "rad/N", "m/N", "rad/N"]
     path = plot_result(ds, tmp_path / "lateral.png")
     assert path.stat().st_size > 20_000
+
+
+def test_frequencies_beyond_the_rail_models_range_are_flagged(caplog):
+    ds = railfw.run_study(railfw.compose(["n_jobs=1", "frequency.stop=6000", "frequency.num=30"]))
+    assert ds.attrs["rail_valid_frequency_range"] == "0-5000 Hz"
+    assert any("meant for 0-5000 Hz" in r.getMessage() for r in caplog.records)

@@ -11,6 +11,7 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 from __future__ import annotations
 
 import functools
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -32,6 +33,8 @@ from railfw.sweep import frequency_chunks, map_chunks
 from railfw.track import build_track
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
+
+log = logging.getLogger(__name__)
 
 #: supports needed beyond the farthest response position (spans) before a response counts as converged
 COVERAGE_MARGIN_SPANS = 10
@@ -95,6 +98,15 @@ def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
     return values
 
 
+def _warn_outside_validity(problem: TrackProblem, frequency: NDArray) -> None:
+    low, high = problem.rail.valid_frequency_range
+    if frequency.min() < low or frequency.max() > high:
+        log.warning(
+            "rail model %r is meant for %g-%g Hz; results at %g-%g Hz lie outside (see its documentation)",
+            problem.rail.name, low, high, frequency.min(), frequency.max(),
+        )
+
+
 @dataclass(frozen=True)
 class ReceptancePlan:
     """A validated receptance computation: the track, frequencies (Hz), response positions (m)."""
@@ -135,6 +147,7 @@ class ReceptanceStudy(Study):
         if solver["far_field"] == "free":
             self._check_coverage(problem, positions, with_tdr)
         solver_for(problem, **solver)  # rejects impossible solver choices
+        _warn_outside_validity(problem, frequency)
         return ReceptancePlan(problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, solver)
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
@@ -144,7 +157,9 @@ class ReceptanceStudy(Study):
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
         )
+        low, high = problem.rail.valid_frequency_range
         ds.attrs.update(
+            rail_valid_frequency_range=f"{low:g}-{high:g} Hz",
             solver=type(solver_for(problem, **plan.solver)).__name__,
             far_field=plan.solver["far_field"] if problem.support == "discrete" else "none",
         )
