@@ -35,15 +35,25 @@ def frequency_chunks(num_frequencies: int, bytes_per_frequency: float) -> list[s
 
 
 def effective_jobs(n_jobs: int) -> int:
-    """Worker count: ``n_jobs`` (-1 = all cores), 1 inside a worker process (no oversubscription)."""
-    if os.environ.get("RAILFW_INNER_SERIAL") == "1":
-        return 1
-    from joblib.externals.loky.process_executor import _CURRENT_DEPTH
+    """Worker count: ``n_jobs`` (-1 = all cores), 1 inside a worker process (no oversubscription).
 
-    if _CURRENT_DEPTH > 0:
+    ``RAILFW_INNER_SERIAL=1`` forces serial evaluation (for other process pools).
+    """
+    if os.environ.get("RAILFW_INNER_SERIAL") == "1" or _inside_worker():
         return 1
     cores = os.cpu_count() or 1
     return cores if n_jobs == -1 else max(1, min(int(n_jobs), cores))
+
+
+def _inside_worker() -> bool:
+    """True inside a joblib/loky worker process (e.g. a job of Hydra's joblib launcher)."""
+    try:
+        from joblib.externals.loky.process_executor import _CURRENT_DEPTH
+    except ImportError:  # private name moved: fall back to "not the main process"
+        import multiprocessing
+
+        return multiprocessing.parent_process() is not None
+    return _CURRENT_DEPTH > 0
 
 
 def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
