@@ -74,5 +74,5 @@ def test_ch6_decay_rate_highest_near_300_hz(preset):
     ds = _study(f"+experiment=thesis/{preset}")
     f = ds["frequency"].values
     peak = f[np.argmax(ds["decay_rate"].values)]
-    assert peak == pytest.approx(300, rel=0.12)  # measured 300 (continuous), 330 Hz (discrete, mid-span)
+    assert peak == pytest.approx(300, rel=0.05)  # measured 300 (continuous), 296 Hz (discrete, mid-span)
     assert ds["decay_rate"].values.max() > 5 * np.median(ds["decay_rate"].values[f > 1500])
