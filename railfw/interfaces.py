@@ -112,13 +112,13 @@ class RailModel(ABC):
         """
         import functools
 
-        from railfw.kernels.waveguide import green_matrix, waveguide_modes
+        from railfw.kernels.waveguide import green_matrix, supported_stiffness, waveguide_modes
 
         mats = self.matrices(omega)
-        stiffness = np.asarray(mats.stiffness, dtype=complex)
+        stiffness = mats.stiffness
         if foundation is not None:
             b = np.stack([port.vector for port in self.support_ports()], axis=1).astype(float)
-            stiffness = stiffness + np.einsum("ia,fab,jb->fij", b, foundation, b)
+            stiffness = supported_stiffness(stiffness, b, foundation)
         modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, stiffness)
         return functools.partial(green_matrix, modes)
 

@@ -15,7 +15,7 @@ from railfw.kernels.decay import (
     track_decay_rate,
     wave_decay_rate,
 )
-from railfw.kernels.waveguide import wavenumbers
+from railfw.kernels.waveguide import supported_stiffness, wavenumbers
 from railfw.solvers import ContinuousSolver
 from railfw.solvers.continuous import foundation_stiffness
 
@@ -53,7 +53,7 @@ def test_continuous_track_decay_equals_least_decaying_wave_at_high_frequency():
     mats = problem.rail.matrices(omega)
     b = problem.port_matrix()
     k = wavenumbers(omega, mats.mass, mats.d2, mats.d1,
-                    mats.stiffness + np.einsum("ia,fab,jb->fij", b, foundation_stiffness(omega, problem), b))
+                    supported_stiffness(mats.stiffness, b, foundation_stiffness(omega, problem)))
     slowest = wave_decay_rate(k).min(axis=1)
     np.testing.assert_allclose(tdr, slowest, rtol=0.03)
     level = level_decay_rate(response.transfer[:, 0], response.transfer[:, -1], x[-1])

@@ -7,17 +7,15 @@ import pytest
 
 from railfw.kernels import dispersion
 from railfw.kernels.dispersion import (
-    DB_PER_NEPER,
     branch_order,
     decay_rate_per_wave,
     dominant_dof,
     energy_fractions,
     reorder_waves,
-    supported_stiffness,
     track_branches,
     tracked_waves,
 )
-from railfw.kernels.waveguide import cuton_frequencies, wavenumbers
+from railfw.kernels.waveguide import cuton_frequencies, supported_stiffness, wavenumbers
 from railfw.rails.double_timoshenko import UIC60_DOUBLE, DoubleTimoshenkoRail
 from railfw.rails.timoshenko import TimoshenkoRail
 
@@ -75,7 +73,6 @@ def test_branch_order_is_a_permutation_and_validates_shape():
 
 
 def test_decay_rate_per_wave_is_eq_2_24():
-    assert pytest.approx(8.686, abs=5e-4) == DB_PER_NEPER
     k = np.array([[3.0 - 0.1j, -0.5j, 2.0 + 0.0j]])
     np.testing.assert_allclose(decay_rate_per_wave(k), [[0.8685889638, 4.342944819, 0.0]], rtol=1e-9)
     # 20 log10 of the amplitude ratio over 1 m

@@ -13,8 +13,8 @@ from threadpoolctl import threadpool_limits
 
 from railfw.errors import ConfigError
 from railfw.interfaces import SupportValues
-from railfw.kernels.dispersion import decay_rate_per_wave, dominant_dof, supported_stiffness, tracked_waves
-from railfw.kernels.waveguide import cuton_frequencies
+from railfw.kernels.dispersion import decay_rate_per_wave, dominant_dof, tracked_waves
+from railfw.kernels.waveguide import cuton_frequencies, supported_stiffness
 from railfw.rails.double_timoshenko import UIC60_DOUBLE, DoubleTimoshenkoRail
 from railfw.rails.timoshenko import TimoshenkoRail
 from railfw.solvers.base import TrackProblem

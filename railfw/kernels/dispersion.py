@@ -9,10 +9,9 @@ dispersion curves (thesis Fig. 2.4, 2.6-2.8, 3.x) each wave must be followed acr
   minimising sum |k_i(f) - k_pred,j| (Hungarian method, ``scipy.optimize.linear_sum_assignment``),
   where k_pred is the linear extrapolation of each branch from its two previous points. The
   extrapolation carries branches straight through crossings instead of swapping them.
-* :func:`decay_rate_per_wave`: 20 log10(e) |Im k| = 8.686 |Im k| dB/m (eq. 2.24).
+* :func:`decay_rate_per_wave`: 8.686 |Im k| dB/m (eq. 2.24), i.e. :func:`railfw.kernels.decay.wave_decay_rate`.
 * :func:`energy_fractions` / :func:`dominant_dof`: which generalised coordinate carries most of
   the kinetic energy (diag(M) |Q|^2) of each wave -- a label such as "u_f" for foot flapping.
-* :func:`supported_stiffness`: K = K_R + B Z B^T of a continuously supported rail (eq. 2.23).
 * :func:`tracked_waves`: wavenumbers and wave shapes of a waveguide, branch-tracked.
 
 Cut-on frequencies are :func:`railfw.kernels.waveguide.cuton_frequencies` (eq. 2.13).
@@ -35,20 +34,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from railfw.kernels.decay import wave_decay_rate as decay_rate_per_wave
+
 __all__ = [
-    "DB_PER_NEPER",
     "branch_order",
     "track_branches",
     "reorder_waves",
     "decay_rate_per_wave",
     "energy_fractions",
     "dominant_dof",
-    "supported_stiffness",
     "tracked_waves",
 ]
 
-#: 20 log10(e): dB per neper, decay rate = DB_PER_NEPER |Im k| (eq. 2.24)
-DB_PER_NEPER = 20.0 / np.log(10.0)
 
 
 def branch_order(omega: ArrayLike, wavenumbers: ArrayLike) -> NDArray[np.intp]:
@@ -111,11 +108,6 @@ def track_branches(omega: ArrayLike, wavenumbers: ArrayLike) -> NDArray[np.compl
     return reorder_waves(k, branch_order(omega, k))
 
 
-def decay_rate_per_wave(wavenumbers: ArrayLike) -> NDArray[np.float64]:
-    """Decay rate 20 log10(e) |Im k| = 8.686 |Im k| in dB/m of each wave (eq. 2.24)."""
-    return DB_PER_NEPER * np.abs(np.imag(np.asarray(wavenumbers)))
-
-
 def energy_fractions(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.float64]:
     """Share of each DOF in the kinetic energy diag(M) |Q|^2 of each wave, (F, n_dof, n).
 
@@ -133,17 +125,6 @@ def energy_fractions(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.float64]:
 def dominant_dof(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.intp]:
     """Index of the DOF with the largest kinetic-energy share of each wave, (F, n)."""
     return np.argmax(energy_fractions(shapes, mass), axis=-2)
-
-
-def supported_stiffness(stiffness: ArrayLike, ports: ArrayLike, foundation: ArrayLike) -> NDArray[np.complex128]:
-    """K = K_R + B Z B^T of a continuously supported rail, (F, n, n) (eq. 2.23, 3.20).
-
-    ``stiffness`` (n, n) or (F, n, n) rail K_R; ``ports`` (n, p) support-port vectors as columns;
-    ``foundation`` (F, p, p) per-length port dynamic stiffness (N/m^2).
-    """
-    b = np.asarray(ports, dtype=float)
-    z = np.asarray(foundation, dtype=complex)
-    return np.asarray(stiffness, dtype=complex) + np.einsum("ia,fab,jb->fij", b, z, b)
 
 
 def tracked_waves(

@@ -43,6 +43,8 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "WaveguideModes",
+    "stack_matrix",
+    "supported_stiffness",
     "state_matrix",
     "waveguide_modes",
     "green_matrix",
@@ -54,13 +56,25 @@ __all__ = [
 _UNDAMPED_TOLERANCE = 1e-9
 
 
-def _stack(matrix: ArrayLike, num_frequencies: int, size: int) -> NDArray[np.complex128]:
+def stack_matrix(matrix: ArrayLike, num_frequencies: int, size: int) -> NDArray[np.complex128]:
+    """An (n, n) or (F, n, n) matrix as a complex (F, n, n) stack (broadcast, not copied)."""
     array = np.asarray(matrix, dtype=complex)
     if array.shape == (size, size):
         array = np.broadcast_to(array, (num_frequencies, size, size))
     if array.shape != (num_frequencies, size, size):
         raise ValueError(f"matrix of shape {array.shape} does not fit ({num_frequencies}, {size}, {size})")
     return array
+
+
+def supported_stiffness(stiffness: ArrayLike, ports: ArrayLike, foundation: ArrayLike) -> NDArray[np.complex128]:
+    """K = K_R + B Z B^T of a continuously supported rail, (F, n, n) (eq. 2.23, 3.20).
+
+    ``stiffness`` (n, n) or (F, n, n) rail K_R; ``ports`` (n, p) support-port vectors as columns;
+    ``foundation`` (F, p, p) per-length port dynamic stiffness (N/m^2).
+    """
+    b = np.asarray(ports, dtype=float)
+    z = np.asarray(foundation, dtype=complex)
+    return np.asarray(stiffness, dtype=complex) + np.einsum("ia,fab,jb->fij", b, z, b)
 
 
 def state_matrix(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike) -> NDArray:
@@ -74,10 +88,10 @@ def state_matrix(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     num = omega.size
     size = np.shape(d2)[-1]
-    mass_ = _stack(mass, num, size)
-    d2_ = _stack(d2, num, size)
-    d1_ = _stack(d1, num, size)
-    stiffness_ = _stack(stiffness, num, size)
+    mass_ = stack_matrix(mass, num, size)
+    d2_ = stack_matrix(d2, num, size)
+    d1_ = stack_matrix(d1, num, size)
+    stiffness_ = stack_matrix(stiffness, num, size)
     dynamic = omega[:, None, None] ** 2 * mass_ - stiffness_
     d2_inv_dynamic = np.linalg.solve(d2_, dynamic)
     d2_inv_d1 = np.linalg.solve(d2_, d1_)
@@ -136,7 +150,7 @@ def waveguide_modes(
     a = state_matrix(omega, mass, d2, d1, stiffness)
     exponents, vectors = np.linalg.eig(a)
     inverse = np.linalg.inv(vectors)
-    d2_ = _stack(d2, omega.size, size)
+    d2_ = stack_matrix(d2, omega.size, size)
     # rows of W restricted to the q' block, times D^-1: amplitude per unit generalised force
     projector = inverse[:, :, size:] @ np.linalg.inv(d2_)
     order = np.argsort(_direction_key(exponents), axis=-1, kind="stable")

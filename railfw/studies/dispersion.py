@@ -54,9 +54,8 @@ from railfw.kernels.dispersion import (
     decay_rate_per_wave,
     energy_fractions,
     reorder_waves,
-    supported_stiffness,
 )
-from railfw.kernels.waveguide import cuton_frequencies, waveguide_modes
+from railfw.kernels.waveguide import cuton_frequencies, stack_matrix, supported_stiffness, waveguide_modes
 from railfw.results import data_array
 from railfw.solvers.base import TrackProblem
 from railfw.solvers.continuous import foundation_stiffness
@@ -132,11 +131,6 @@ def _check_waveguide(rail: RailModel) -> None:
         )
 
 
-def _as_stack(matrix: Any, num: int) -> NDArray:
-    array = np.asarray(matrix, dtype=complex)
-    return np.broadcast_to(array, (num, *array.shape[-2:])) if array.ndim == 2 else array
-
-
 def _waves(rail: RailModel, problem: TrackProblem | None, omega: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     """Unordered wavenumbers (F, n), wave shapes (F, n, n) and mass matrices (F, n, n), chunked for memory."""
     size = np.shape(rail.matrices(omega[:1]).d2)[-1]
@@ -151,7 +145,7 @@ def _waves(rail: RailModel, problem: TrackProblem | None, omega: NDArray) -> tup
         modes = waveguide_modes(w, mats.mass, mats.d2, mats.d1, stiffness)
         ks.append(1j * modes.exponents_right)
         shapes.append(modes.shapes_right)
-        masses.append(_as_stack(mats.mass, w.size))
+        masses.append(stack_matrix(mats.mass, w.size, size))
     return np.concatenate(ks), np.concatenate(shapes), np.concatenate(masses)
 
 
@@ -301,7 +295,9 @@ class DispersionStudy(Study):
         k, shapes = _resolve_exceptional_points(k[:, numbering], shapes[:, :, numbering], ref_index)
         fractions = energy_fractions(shapes, mass)  # (F, n_dof, n)
         free = rail.matrices(omega[:1])
-        cuts = _assign_cutons(_as_stack(free.mass, 1)[0], _as_stack(free.stiffness, 1)[0], frequency, shapes)
+        size = np.shape(free.d2)[-1]
+        cuts = _assign_cutons(stack_matrix(free.mass, 1, size)[0], stack_matrix(free.stiffness, 1, size)[0],
+                              frequency, shapes)
         return self._dataset(rail, problem, damped, frequency, ref_index, label_index, k, fractions, cuts)
 
     def _dataset(self, rail, problem, damped, frequency, ref_index, label_index, k, fractions, cuts) -> xr.Dataset:

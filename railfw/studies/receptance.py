@@ -65,14 +65,14 @@ def solve_track(
     frequency: NDArray,
     positions: NDArray,
     n_jobs: int = 1,
-    solver: Mapping[str, str] | None = None,
+    solver: TrackSolver | None = None,
     progress: bool = False,
 ) -> TrackResponse:
     """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
 
-    ``solver``: options of :func:`railfw.solvers.solver_for` (name, far_field, symmetry).
+    ``solver``: default :func:`railfw.solvers.solver_for` of the problem.
     """
-    solver = solver_for(problem, **(solver or {}))
+    solver = solver or solver_for(problem)
     chunks = frequency_chunks(frequency.size, _bytes_per_frequency(problem, positions.size))
     parts = map_chunks(
         functools.partial(_solve_chunk, solver, problem, positions),
@@ -118,7 +118,8 @@ class ReceptancePlan:
     tdr_positions: NDArray
     excitation: str
     n_jobs: int
-    solver: dict[str, str]
+    solver: TrackSolver
+    far_field: str
 
 
 class ReceptanceStudy(Study):
@@ -146,9 +147,12 @@ class ReceptanceStudy(Study):
         positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
         if solver["far_field"] == "free":
             self._check_coverage(problem, positions, with_tdr)
-        solver_for(problem, **solver)  # rejects impossible solver choices
+        chosen = solver_for(problem, **solver)  # rejects impossible solver choices
         _warn_outside_validity(problem, frequency)
-        return ReceptancePlan(problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, solver)
+        far_field = solver["far_field"] if problem.support == "discrete" else "none"
+        return ReceptancePlan(
+            problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field
+        )
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
         """Solve a prepared plan and build its Dataset."""
@@ -160,8 +164,8 @@ class ReceptanceStudy(Study):
         low, high = problem.rail.valid_frequency_range
         ds.attrs.update(
             rail_valid_frequency_range=f"{low:g}-{high:g} Hz",
-            solver=type(solver_for(problem, **plan.solver)).__name__,
-            far_field=plan.solver["far_field"] if problem.support == "discrete" else "none",
+            solver=type(plan.solver).__name__,
+            far_field=plan.far_field,
         )
         return ds
 
