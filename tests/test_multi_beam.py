@@ -33,7 +33,8 @@ from railfw.kernels.multi_beam import (
     web_element_stiffness,
     web_transformation,
 )
-from railfw.kernels.waveguide import cuton_frequencies, wavenumbers
+from railfw.kernels.decay import wave_decay_rate
+from railfw.kernels.waveguide import cuton_frequencies, supported_stiffness, wavenumbers
 from railfw.rails.multi_beam import UIC60_LATERAL, UIC60_LATERAL_IW, UIC60_LATERAL_TUNED, MultiBeamRail
 from railfw.solvers.base import TrackProblem
 from railfw.solvers.continuous import ContinuousSolver, foundation_stiffness
@@ -41,7 +42,6 @@ from railfw.solvers.discrete import DiscreteGreenSolver
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
 
 SPACING = 0.6
-DB_PER_NEPER = 20 / np.log(10)
 
 
 def lateral_supports(count: int) -> SupportValues:
@@ -228,7 +228,7 @@ def supported_waves(rail):
     mats = rail.matrices(omega)
     ports = np.stack([port.vector for port in rail.support_ports()], axis=1)
     foundation = foundation_stiffness(omega, track(rail, "continuous"))
-    stiffness = mats.stiffness + np.einsum("ia,fab,jb->fij", ports, foundation, ports)  # K_R + B Z B^T
+    stiffness = supported_stiffness(mats.stiffness, ports, foundation)  # K_R + B Z B^T
     k = wavenumbers(omega, mats.mass, mats.d2, mats.d1, stiffness)
     ranked = np.take_along_axis(k, np.argsort(-k.real, axis=1), axis=1)
     return freq, k, ranked
@@ -255,7 +255,7 @@ def test_wave_identification_is_continuous(supported_waves):
 def test_lateral_bending_wave_decay(supported_waves):
     """Fig. 3.9: wave I decay rises steadily from 0.5 to 2.5 dB/m over 1.5-3 kHz (measured 0.57 -> 2.44)."""
     freq, _, ranked = supported_waves
-    decay = DB_PER_NEPER * np.abs(ranked[:, 0].imag)
+    decay = wave_decay_rate(ranked[:, 0])
     band = (freq >= 1500) & (freq <= 3000)
     assert decay[freq == 1500][0] == pytest.approx(0.5, abs=0.2)
     assert decay[freq == 3000][0] == pytest.approx(2.5, abs=0.3)
@@ -265,7 +265,7 @@ def test_lateral_bending_wave_decay(supported_waves):
 def test_torsional_wave_decay_peak(supported_waves):
     """Fig. 3.9: the torsional wave's decay peaks at 2.1 dB/m at about 2300 Hz (measured 2.13 at ~2360)."""
     freq, _, ranked = supported_waves
-    decay = DB_PER_NEPER * np.abs(ranked[:, 1].imag)
+    decay = wave_decay_rate(ranked[:, 1])
     band = (freq >= 1800) & (freq <= 3000)
     peak = np.argmax(decay[band])
     assert decay[band][peak] == pytest.approx(2.1, abs=0.25)
