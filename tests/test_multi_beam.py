@@ -26,6 +26,7 @@ from threadpoolctl import threadpool_limits
 
 from railfw.errors import ConfigError
 from railfw.interfaces import SupportValues
+from railfw.kernels.decay import wave_decay_rate
 from railfw.kernels.multi_beam import (
     effective_torsion_constants,
     multi_beam_section,
@@ -33,7 +34,6 @@ from railfw.kernels.multi_beam import (
     web_element_stiffness,
     web_transformation,
 )
-from railfw.kernels.decay import wave_decay_rate
 from railfw.kernels.waveguide import cuton_frequencies, supported_stiffness, wavenumbers
 from railfw.rails.multi_beam import UIC60_LATERAL, UIC60_LATERAL_IW, UIC60_LATERAL_TUNED, MultiBeamRail
 from railfw.solvers.base import TrackProblem
