@@ -1,23 +1,35 @@
 """Command line: ``railfw [overrides]``, ``railfw -m ...`` (Hydra multirun), ``railfw-plugins``.
 
-The only module that imports Hydra's application machinery. Each run writes ``result.nc`` (the
-Dataset), ``result.png`` and Hydra's config files into its run directory under ``runs/`` and
-logs them to MLflow (see :mod:`railfw.tracking`).
+The only module that imports Hydra's application machinery. Overrides are screened first
+(:mod:`railfw.overrides`); each run then resolves and validates its configuration before anything
+is tracked, computes, writes ``result.nc`` and ``result.png`` into its run directory under
+``runs/`` and logs them to MLflow (see :mod:`railfw.tracking`). Exit status: 0 done, 1 a bug
+(traceback) or failed sweep jobs (named), 2 bad input (one line naming the key), 128 + signal
+when interrupted (one line; open MLflow runs end KILLED).
 """
 
 from __future__ import annotations
 
 import logging
+import shutil
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from railfw.api import CONFIG_DIR, resolved_config, run_study
-from railfw.errors import RailfwError
+from railfw.errors import ConfigError, RailfwError
 
 __all__ = ["main", "list_plugins_main"]
 
 log = logging.getLogger("railfw")
+
+#: top-level config nodes every study reads
+REQUIRED_NODES = ("rail", "track", "frequency", "study")
+
+
+class ResolutionError(RailfwError):
+    """A config value could not be resolved (missing value, bad or recursive interpolation)."""
 
 
 def _progress(setting: Any) -> bool:
@@ -26,70 +38,147 @@ def _progress(setting: Any) -> bool:
     return sys.stderr.isatty()
 
 
-def _execute(cfg: Any) -> None:
-    from hydra.core.hydra_config import HydraConfig
-    from hydra.types import RunMode
+def _resolve(cfg: Any) -> dict[str, Any]:
+    """The plain resolved config; OmegaConf resolution errors become one-line :class:`ResolutionError`."""
+    from omegaconf.errors import OmegaConfBaseException
 
+    try:
+        return resolved_config(cfg)
+    except OmegaConfBaseException as exc:
+        key = getattr(exc, "full_key", None) or "config"
+        reason = str(getattr(exc, "msg", None) or exc).strip().splitlines()[0]
+        raise ResolutionError(f"{key}: {reason}") from None
+
+
+def validate(plain: Mapping[str, Any]) -> None:
+    """Everything checkable before computing: required nodes, the study, its ``prepare`` step if it has one."""
+    from railfw.registry import load
+
+    for node in REQUIRED_NODES:
+        if not isinstance(plain.get(node), Mapping):
+            raise ConfigError(node, plain.get(node), "missing: every study needs this config node (do not delete it)")
+    study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
+    prepare = getattr(study, "prepare", None)
+    if prepare is not None:
+        prepare(plain)
+
+
+def _discard_run_dir(output_dir: Path) -> None:
+    """Remove a run directory holding only Hydra's files (and its date folder, if left empty)."""
+    if not output_dir.is_dir() or any(p.name != ".hydra" and p.suffix != ".log" for p in output_dir.iterdir()):
+        return
+    shutil.rmtree(output_dir, ignore_errors=True)
+    try:
+        output_dir.parent.rmdir()
+    except OSError:
+        pass  # not empty: other runs of the day
+
+
+def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> None:
     from railfw.plotting import plot_result
     from railfw.registry import load
     from railfw.results import save_result
 
+    ds = run_study(plain, progress=_progress(plain.get("progress")))
+    artifacts = [save_result(ds, output_dir / "result.nc")]
+    log.info("result: %s", artifacts[0])
+    artifacts.append(plot_result(ds, output_dir / "result.png"))
+    config_file = output_dir / ".hydra" / "config.yaml"
+    if config_file.exists():
+        artifacts.append(config_file)
+    metrics = load("studies", str(plain["study"]["name"]))().summary(ds)
+    if recorder is not None:
+        recorder.log(metrics, artifacts)
+    for key in sorted(metrics)[:8]:
+        log.info("  %s = %.6g", key, metrics[key])
+
+
+def _execute(cfg: Any) -> None:
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    from railfw import jobstatus
+
     hydra_cfg = HydraConfig.get()
     output_dir = Path(hydra_cfg.runtime.output_dir)
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
-    plain = resolved_config(cfg)
-    runs_dir = plain["paths"]["runs_dir"]
     run_name = hydra_cfg.job.override_dirname or "default"
-    tracking_on = bool(plain.get("tracking", {}).get("enabled", True))
 
-    def compute(recorder: Any | None) -> None:
-        ds = run_study(cfg, progress=_progress(plain.get("progress")))
-        artifacts = [save_result(ds, output_dir / "result.nc"), plot_result(ds, output_dir / "result.png")]
-        config_file = output_dir / ".hydra" / "config.yaml"
-        if config_file.exists():
-            artifacts.append(config_file)
-        study = load("studies", str(plain["study"]["name"]))()
-        metrics = study.summary(ds)
-        if recorder is not None:
-            recorder.log(metrics, artifacts)
-        log.info("result: %s", artifacts[0])
-        for key in sorted(metrics)[:8]:
-            log.info("  %s = %.6g", key, metrics[key])
+    def fail(exc: Exception, validating: bool) -> None:
+        if multirun:  # the sweep goes on; SweepCallback reports failed jobs at the end
+            log.error("job %s failed: %s", run_name, exc)
+            jobstatus.record(output_dir, run_name, "FAILED", str(exc))
+            return
+        if validating:
+            _discard_run_dir(output_dir)
+        print(f"railfw: error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
 
     try:
-        if tracking_on:
+        plain = _resolve(cfg)
+        validate(plain)
+    except RailfwError as exc:
+        return fail(exc, validating=True)
+    try:
+        if plain.get("tracking", {}).get("enabled", True):
             from railfw.tracking import tracked_run
 
             tags = {"railfw.output_dir": str(output_dir), "railfw.overrides": run_name}
-            with tracked_run(plain, run_name, runs_dir, tags=tags) as recorder:
-                compute(recorder)
+            with tracked_run(plain, run_name, plain["paths"]["runs_dir"], tags=tags) as recorder:
+                _compute(plain, output_dir, recorder)
         else:
-            compute(None)
+            _compute(plain, output_dir, None)
     except RailfwError as exc:
-        log.error("%s", exc)
-        if multirun:  # the sweep goes on; SweepCallback reports failed jobs at the end
-            return
-        print(f"railfw: error: {exc}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except Exception:
-        if multirun:
-            log.exception("job %s failed", run_name)
-            return
-        raise
+        return fail(exc, validating=False)
+    except Exception as exc:
+        if not multirun:
+            raise  # a bug: Hydra prints the traceback, exit status 1
+        log.exception("job %s failed", run_name)
+        jobstatus.record(output_dir, run_name, "FAILED", f"{type(exc).__name__}: {exc}")
+        return None
+    if multirun:
+        jobstatus.record(output_dir, run_name, "FINISHED")
+    return None
+
+
+def _interrupted(exc: KeyboardInterrupt) -> None:
+    from railfw.signals import exit_status, ignore_interrupts
+
+    ignore_interrupts()
+    tracking = sys.modules.get("railfw.tracking")
+    if tracking is not None:
+        try:
+            tracking.end_interrupted()
+        except Exception as err:  # the store itself may be what was interrupted
+            print(f"railfw: could not mark the open MLflow runs KILLED: {type(err).__name__}: {err}", file=sys.stderr)
+    print("railfw: interrupted", file=sys.stderr)
+    raise SystemExit(exit_status(exc))
 
 
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
-    import hydra
+    from railfw.overrides import screen_overrides
+    from railfw.signals import interrupts_raise
 
-    logging.getLogger("alembic").setLevel(logging.WARNING)
-    task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
-    task()
-    from railfw import tracking
+    with interrupts_raise():
+        try:
+            try:
+                screen_overrides(sys.argv[1:])
+            except RailfwError as exc:
+                print(f"railfw: error: {exc}", file=sys.stderr)
+                raise SystemExit(2) from None
+            import hydra
 
-    if tracking.SWEEP_FAILURES:
-        print(f"railfw: error: {len(tracking.SWEEP_FAILURES)} sweep job(s) failed: "
-              f"{', '.join(tracking.SWEEP_FAILURES)} (see their MLflow runs and cli.log files)", file=sys.stderr)
+            logging.getLogger("alembic").setLevel(logging.WARNING)
+            task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
+            task()
+        except KeyboardInterrupt as exc:
+            _interrupted(exc)
+    from railfw.jobstatus import SWEEP_FAILURES
+
+    if SWEEP_FAILURES:
+        print(f"railfw: error: {len(SWEEP_FAILURES)} sweep job(s) failed: {'; '.join(SWEEP_FAILURES)} "
+              "(see the jobs' cli.log files)", file=sys.stderr)
         raise SystemExit(1)
 
 

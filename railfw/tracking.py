@@ -1,36 +1,49 @@
-"""MLflow experiment tracking: the only module that imports mlflow.
+"""MLflow experiment tracking: the only module that imports mlflow (lazily, on first use).
 
 Default store: an embedded sqlite database ``<runs_dir>/mlflow.db`` with artifacts under
 ``<runs_dir>/mlartifacts``; ``tracking.uri`` (or ``MLFLOW_TRACKING_URI``) selects a server
-instead. A fresh sqlite store is created and migrated once, by the process that starts a run or a
-sweep, before any worker touches it (two processes creating one store at the same moment fail).
-A sweep gets a parent run; every job is a child run tagged with its overrides. A run whose study
-raises is ended with status FAILED and the error as a tag; nothing is logged as a success unless
-the result was computed and saved.
+instead. Creating or migrating a sqlite store, and creating the experiment, happen under an
+exclusive file lock (``<runs_dir>/.mlflow.lock``), so any number of processes may start on a fresh
+store at once; a store left half-migrated is reported, never reused. A sweep gets a parent run;
+every job is a child run tagged with its overrides. Runs carry the pid, process start time and
+host of their process: a run found RUNNING whose process is gone is marked KILLED at the next
+start. A run whose study raises is ended FAILED with the error as a tag, an interrupted one KILLED;
+nothing is logged as a success unless the result was computed and saved.
 """
 
 from __future__ import annotations
 
 import logging
 import os
+import socket
+import sqlite3
+import time
 from collections.abc import Iterator, Mapping
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import Any
 
-from railfw.errors import ConfigError
+from railfw.errors import ConfigError, RailfwError
+from railfw.locking import file_lock
 
 __all__ = [
-    "resolve_uri", "prepare_store", "tracked_run", "start_sweep", "finish_sweep", "flatten", "PARENT_RUN_ENV",
+    "StoreError", "resolve_uri", "prepare_store", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
+    "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV", "LOCK_FILE",
 ]
 
 log = logging.getLogger(__name__)
 
-#: run names of failed jobs of the sweeps finished in this process (the CLI exits non-zero)
-SWEEP_FAILURES: list[str] = []
 #: environment variable carrying the sweep's parent run id to the jobs
 PARENT_RUN_ENV = "RAILFW_MLFLOW_PARENT_RUN_ID"
+#: lock file (in the runs directory) serialising store creation, migration and experiment creation
+LOCK_FILE = ".mlflow.lock"
 _MAX_PARAM_LENGTH = 500
+#: runs opened by this process and not yet ended: run id -> tracking URI
+_ACTIVE: dict[str, str] = {}
+
+
+class StoreError(RailfwError):
+    """The MLflow store cannot be used (damaged by an interrupted migration, or not writable)."""
 
 
 def resolve_uri(tracking: Mapping[str, Any], runs_dir: str | Path) -> str:
@@ -47,28 +60,108 @@ def _artifact_root(uri: str, runs_dir: str | Path) -> str | None:
     return None  # a server decides where artifacts go
 
 
-def prepare_store(uri: str, experiment: str, runs_dir: str | Path) -> str:
-    """Create or migrate the store once and make sure ``experiment`` exists; return its id."""
-    import mlflow
+def _client(uri: str) -> Any:
     from mlflow.tracking import MlflowClient
 
-    if uri.startswith("sqlite:"):
+    return MlflowClient(tracking_uri=uri)
+
+
+def _sqlite_path(uri: str) -> Path | None:
+    return Path(uri[len("sqlite:///"):]) if uri.startswith("sqlite:///") else None
+
+
+def _leftover_tables(db: Path) -> list[str]:
+    """Names of ``_alembic_tmp_*`` tables: traces of a migration that was interrupted."""
+    if not db.exists():
+        return []
+    with sqlite3.connect(f"{db.as_uri()}?mode=ro", uri=True, timeout=30) as con:
+        rows = con.execute("SELECT name FROM sqlite_master WHERE type='table' AND name LIKE '\\_alembic\\_tmp\\_%' "
+                           "ESCAPE '\\'").fetchall()
+    return [name for (name,) in rows]
+
+
+def _damaged(db: Path, detail: str) -> StoreError:
+    return StoreError(f"the MLflow store {db} is damaged ({detail}); move it aside "
+                      f"(mv {db} {db}.broken, with {db.parent / 'mlartifacts'} if you keep neither) and run again "
+                      "to start a fresh store")
+
+
+def prepare_store(uri: str, experiment: str, runs_dir: str | Path) -> str:
+    """Create or migrate the store, make sure ``experiment`` exists, mark stale runs; return its id.
+
+    For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``.
+    """
+    db = _sqlite_path(uri)
+    lock: Any = nullcontext()
+    if db is not None:
         directory = Path(runs_dir).resolve()
         directory.mkdir(parents=True, exist_ok=True)
         if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
             raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
-    mlflow.set_tracking_uri(uri)
-    client = MlflowClient(tracking_uri=uri)
-    found = client.get_experiment_by_name(experiment)
-    if found is not None:
-        return found.experiment_id
+        lock = file_lock(directory / LOCK_FILE)
+    with lock:
+        if db is not None and (leftovers := _leftover_tables(db)):
+            raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
+        client = _client(uri)
+        try:
+            found = client.get_experiment_by_name(experiment)  # creates or migrates the store
+        except Exception as exc:
+            if db is None:
+                raise
+            raise _damaged(db, f"opening or migrating it failed: {type(exc).__name__}: {exc}"[:800]) from exc
+        if found is not None:
+            experiment_id = found.experiment_id
+        else:
+            experiment_id = client.create_experiment(experiment, artifact_location=_artifact_root(uri, runs_dir))
+        mark_stale_runs(client, experiment_id)
+    return experiment_id
+
+
+def _process_start(pid: int) -> str:
+    """Start time of process ``pid`` in clock ticks since boot (Linux ``/proc``), '' if unknown."""
     try:
-        return client.create_experiment(experiment, artifact_location=_artifact_root(uri, runs_dir))
-    except Exception:  # created concurrently by another process
-        found = client.get_experiment_by_name(experiment)
-        if found is None:
-            raise
-        return found.experiment_id
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return ""
+    return stat.rpartition(")")[2].split()[19]
+
+
+def process_tags() -> dict[str, str]:
+    """Tags identifying this process: ``railfw.pid``, ``railfw.pid_start``, ``railfw.host``."""
+    pid = os.getpid()
+    return {"railfw.pid": str(pid), "railfw.pid_start": _process_start(pid), "railfw.host": socket.gethostname()}
+
+
+def _process_gone(tags: Mapping[str, str]) -> bool:
+    try:
+        pid = int(tags["railfw.pid"])
+    except (KeyError, ValueError):
+        return False  # not a railfw run with process tags: leave it alone
+    if tags.get("railfw.host") != socket.gethostname():
+        return False  # another machine's run: its process cannot be checked from here
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        pass  # exists, another user's
+    started = tags.get("railfw.pid_start")
+    return bool(started) and _process_start(pid) not in ("", started)  # pid reused by another process
+
+
+def mark_stale_runs(client: Any, experiment_id: str) -> list[str]:
+    """End KILLED (tag ``railfw.stale``) every RUNNING run of this host whose process is gone."""
+    stale = []
+    runs = client.search_runs([experiment_id], filter_string="attributes.status = 'RUNNING'", max_results=5000)
+    for run in runs:
+        if _process_gone(run.data.tags):
+            note = f"process {run.data.tags['railfw.pid']} on {run.data.tags['railfw.host']} ended without closing it"
+            client.set_tag(run.info.run_id, "railfw.stale", note)
+            client.set_terminated(run.info.run_id, status="KILLED")
+            stale.append(run.info.run_id)
+    if stale:
+        log.warning("marked %d stale run(s) KILLED: %s", len(stale), ", ".join(stale))
+    return stale
 
 
 def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, str]:
@@ -83,42 +176,48 @@ def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, str]:
     return flat
 
 
+def _end(client: Any, run_id: str, exc: BaseException | None) -> None:
+    _ACTIVE.pop(run_id, None)
+    if exc is None:
+        client.set_terminated(run_id, status="FINISHED")
+        return
+    killed = isinstance(exc, KeyboardInterrupt)
+    client.set_tag(run_id, "railfw.error", "interrupted" if killed else f"{type(exc).__name__}: {exc}"[:5000])
+    client.set_terminated(run_id, status="KILLED" if killed else "FAILED")
+
+
 @contextmanager
 def tracked_run(
     config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None
 ) -> Iterator[Any]:
-    """An MLflow run around a study: params first, FAILED with the error if the body raises.
+    """An MLflow run around a study: params first; FAILED with the error if the body raises, KILLED if interrupted.
 
     Yields an object with ``log(metrics, artifacts)``; only the caller's successful completion
     marks the run FINISHED.
     """
-    import mlflow
-
     tracking = config.get("tracking", {})
     uri = resolve_uri(tracking, runs_dir)
     experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir)
     parent = os.environ.get(PARENT_RUN_ENV)
-    run_tags = {"railfw.study": str(config.get("study", {}).get("name")), **(tags or {})}
+    run_tags = {"railfw.study": str(config.get("study", {}).get("name")), **process_tags(), **(tags or {})}
     if parent:
         run_tags["mlflow.parentRunId"] = parent
-    client = mlflow.tracking.MlflowClient(tracking_uri=uri)
-    run = client.create_run(experiment_id, run_name=run_name, tags=run_tags)
-    run_id = run.info.run_id
-    params = flatten({k: v for k, v in config.items() if k not in ("hydra", "paths")})
-    from mlflow.entities import Param
-
-    items = [Param(k, v) for k, v in params.items()]
-    for start in range(0, len(items), 100):  # MLflow's batch limit
-        client.log_batch(run_id, params=items[start : start + 100])
-    log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
-    recorder = _Recorder(client, run_id)
+    client = _client(uri)
+    run_id = client.create_run(experiment_id, run_name=run_name, tags=run_tags).info.run_id
+    _ACTIVE[run_id] = uri
     try:
-        yield recorder
+        from mlflow.entities import Param
+
+        params = flatten({k: v for k, v in config.items() if k not in ("hydra", "paths")})
+        items = [Param(k, v) for k, v in params.items()]
+        for start in range(0, len(items), 100):  # MLflow's batch limit
+            client.log_batch(run_id, params=items[start : start + 100])
+        log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
+        yield _Recorder(client, run_id)
     except BaseException as exc:
-        client.set_tag(run_id, "railfw.error", f"{type(exc).__name__}: {exc}"[:5000])
-        client.set_terminated(run_id, status="FAILED")
+        _end(client, run_id, exc)
         raise
-    client.set_terminated(run_id, status="FINISHED")
+    _end(client, run_id, None)
 
 
 class _Recorder:
@@ -127,8 +226,6 @@ class _Recorder:
         self.run_id = run_id
 
     def log(self, metrics: Mapping[str, float], artifacts: list[Path]) -> None:
-        import time
-
         from mlflow.entities import Metric
 
         now = int(time.time() * 1000)
@@ -149,25 +246,36 @@ def start_sweep(config: Any) -> tuple[str, str] | None:
     runs_dir = OmegaConf.select(config, "paths.runs_dir", default="runs")
     uri = resolve_uri(tracking, runs_dir)
     experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir)
-    from mlflow.tracking import MlflowClient
-
     overrides = " ".join(OmegaConf.select(config, "hydra.overrides.task", default=[]) or [])
-    run = MlflowClient(tracking_uri=uri).create_run(experiment_id, run_name="sweep", tags={"railfw.sweep": overrides})
+    tags = {"railfw.sweep": overrides, **process_tags()}
+    run = _client(uri).create_run(experiment_id, run_name="sweep", tags=tags)
+    _ACTIVE[run.info.run_id] = uri
     os.environ[PARENT_RUN_ENV] = run.info.run_id
     return uri, run.info.run_id
 
 
-def finish_sweep(uri: str, run_id: str) -> None:
-    """Close the parent run: FAILED if any job failed (recorded in :data:`SWEEP_FAILURES`)."""
-    from mlflow.tracking import MlflowClient
+def _children(client: Any, run_id: str) -> list[Any]:
+    experiment_id = client.get_run(run_id).info.experiment_id
+    return client.search_runs([experiment_id], filter_string=f"tags.mlflow.parentRunId = '{run_id}'",
+                              max_results=50_000)
 
-    client = MlflowClient(tracking_uri=uri)
-    children = client.search_runs(
-        [client.get_run(run_id).info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{run_id}'"
-    )
-    failed = [child.info.run_name for child in children if child.info.status != "FINISHED"]
-    client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
+
+def finish_sweep(uri: str, run_id: str, failed: list[str]) -> None:
+    """Close the parent run: FAILED (failures as the tag ``railfw.error``) if any job failed."""
+    client = _client(uri)
+    _ACTIVE.pop(run_id, None)
     os.environ.pop(PARENT_RUN_ENV, None)
-    SWEEP_FAILURES.extend(failed)
     if failed:
-        log.error("%d of %d sweep jobs failed: %s", len(failed), len(children), ", ".join(failed))
+        client.set_tag(run_id, "railfw.error", f"{len(failed)} job(s) failed: {'; '.join(failed)}"[:5000])
+    client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
+
+
+def end_interrupted() -> None:
+    """After SIGINT/SIGTERM: end this process's open runs, and their RUNNING child runs, KILLED."""
+    for run_id, uri in list(_ACTIVE.items()):
+        client = _client(uri)
+        for child in _children(client, run_id):
+            if child.info.status == "RUNNING":
+                client.set_tag(child.info.run_id, "railfw.error", "interrupted")
+                client.set_terminated(child.info.run_id, status="KILLED")
+        _end(client, run_id, KeyboardInterrupt())
