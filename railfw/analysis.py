@@ -1,11 +1,11 @@
-"""Reading features off computed spectra: resonance peaks and troughs (pure numpy/scipy)."""
+"""Reading features off computed spectra: resonance peaks and troughs (pure numpy)."""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["level_db", "peaks", "troughs", "nearest"]
+__all__ = ["level_db", "peaks", "troughs", "nearest", "find_peaks"]
 
 
 def level_db(receptance: ArrayLike, reference: float = 1.0) -> NDArray[np.float64]:
@@ -13,11 +13,42 @@ def level_db(receptance: ArrayLike, reference: float = 1.0) -> NDArray[np.float6
     return 20 * np.log10(np.abs(np.asarray(receptance)) / reference)
 
 
-def _extrema(frequency: ArrayLike, level: NDArray, prominence_db: float) -> NDArray[np.float64]:
-    from scipy.signal import find_peaks
+def _local_maxima(x: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Indices of local maxima; a flat top counts once, at its middle (left-middle when even)."""
+    if x.size < 3:
+        return np.zeros(0, dtype=np.intp)
+    change = np.flatnonzero(np.diff(x) != 0) + 1  # starts of runs of equal values
+    starts = np.concatenate([[0], change])
+    ends = np.concatenate([change, [x.size]]) - 1
+    values = x[starts]
+    inner = np.arange(1, starts.size - 1)
+    top = inner[(values[inner] > values[inner - 1]) & (values[inner] > values[inner + 1])]
+    return (starts[top] + ends[top]) // 2
 
-    idx, _ = find_peaks(level, prominence=prominence_db)
-    return np.asarray(frequency, dtype=float)[idx]
+
+def _prominence(x: NDArray[np.float64], peak: int) -> float:
+    """Height of ``x[peak]`` above the higher of its two bases (lowest points before a higher value)."""
+    height = x[peak]
+    higher_left = np.flatnonzero(x[:peak] > height)
+    higher_right = np.flatnonzero(x[peak + 1 :] > height)
+    left = higher_left[-1] + 1 if higher_left.size else 0
+    right = peak + 1 + higher_right[0] if higher_right.size else x.size
+    return float(height - max(x[left : peak + 1].min(), x[peak:right].min()))
+
+
+def find_peaks(x: ArrayLike, prominence: float) -> NDArray[np.intp]:
+    """Indices of local maxima of ``x`` with prominence >= ``prominence``.
+
+    Same result as ``scipy.signal.find_peaks(x, prominence=prominence)[0]`` (plateaus, edges and
+    bases as there), without importing scipy.signal (about 1 s).
+    """
+    x = np.asarray(x, dtype=float)
+    candidates = _local_maxima(x)
+    return np.asarray([i for i in candidates if _prominence(x, int(i)) >= prominence], dtype=np.intp)
+
+
+def _extrema(frequency: ArrayLike, level: NDArray, prominence_db: float) -> NDArray[np.float64]:
+    return np.asarray(frequency, dtype=float)[find_peaks(level, prominence_db)]
 
 
 def peaks(frequency: ArrayLike, receptance: ArrayLike, prominence_db: float = 1.0) -> NDArray[np.float64]:

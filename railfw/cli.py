@@ -11,6 +11,7 @@ when interrupted (one line; open MLflow runs end KILLED).
 from __future__ import annotations
 
 import logging
+import re
 import shutil
 import sys
 from collections.abc import Mapping
@@ -47,6 +48,7 @@ def _resolve(cfg: Any) -> dict[str, Any]:
     except OmegaConfBaseException as exc:
         key = getattr(exc, "full_key", None) or "config"
         reason = str(getattr(exc, "msg", None) or exc).strip().splitlines()[0]
+        reason = re.sub(r"^\w+ raised while resolving interpolation: ", "", reason)
         raise ResolutionError(f"{key}: {reason}") from None
 
 
@@ -93,6 +95,15 @@ def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> N
         log.info("  %s = %.6g", key, metrics[key])
 
 
+def _run_name(hydra_cfg: Any) -> str:
+    """Hydra's override_dirname (sorted ``key=value`` joined by commas), built unresolved: an override
+    holding a bad interpolation must still name its run."""
+    from omegaconf import OmegaConf
+
+    overrides = OmegaConf.to_container(hydra_cfg.overrides.task, resolve=False) or []
+    return ",".join(sorted(str(o) for o in overrides)) or "default"
+
+
 def _execute(cfg: Any) -> None:
     from hydra.core.hydra_config import HydraConfig
     from hydra.types import RunMode
@@ -102,7 +113,7 @@ def _execute(cfg: Any) -> None:
     hydra_cfg = HydraConfig.get()
     output_dir = Path(hydra_cfg.runtime.output_dir)
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
-    run_name = hydra_cfg.job.override_dirname or "default"
+    run_name = _run_name(hydra_cfg)
 
     def fail(exc: Exception, validating: bool) -> None:
         if multirun:  # the sweep goes on; SweepCallback reports failed jobs at the end

@@ -1,4 +1,8 @@
-"""Plots of study results (matplotlib, Agg backend; imported only when a plot is written)."""
+"""Plots of study results: matplotlib's object API on the Agg canvas (no pyplot, no layout engine).
+
+Imported only when a plot is written. Margins are fixed in inches, which costs nothing, where
+matplotlib's constrained layout took about a second per figure.
+"""
 
 from __future__ import annotations
 
@@ -7,26 +11,33 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["plot_receptance", "plot_result"]
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result"]
+
+#: resolution of written plots
+DPI = 100
 
 
-def _figure(rows: int):
-    import matplotlib
+def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6):
+    """A figure on an Agg canvas with ``rows`` stacked axes sharing x; returns (figure, axes array)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    height = row_height * rows + 0.9
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(rows, 1, sharex=True))
+    fig.subplots_adjust(left=0.9 / width, right=1 - 0.2 / width, bottom=0.55 / height, top=1 - 0.4 / height,
+                        hspace=0.12)
+    return fig, axes
 
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.6 * rows + 0.6), sharex=True, constrained_layout=True)
-    return plt, fig, np.atleast_1d(axes)
 
-
-def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
+def receptance_figure(ds: xr.Dataset, title: str | None = None):
     """Magnitude and phase of the point receptance (and further point outputs), decay rates.
 
     Cross receptances (multiple beam) get a panel of their own, one curve per output.
     """
     cross = "cross_receptance" in ds
-    plt, fig, axes = _figure(4 if cross else 3)
+    fig, axes = new_figure(4 if cross else 3)
     ax_mag, ax_phase, ax_decay = axes[0], axes[1], axes[-1]
     f = ds["frequency"].values
     if cross:
@@ -66,9 +77,13 @@ def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) 
     ax_decay.legend(fontsize=7)
     ax_decay.grid(True, which="both", alpha=0.3)
     fig.suptitle(title or _title(ds), fontsize=9)
+    return fig
+
+
+def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
+    """Write :func:`receptance_figure` as a PNG to ``path``."""
     path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    receptance_figure(ds, title).savefig(path, dpi=DPI)
     return path
 
 
