@@ -168,9 +168,11 @@ def _interrupted(exc: KeyboardInterrupt) -> None:
 
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
+    from railfw import reaper
     from railfw.overrides import screen_overrides
     from railfw.signals import interrupts_raise
 
+    reaper.start()
     with interrupts_raise():
         try:
             try:

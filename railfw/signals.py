@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import signal
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["Interrupted", "interrupts_raise", "exit_status", "ignore_interrupts"]
+__all__ = ["Interrupted", "interrupts_raise", "interrupts_deferred", "exit_status", "ignore_interrupts"]
 
 
 class Interrupted(KeyboardInterrupt):
@@ -33,6 +34,30 @@ def interrupts_raise() -> Iterator[None]:
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+@contextmanager
+def interrupts_deferred() -> Iterator[None]:
+    """Hold SIGINT/SIGTERM back until the block ends (e.g. a store migration), then raise as usual.
+
+    A no-op outside the main thread, where signal handlers cannot be set.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    for sig in previous:
+        signal.signal(sig, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    if received:
+        if received[0] == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise Interrupted(received[0])
 
 
 def exit_status(exc: KeyboardInterrupt) -> int:

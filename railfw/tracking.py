@@ -25,6 +25,7 @@ from typing import Any
 
 from railfw.errors import ConfigError, RailfwError
 from railfw.locking import file_lock
+from railfw.signals import interrupts_deferred
 
 __all__ = [
     "StoreError", "resolve_uri", "prepare_store", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
@@ -89,7 +90,8 @@ def _damaged(db: Path, detail: str) -> StoreError:
 def prepare_store(uri: str, experiment: str, runs_dir: str | Path) -> str:
     """Create or migrate the store, make sure ``experiment`` exists, mark stale runs; return its id.
 
-    For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``.
+    For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``, with
+    SIGINT/SIGTERM held back until it is done (an interrupted migration would damage the store).
     """
     db = _sqlite_path(uri)
     lock: Any = nullcontext()
@@ -99,7 +101,7 @@ def prepare_store(uri: str, experiment: str, runs_dir: str | Path) -> str:
         if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
             raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
         lock = file_lock(directory / LOCK_FILE)
-    with lock:
+    with interrupts_deferred(), lock:
         if db is not None and (leftovers := _leftover_tables(db)):
             raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
         client = _client(uri)
