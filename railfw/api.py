@@ -9,6 +9,7 @@ from typing import Any
 
 from railfw import registry
 from railfw.errors import ConfigError
+from railfw.overrides import screen_overrides
 
 __all__ = ["CONFIG_DIR", "compose", "run_study", "resolved_config"]
 
@@ -20,7 +21,7 @@ def compose(overrides: Sequence[str] | None = None) -> Any:
     """The composed Hydra configuration (an ``omegaconf.DictConfig``) for CLI-style ``overrides``."""
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
-
+    screen_overrides(list(overrides or []))
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3", job_name="railfw"):
         return hydra_compose(config_name="config", overrides=list(overrides or []))
 

@@ -182,7 +182,8 @@ def main() -> None:
                 raise SystemExit(2) from None
             import hydra
 
-            logging.getLogger("alembic").setLevel(logging.WARNING)
+            for noisy in ("alembic", "mlflow"):  # store creation notices; warnings still show
+                logging.getLogger(noisy).setLevel(logging.WARNING)
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
             task()
         except KeyboardInterrupt as exc:

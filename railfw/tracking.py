@@ -75,9 +75,12 @@ def _leftover_tables(db: Path) -> list[str]:
     """Names of ``_alembic_tmp_*`` tables: traces of a migration that was interrupted."""
     if not db.exists():
         return []
-    with sqlite3.connect(f"{db.as_uri()}?mode=ro", uri=True, timeout=30) as con:
-        rows = con.execute("SELECT name FROM sqlite_master WHERE type='table' AND name LIKE '\\_alembic\\_tmp\\_%' "
-                           "ESCAPE '\\'").fetchall()
+    try:
+        with sqlite3.connect(f"{db.as_uri()}?mode=ro", uri=True, timeout=30) as con:
+            rows = con.execute("SELECT name FROM sqlite_master WHERE type='table' AND name LIKE '\\_alembic\\_tmp\\_%' "
+                               "ESCAPE '\\'").fetchall()
+    except sqlite3.DatabaseError as exc:
+        raise _damaged(db, f"not readable as sqlite: {exc}") from None
     return [name for (name,) in rows]
 
 
