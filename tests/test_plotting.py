@@ -1,0 +1,56 @@
+"""The receptance plot shows the data: curves equal the Dataset, and the PNG is not empty."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railfw
+from railfw.plotting import plot_result, receptance_figure
+
+
+@pytest.fixture(scope="module")
+def ds():
+    cfg = railfw.compose(["frequency.num=30", "track.num_supports=160", "n_jobs=1"])
+    return railfw.run_study(cfg)
+
+
+def test_figure_curves_are_the_dataset(ds):
+    fig = receptance_figure(ds)
+    ax_mag, ax_phase, ax_decay = fig.axes
+    f = ds["frequency"].values
+    point = ax_mag.lines[0]
+    np.testing.assert_allclose(point.get_xdata(), f)
+    np.testing.assert_allclose(point.get_ydata(), np.abs(ds["receptance"].values))
+    transfers = [line for line in ax_mag.lines if line.get_label().startswith("transfer")]
+    assert [line.get_label() for line in transfers] == ["transfer 0.9 m", "transfer 1.8 m", "transfer 3.6 m"]
+    np.testing.assert_allclose(transfers[1].get_ydata(), np.abs(ds["transfer_receptance"].sel(position=1.8).values))
+    np.testing.assert_allclose(ax_phase.lines[0].get_ydata(), np.degrees(np.angle(ds["receptance"].values)))
+    np.testing.assert_allclose(ax_decay.lines[0].get_ydata(), ds["decay_rate"].values)
+    np.testing.assert_allclose(ax_decay.lines[1].get_ydata(), ds["tdr"].values)
+    assert ax_mag.get_xscale() == "log" and ax_mag.get_yscale() == "log"
+    assert "timoshenko rail, 160 discrete supports" in fig.texts[0].get_text()
+
+
+def _ink(png) -> np.ndarray:
+    """Per panel (thirds of the image height): fraction of pixels that are neither white nor light grey."""
+    from matplotlib.image import imread
+
+    image = imread(png)[..., :3]
+    dark = (image < 0.6).any(axis=-1)
+    return np.array([part.mean() for part in np.array_split(dark, 3, axis=0)])
+
+
+def test_png_has_every_panel_drawn(ds, tmp_path):
+    from matplotlib.image import imread
+
+    path = plot_result(ds, tmp_path / "result.png")
+    height, width = imread(path).shape[:2]
+    assert (width, height) == (800, 870)
+    ink = _ink(path)
+    assert (ink > 0.01).all(), ink  # curves, ticks and labels in all three panels
+    blank = ds.copy()
+    for name in ("receptance", "transfer_receptance", "decay_rate", "tdr", "sleeper_receptance"):
+        blank[name] = blank[name] * np.nan
+    empty = _ink(plot_result(blank, tmp_path / "empty.png"))
+    assert (ink > 1.25 * empty).all(), (ink, empty)  # the curves themselves are there, not just the axes
