@@ -26,26 +26,54 @@ def compose(overrides: Sequence[str] | None = None) -> Any:
 
 
 def resolved_config(cfg: Any) -> dict[str, Any]:
-    """Plain, resolved dict of a config (DictConfig or mapping), without the ``hydra`` node."""
+    """Plain, resolved dict of a config (DictConfig or mapping), without the ``hydra`` node.
+
+    Interpolation errors (an unset ``${oc.env:...}``, a recursive reference) and missing values
+    (``???``) raise :class:`ConfigError` naming the key.
+    """
     if isinstance(cfg, Mapping) and not hasattr(cfg, "_metadata"):
         plain = json.loads(json.dumps(dict(cfg), default=str))
     else:
         from omegaconf import OmegaConf
+        from omegaconf.errors import OmegaConfBaseException
 
-        plain = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+        try:
+            plain = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+        except OmegaConfBaseException as exc:
+            key = str(getattr(exc, "full_key", None) or "config")
+            reason = str(getattr(exc, "msg", None) or exc).strip().splitlines()[0]
+            raise ConfigError(key, _raw_value(cfg, key), f"cannot be resolved: {reason}") from None
+    if not isinstance(plain, dict):
+        raise ConfigError("config", plain, "must be a mapping of config nodes")
     plain.pop("hydra", None)
     return plain
+
+
+def _raw_value(cfg: Any, key: str) -> Any:
+    """The unresolved text of ``key`` (e.g. ``${oc.env:NOPE}``), or None."""
+    from omegaconf import OmegaConf
+
+    try:
+        parent, _, leaf = key.rpartition(".")
+        container = OmegaConf.select(cfg, parent) if parent else cfg
+        return OmegaConf.to_container(container, resolve=False).get(leaf)
+    except Exception:  # best effort: the key alone is enough to fix it
+        return None
 
 
 def run_study(cfg: Any, progress: bool = False) -> Any:
     """Run the study selected by ``study.name`` and return its :class:`xarray.Dataset`.
 
-    All inputs are validated before any computation; errors name the offending config key.
+    All inputs are validated before any computation (:func:`railfw.validation.validate`: unknown
+    keys, run settings, then the study's own checks); errors name the offending config key.
     """
+    from railfw.validation import validate
+
     plain = resolved_config(cfg)
     study_node = plain.get("study")
     if not isinstance(study_node, Mapping) or "name" not in study_node:
         raise ConfigError("study.name", None, f"select a study; registered: {', '.join(registry.available('studies'))}")
+    validate(plain)
     study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
     ds = study.run(plain, progress=progress)
     from railfw.provenance import stamp

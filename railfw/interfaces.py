@@ -184,6 +184,9 @@ class SupportLaw(ABC):
     name: ClassVar[str]
     description: ClassVar[str]
     reference: ClassVar[str] = ""
+    #: ``track.*`` keys this law reads, dotted below ``track`` (e.g. ``"pad.stiffness"``); None:
+    #: undeclared, so keys below ``track`` other than the track builder's are not checked
+    parameter_names: ClassVar[tuple[str, ...] | None] = None
 
     @abstractmethod
     def dynamic_stiffness(
@@ -204,6 +207,8 @@ class Study(ABC):
 
     name: ClassVar[str]
     description: ClassVar[str]
+    #: ``study.*`` keys this study reads (``name`` included); None: undeclared, ``study.*`` not checked
+    config_keys: ClassVar[tuple[str, ...] | None] = None
 
     @abstractmethod
     def run(self, cfg: Any, progress: bool = False) -> Any:

@@ -1,9 +1,12 @@
-"""Global attributes recording what produced a result: versions, plugins, configuration."""
+"""Global attributes recording what produced a result: versions, source revision, plugins, configuration."""
 
 from __future__ import annotations
 
+import functools
 import json
+import subprocess
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 from typing import Any
 
 import xarray as xr
@@ -11,7 +14,9 @@ import xarray as xr
 from railfw import registry
 from railfw.results import config_hash, validate_dataset
 
-__all__ = ["stamp", "plugin_versions"]
+__all__ = ["stamp", "plugin_versions", "source_revision", "package_version"]
+
+_SOURCE = Path(__file__).resolve().parent
 
 
 def plugin_versions() -> dict[str, str]:
@@ -19,14 +24,35 @@ def plugin_versions() -> dict[str, str]:
     return registry.distributions()
 
 
+def package_version() -> str:
+    """Installed version of railfw, or "unknown" when run from a source tree without installation."""
+    try:
+        return version("railfw")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+@functools.cache
+def source_revision() -> str:
+    """The code that computed a result: ``git describe --always --dirty`` of railfw's checkout, if it
+    is one, else ``railfw <version>``. Computed once per process."""
+    try:
+        done = subprocess.run(
+            ["git", "-C", str(_SOURCE), "describe", "--always", "--dirty", "--tags"],
+            capture_output=True, text=True, timeout=5, check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        done = None
+    if done is not None and done.returncode == 0 and done.stdout.strip():
+        return f"git {done.stdout.strip()}"
+    return f"railfw {package_version()}"
+
+
 def stamp(ds: xr.Dataset, config: dict[str, Any]) -> xr.Dataset:
     """Add provenance attributes and check the result schema."""
-    try:
-        railfw_version = version("railfw")
-    except PackageNotFoundError:  # running from a source tree without installation
-        railfw_version = "unknown"
     ds.attrs.update(
-        railfw_version=railfw_version,
+        railfw_version=package_version(),
+        source_revision=source_revision(),
         plugins=json.dumps(plugin_versions(), sort_keys=True),
         config=json.dumps(config, sort_keys=True, default=str),
         config_hash=config_hash(config),

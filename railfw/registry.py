@@ -3,21 +3,30 @@
 Built-in models register through railfw's own ``pyproject.toml`` in the same groups as
 third-party packages, so there is one path for both: a plugin is active because it is installed.
 Discovery is cached; :func:`refresh` clears the cache (e.g. after ``pip install`` in a notebook).
-A plugin that fails to import is skipped with a warning; two distributions claiming one name warn
-and the first one found wins; an unknown name raises :class:`~railfw.errors.PluginError` listing
-what is registered.
+A plugin that fails to import is skipped with a warning; two third-party distributions claiming
+one name warn and the first one found wins; an unknown name raises
+:class:`~railfw.errors.PluginError` listing what is registered.
+
+Trust boundary: a name registered by the ``railfw`` distribution itself (a built-in) cannot be
+taken over by another package. Such a claim is refused with a warning and listed as shadowing by
+:func:`describe` (``railfw-plugins``), unless the environment sets ``RAILFW_ALLOW_SHADOWING=1``;
+then the third-party plugin replaces the built-in, with a warning.
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import warnings
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
 
 from railfw.errors import PluginError
 
-__all__ = ["GROUPS", "available", "load", "refresh", "describe", "distributions"]
+__all__ = [
+    "GROUPS", "BUILTIN_DISTRIBUTION", "SHADOWING_ENV", "available", "load", "refresh", "describe", "distributions",
+    "shadowing",
+]
 
 #: short kind -> entry-point group
 GROUPS: dict[str, str] = {
@@ -28,6 +37,11 @@ GROUPS: dict[str, str] = {
     "roughness": "railfw.roughness",
     "studies": "railfw.studies",
 }
+
+#: the distribution whose entry points are the built-ins
+BUILTIN_DISTRIBUTION = "railfw"
+#: environment variable that lets third-party plugins replace built-ins (value 1 or true)
+SHADOWING_ENV = "RAILFW_ALLOW_SHADOWING"
 
 
 def _group(kind: str) -> str:
@@ -43,20 +57,56 @@ def _distribution(ep: EntryPoint) -> str:
     return getattr(dist, "name", None) or "unknown distribution"
 
 
+def _shadowing_allowed() -> bool:
+    return os.environ.get(SHADOWING_ENV, "").strip().lower() in ("1", "true")
+
+
 @functools.cache
-def _entry_points(group: str) -> dict[str, EntryPoint]:
-    found: dict[str, EntryPoint] = {}
-    for ep in entry_points(group=group):
+def _discover(group: str) -> tuple[dict[str, EntryPoint], tuple[tuple[EntryPoint, bool], ...]]:
+    """Active entry points by name, and the third-party claims on built-in names (entry point, used)."""
+    candidates = list(entry_points(group=group))
+    builtin: dict[str, EntryPoint] = {}
+    for ep in candidates:
+        if _distribution(ep) == BUILTIN_DISTRIBUTION:
+            builtin.setdefault(ep.name, ep)
+    allow = _shadowing_allowed()
+    found: dict[str, EntryPoint] = dict(builtin)
+    shadows: list[tuple[EntryPoint, bool]] = []
+    for ep in candidates:
+        if _distribution(ep) == BUILTIN_DISTRIBUTION:
+            continue
+        if ep.name in builtin:
+            own = builtin[ep.name]
+            if allow and found[ep.name] is own:
+                found[ep.name] = ep
+                shadows.append((ep, True))
+                warnings.warn(
+                    f"{group}: {_distribution(ep)} ({ep.value}) replaces the built-in {ep.name!r} ({own.value}) "
+                    f"because {SHADOWING_ENV} is set",
+                    RuntimeWarning, stacklevel=3,
+                )
+            else:
+                shadows.append((ep, False))
+                warnings.warn(
+                    f"{group}: {_distribution(ep)} ({ep.value}) claims the built-in name {ep.name!r}; refused, "
+                    f"the built-in ({own.value}) is used (set {SHADOWING_ENV}=1 to allow replacing it)",
+                    RuntimeWarning, stacklevel=3,
+                )
+            continue
         if ep.name in found and found[ep.name].value != ep.value:
             warnings.warn(
                 f"{group}: {ep.name!r} is registered by {_distribution(found[ep.name])} ({found[ep.name].value}) "
                 f"and by {_distribution(ep)} ({ep.value}); using the first",
                 RuntimeWarning,
-                stacklevel=2,
+                stacklevel=3,
             )
             continue
         found.setdefault(ep.name, ep)
-    return found
+    return found, tuple(shadows)
+
+
+def _entry_points(group: str) -> dict[str, EntryPoint]:
+    return _discover(group)[0]
 
 
 @functools.cache
@@ -88,18 +138,35 @@ def load(kind: str, name: str, config_key: str | None = None) -> Any:
 
 
 def describe(kind: str) -> list[tuple[str, str, str]]:
-    """(name, source, description) for every plugin in a group; broken plugins say why."""
+    """(name, source, description) for every plugin in a group; broken plugins say why.
+
+    Third-party claims on a built-in name get a row of their own: ``REFUSED (shadows the
+    built-in)`` or, with ``RAILFW_ALLOW_SHADOWING=1``, ``SHADOWS the built-in`` on the active row.
+    """
     group = _group(kind)
+    found, shadows = _discover(group)
+    used = {ep.name for ep, active in shadows if active}
     rows = []
-    for name, ep in sorted(_entry_points(group).items()):
+    for name, ep in sorted(found.items()):
         try:
             obj = _load(group, name)
             text = getattr(obj, "description", "") or (obj.__doc__ or "").strip().splitlines()[0:1]
             text = text if isinstance(text, str) else " ".join(text)
         except PluginError as exc:
             text = f"BROKEN: {exc.__cause__}"
+        if name in used:
+            text = f"SHADOWS the built-in ({SHADOWING_ENV} is set): {text}"
         rows.append((name, f"{_distribution(ep)}: {ep.value}", text))
+    for ep, active in shadows:
+        if not active:
+            rows.append((ep.name, f"{_distribution(ep)}: {ep.value}",
+                         f"REFUSED (shadows the built-in; set {SHADOWING_ENV}=1 to use it)"))
     return rows
+
+
+def shadowing(kind: str) -> list[tuple[str, str, bool]]:
+    """(name, distribution, used) of every third-party plugin claiming a built-in name in a group."""
+    return [(ep.name, _distribution(ep), active) for ep, active in _discover(_group(kind))[1]]
 
 
 def distributions() -> dict[str, str]:
@@ -115,5 +182,5 @@ def distributions() -> dict[str, str]:
 
 def refresh() -> None:
     """Forget discovered and loaded plugins (call after installing a plugin in a running process)."""
-    _entry_points.cache_clear()
+    _discover.cache_clear()
     _load.cache_clear()

@@ -56,8 +56,15 @@ def validate_dataset(ds: xr.Dataset) -> None:
 
 
 def config_hash(config: Mapping[str, Any]) -> str:
-    """Short stable hash of a resolved configuration (sorted JSON)."""
-    text = json.dumps(config, sort_keys=True, default=str)
+    """Short stable hash of what determines a result's numbers (sorted JSON).
+
+    Hashed: ``rail``, ``track``, ``study``, ``frequency``, ``solver``, ``seed``. Not hashed:
+    ``paths``, ``tracking``, ``n_jobs``, ``progress``, ``hydra`` -- runs differing only there share
+    a hash. The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
+    """
+    hashed = ("rail", "track", "study", "frequency", "solver", "seed")
+    relevant = {key: config[key] for key in hashed if key in config}
+    text = json.dumps(relevant, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

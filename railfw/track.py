@@ -20,9 +20,14 @@ from railfw.errors import ConfigError
 from railfw.interfaces import RailModel, SupportLaw, SupportValues
 from railfw.solvers.base import TrackProblem
 
-__all__ = ["build_rail", "build_support_values", "support_positions", "build_track", "EXCITATIONS"]
+__all__ = ["build_rail", "build_support_values", "support_positions", "build_track", "EXCITATIONS", "TRACK_KEYS",
+           "check_poisson_ratio"]
 
 EXCITATIONS = ("midspan", "sleeper")
+
+#: ``track.*`` keys read by the track builder itself; the support law declares the rest
+#: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
+TRACK_KEYS: tuple[str, ...] = ("support", "law", "spacing", "num_supports")
 
 
 def build_rail(node: Mapping[str, Any]) -> RailModel:
@@ -30,7 +35,25 @@ def build_rail(node: Mapping[str, Any]) -> RailModel:
     name = node.get("model")
     cls = registry.load("rails", str(name), config_key="rail.model")
     params = {k: v for k, v in node.items() if k != "model"}
-    return cls(params)
+    rail = cls(params)
+    if {"E", "G"} <= set(getattr(cls, "parameter_names", ())):
+        check_poisson_ratio(float(params["E"]), float(params["G"]))  # both validated by the model
+    return rail
+
+
+def check_poisson_ratio(youngs: float, shear: float) -> None:
+    """Refuse ``rail.G`` unless Poisson's ratio E / (2 G) - 1 lies in (0, 0.5) (isotropic, compressible).
+
+    The model classes accept any positive G (e.g. a shear-rigid limit in a numerical study); a
+    configuration must describe a real material.
+    """
+    ratio = youngs / (2.0 * shear) - 1.0
+    if not 0.0 < ratio < 0.5:
+        raise ConfigError(
+            "rail.G", shear,
+            f"gives Poisson's ratio E/(2G) - 1 = {ratio:.3g} with rail.E={youngs:g} Pa; it must lie in (0, 0.5), "
+            f"i.e. G between {youngs / 3:g} and {youngs / 2:g} Pa",
+        )
 
 
 def _sub(node: Mapping[str, Any], key: str) -> Mapping[str, Any]:
@@ -46,13 +69,13 @@ def build_support_values(node: Mapping[str, Any], count: int) -> SupportValues:
     ones = np.ones(count)
     rotational = 0.0
     if pad.get("rotational_stiffness") is not None:
-        rotational = p.non_negative(pad, "rotational_stiffness", "track.pad", high=1e10, unit="N m/rad")
+        rotational = p.non_negative(pad, "rotational_stiffness", "track.pad")
     return SupportValues(
-        pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad", 1e5, 1e11, "N/m"),
-        pad_loss_factor=ones * p.fraction(pad, "loss_factor", "track.pad", high=5.0),
-        sleeper_mass=ones * p.non_negative(sleeper, "mass", "track.sleeper", high=5000.0, unit="kg"),
-        ballast_stiffness=ones * p.positive(ballast, "stiffness", "track.ballast", 1e5, 1e11, "N/m"),
-        ballast_loss_factor=ones * p.fraction(ballast, "loss_factor", "track.ballast", high=5.0),
+        pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad"),
+        pad_loss_factor=ones * p.fraction(pad, "loss_factor", "track.pad"),
+        sleeper_mass=ones * p.non_negative(sleeper, "mass", "track.sleeper"),
+        ballast_stiffness=ones * p.positive(ballast, "stiffness", "track.ballast"),
+        ballast_loss_factor=ones * p.fraction(ballast, "loss_factor", "track.ballast"),
         pad_rotational_stiffness=ones * rotational,
     )
 
@@ -72,8 +95,8 @@ def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], exc
         raise ConfigError("study.excitation", excitation, f"must be one of {', '.join(EXCITATIONS)}")
     rail = build_rail(rail_node)
     support = p.choice(track_node, "support", ("discrete", "continuous"), "track")
-    spacing = p.positive(track_node, "spacing", "track", 0.2, 2.0, "m")
-    count = p.integer(track_node, "num_supports", "track", low=1, high=100_000)
+    spacing = p.positive(track_node, "spacing", "track")
+    count = p.integer(track_node, "num_supports", "track")
     law_name = str(track_node.get("law", "pad_sleeper_ballast"))
     law_cls = registry.load("supports", law_name, config_key="track.law")
     law: SupportLaw = law_cls()

@@ -111,17 +111,17 @@ class DoubleTimoshenkoRail(RailModel):
 
     def __init__(self, params: Mapping[str, Any]) -> None:
         super().__init__(params)
-        self.youngs = p.positive(params, "E", "rail", 1e9, 1e13, "Pa")
-        self.shear = p.positive(params, "G", "rail", 1e9, 1e13, "Pa")
-        self.density = p.positive(params, "density", "rail", 100.0, 30000.0, "kg/m^3")
+        self.youngs = p.positive(params, "E", "rail")
+        self.shear = p.positive(params, "G", "rail")
+        self.density = p.positive(params, "density", "rail")
         self.loss_factor = p.fraction(params, "loss_factor", "rail")
-        self.head_area = p.positive(params, "head_area", "rail", 1e-5, 1.0, "m^2")
-        self.head_second_moment = p.positive(params, "head_second_moment", "rail", 1e-10, 1e-1, "m^4")
-        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", "rail", 0.0, 1.0, "")
-        self.foot_area = p.positive(params, "foot_area", "rail", 1e-6, 1.0, "m^2")
-        self.foot_second_moment = p.positive(params, "foot_second_moment", "rail", 1e-12, 1e-1, "m^4")
-        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", "rail", 0.0, 1.0, "")
-        self.foot_stiffness = p.positive(params, "foot_stiffness", "rail", 1e6, 1e13, "N/m^2")
+        self.head_area = p.positive(params, "head_area", "rail")
+        self.head_second_moment = p.positive(params, "head_second_moment", "rail")
+        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", "rail")
+        self.foot_area = p.positive(params, "foot_area", "rail")
+        self.foot_second_moment = p.positive(params, "foot_second_moment", "rail")
+        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", "rail")
+        self.foot_stiffness = p.positive(params, "foot_stiffness", "rail")
 
     def complex_moduli(self) -> tuple[complex, complex, complex]:
         """E (1 + i eta_r), G (1 + i eta_r) in Pa and k_f (1 + i eta_r) in N/m^2."""

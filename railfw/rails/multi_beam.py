@@ -46,7 +46,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw import params as p
-from railfw.errors import ConfigError
 from railfw.interfaces import Output, RailModel, SectionMatrices, SupportPort
 from railfw.kernels.multi_beam import (
     effective_torsion_constants,
@@ -100,19 +99,6 @@ UIC60_LATERAL_TUNED: dict[str, Any] = {
 }
 
 
-def _flag(params: Mapping[str, Any], key: str, default: bool) -> bool:
-    value = params.get(key, default)
-    if value is None:
-        return default
-    if isinstance(value, bool | np.bool_):
-        return bool(value)
-    if isinstance(value, str) and value.strip().lower() in ("true", "false", "yes", "no", "1", "0"):
-        return value.strip().lower() in ("true", "yes", "1")
-    if isinstance(value, int | np.integer) and value in (0, 1):
-        return bool(value)
-    raise ConfigError(f"rail.{key}", value, "must be true or false")
-
-
 class MultiBeamRail(RailModel):
     """Lateral vibration of a rail: head and foot Timoshenko beams joined by a web of vertical beams.
 
@@ -138,30 +124,30 @@ class MultiBeamRail(RailModel):
     def __init__(self, params: Mapping[str, Any]) -> None:
         super().__init__(params)
         r = "rail"
-        self.youngs = p.positive(params, "E", r, 1e9, 1e13, "Pa")
-        self.shear = p.positive(params, "G", r, 1e9, 1e13, "Pa")
-        self.density = p.positive(params, "density", r, 100.0, 30000.0, "kg/m^3")
+        self.youngs = p.positive(params, "E", r)
+        self.shear = p.positive(params, "G", r)
+        self.density = p.positive(params, "density", r)
         self.loss_factor = p.fraction(params, "loss_factor", r)
-        self.head_area = p.positive(params, "head_area", r, 1e-6, 1e-1, "m^2")
-        self.head_second_moment = p.positive(params, "head_second_moment", r, 1e-12, 1e-3, "m^4")
-        self.head_polar_moment = p.positive(params, "head_polar_moment", r, 1e-12, 1e-3, "m^4")
-        self.head_torsion_constant = p.positive(params, "head_torsion_constant", r, 1e-12, 1e-3, "m^4")
-        self.foot_area = p.positive(params, "foot_area", r, 1e-6, 1e-1, "m^2")
-        self.foot_second_moment = p.positive(params, "foot_second_moment", r, 1e-12, 1e-3, "m^4")
-        self.foot_polar_moment = p.positive(params, "foot_polar_moment", r, 1e-12, 1e-3, "m^4")
-        self.foot_torsion_constant = p.positive(params, "foot_torsion_constant", r, 1e-12, 1e-3, "m^4")
-        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", r, 0.0, 1.0, "")
-        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", r, 0.0, 1.0, "")
-        self.web_area = p.positive(params, "web_area", r, 1e-6, 1e-1, "m^2")
-        self.web_second_moment = p.positive(params, "web_second_moment", r, 1e-12, 1e-3, "m^4/m")
-        self.include_web_torsion = _flag(params, "include_web_torsion", True)
+        self.head_area = p.positive(params, "head_area", r)
+        self.head_second_moment = p.positive(params, "head_second_moment", r)
+        self.head_polar_moment = p.positive(params, "head_polar_moment", r)
+        self.head_torsion_constant = p.positive(params, "head_torsion_constant", r)
+        self.foot_area = p.positive(params, "foot_area", r)
+        self.foot_second_moment = p.positive(params, "foot_second_moment", r)
+        self.foot_polar_moment = p.positive(params, "foot_polar_moment", r)
+        self.foot_torsion_constant = p.positive(params, "foot_torsion_constant", r)
+        self.head_shear_coefficient = p.positive(params, "head_shear_coefficient", r)
+        self.foot_shear_coefficient = p.positive(params, "foot_shear_coefficient", r)
+        self.web_area = p.positive(params, "web_area", r)
+        self.web_second_moment = p.positive(params, "web_second_moment", r)
+        self.include_web_torsion = p.boolean(params, "include_web_torsion", r, default=True)
         if self.include_web_torsion or params.get("web_torsion_constant") is not None:
-            self.web_torsion_constant = p.non_negative(params, "web_torsion_constant", r, 1e-3, "m^4")
+            self.web_torsion_constant = p.non_negative(params, "web_torsion_constant", r)
         else:  # not needed when the head and foot constants already include the web
             self.web_torsion_constant = 0.0
-        self.web_height = p.positive(params, "web_height", r, 1e-3, 1.0, "m")
-        self.head_half_height = p.non_negative(params, "head_half_height", r, 0.5, "m")
-        self.foot_half_height = p.non_negative(params, "foot_half_height", r, 0.5, "m")
+        self.web_height = p.positive(params, "web_height", r)
+        self.head_half_height = p.non_negative(params, "head_half_height", r)
+        self.foot_half_height = p.non_negative(params, "foot_half_height", r)
 
     def complex_moduli(self) -> tuple[complex, complex]:
         """E (1 + i eta_r) and G (1 + i eta_r), Pa."""

@@ -33,12 +33,12 @@ class TimoshenkoRail(RailModel):
 
     def __init__(self, params: Mapping[str, Any]) -> None:
         super().__init__(params)
-        self.youngs = p.positive(params, "E", "rail", 1e9, 1e13, "Pa")
-        self.shear = p.positive(params, "G", "rail", 1e9, 1e13, "Pa")
-        self.density = p.positive(params, "density", "rail", 100.0, 30000.0, "kg/m^3")
-        self.area = p.positive(params, "area", "rail", 1e-5, 1.0, "m^2")
-        self.second_moment = p.positive(params, "second_moment", "rail", 1e-10, 1e-1, "m^4")
-        self.shear_coefficient = p.positive(params, "shear_coefficient", "rail", 0.0, 1.0, "")
+        self.youngs = p.positive(params, "E", "rail")
+        self.shear = p.positive(params, "G", "rail")
+        self.density = p.positive(params, "density", "rail")
+        self.area = p.positive(params, "area", "rail")
+        self.second_moment = p.positive(params, "second_moment", "rail")
+        self.shear_coefficient = p.positive(params, "shear_coefficient", "rail")
         self.loss_factor = p.fraction(params, "loss_factor", "rail")
 
     def complex_moduli(self) -> tuple[complex, complex]:

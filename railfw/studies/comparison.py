@@ -30,6 +30,7 @@ from railfw.interfaces import Study
 from railfw.results import data_array
 from railfw.studies.receptance import ReceptanceStudy
 from railfw.track import EXCITATIONS
+from railfw.validation import validate_keys
 
 __all__ = ["ExcitationComparisonStudy", "DEFAULT_EXCITATIONS"]
 
@@ -66,8 +67,10 @@ class ExcitationComparisonStudy(Study):
 
     name: ClassVar[str] = "excitation_comparison"
     description: ClassVar[str] = "receptance study at mid-span and above a sleeper in one Dataset (2.5.3, 3.5.3)"
+    config_keys: ClassVar[tuple[str, ...]] = (*ReceptanceStudy.config_keys, "excitations")
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        validate_keys(cfg)
         study = cfg["study"]
         excitations = _excitations(study)
         if study.get("excitation") is not None:

@@ -47,7 +47,7 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw import registry
 from railfw.errors import ConfigError, ModelDomainError, PluginError
-from railfw.frequency import frequency_axis
+from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import RailModel, Study
 from railfw.kernels.dispersion import (
     branch_order,
@@ -61,6 +61,7 @@ from railfw.solvers.base import TrackProblem
 from railfw.solvers.continuous import foundation_stiffness
 from railfw.sweep import frequency_chunks
 from railfw.track import build_rail, build_track
+from railfw.validation import validate_keys
 
 __all__ = ["DispersionStudy", "SUPPORTS", "roman"]
 
@@ -76,17 +77,6 @@ def roman(number: int) -> str:
             out.append(letters)
             number -= value
     return "".join(out)
-
-
-def _flag(node: Mapping[str, Any], key: str, default: bool) -> bool:
-    value = node.get(key, default)
-    if value is None:
-        return default
-    if isinstance(value, bool | np.bool_):
-        return bool(value)
-    if isinstance(value, str) and value.strip().lower() in ("true", "false", "yes", "no"):
-        return value.strip().lower() in ("true", "yes")
-    raise ConfigError(f"study.{key}", value, "must be true or false")
 
 
 def _undamped(rail_node: Mapping[str, Any], track_node: Mapping[str, Any]) -> tuple[dict, dict]:
@@ -113,22 +103,25 @@ def _models_with_matrices() -> list[str]:
     return names
 
 
+def _refuse_rail_model(name: str, why: str) -> None:
+    usable = ", ".join(_models_with_matrices()) or "none installed"
+    raise ConfigError(
+        "rail.model", name,
+        f"the dispersion study needs a waveguide rail model: {why}; models with waveguide matrices: {usable}",
+    )
+
+
 def _check_waveguide(rail: RailModel) -> None:
     """Raise a ConfigError naming ``rail.model`` if the model has no waveguide matrices (before computing)."""
-    why = None
     if not rail.has_waveguide_matrices():
-        why = "it provides only a closed-form Green's function, no waveguide matrices (M, D, G, K_R)"
-    else:
-        try:
-            rail.matrices(np.array([2 * np.pi * 100.0]))
-        except ModelDomainError as exc:
-            why = str(exc)
-    if why is not None:
-        usable = ", ".join(_models_with_matrices()) or "none installed"
-        raise ConfigError(
-            "rail.model", rail.name,
-            f"the dispersion study needs a waveguide rail model: {why}; models with waveguide matrices: {usable}",
-        )
+        _refuse_rail_model(rail.name, _NO_MATRICES)
+    try:
+        rail.matrices(np.array([2 * np.pi * 100.0]))
+    except ModelDomainError as exc:
+        _refuse_rail_model(rail.name, str(exc))
+
+
+_NO_MATRICES = "it provides only a closed-form Green's function, no waveguide matrices (M, D, G, K_R)"
 
 
 def _waves(rail: RailModel, problem: TrackProblem | None, omega: NDArray) -> tuple[NDArray, NDArray, NDArray]:
@@ -268,11 +261,19 @@ class DispersionStudy(Study):
 
     name: ClassVar[str] = "dispersion"
     description: ClassVar[str] = "wavenumbers, decay per wave, cut-on frequencies; free or supported rail (2.3, 3.3)"
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "support", "damped", "reference_frequency")
+
+    @classmethod
+    def check_rail_model(cls, rail_cls: type[RailModel]) -> None:
+        """Refuse (before the rail keys are checked) a rail model without waveguide matrices."""
+        if not rail_cls.has_waveguide_matrices():
+            _refuse_rail_model(rail_cls.name, _NO_MATRICES)
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        validate_keys(cfg)
         study = cfg["study"]
         support = p.choice(study, "support", SUPPORTS, "study")
-        damped = _flag(study, "damped", True)
+        damped = p.boolean(study, "damped", "study", default=True)
         frequency = frequency_axis(cfg["frequency"])
         rail_node, track_node = dict(cfg["rail"]), dict(cfg.get("track") or {})
         if not damped:
@@ -280,6 +281,7 @@ class DispersionStudy(Study):
         problem = build_track(rail_node, track_node, "midspan") if support == "supported" else None
         rail = problem.rail if problem is not None else build_rail(rail_node)
         _check_waveguide(rail)
+        warn_outside_validity(rail, frequency)
         label_index = None
         if study.get("reference_frequency") is None:
             ref_index = frequency.size - 1

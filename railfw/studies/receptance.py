@@ -11,7 +11,6 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 from __future__ import annotations
 
 import functools
-import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -21,9 +20,10 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railfw import params as p
+from railfw import validation
 from railfw.analysis import level_db, peaks
 from railfw.errors import ConfigError
-from railfw.frequency import frequency_axis
+from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
@@ -31,13 +31,19 @@ from railfw.results import data_array
 from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
 from railfw.sweep import frequency_chunks, map_chunks
 from railfw.track import build_track
+from railfw.validation import validate_keys
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
 
-log = logging.getLogger(__name__)
-
 #: supports needed beyond the farthest response position (spans) before a response counts as converged
 COVERAGE_MARGIN_SPANS = 10
+#: config key asking for far response positions -> (what it asks for, how to ask for less)
+_COVERAGE_CAUSES = {
+    "study.decay_spans": ("the decay-rate position (study.decay_spans spans from the excitation)",
+                          "lower study.decay_spans"),
+    "study.tdr": ("the EN 15461 track-decay positions (study.tdr=true, 66 bays)", "set study.tdr=false"),
+    "study.positions": ("the farthest of study.positions", "drop far study.positions"),
+}
 
 
 def _solve_chunk(solver: TrackSolver, problem: TrackProblem, positions: NDArray, frequency: NDArray) -> TrackResponse:
@@ -89,22 +95,14 @@ def solve_track(
 
 def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
     raw = study.get("positions") or []
-    try:
-        values = np.asarray(list(raw), dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigError("study.positions", raw, "must be a list of positions in m") from None
+    if isinstance(raw, str | bytes) or not isinstance(raw, list | tuple):
+        raise ConfigError("study.positions", raw, "must be a list of positions in m, e.g. [0.9, 1.8]")
+    if any(isinstance(v, bool) or not isinstance(v, int | float) for v in raw):
+        raise ConfigError("study.positions", list(raw), "must be a flat list of numbers (positions in m)")
+    values = np.asarray(raw, dtype=float)
     if not np.all(np.isfinite(values)) or np.any(np.abs(values) > 1000):
         raise ConfigError("study.positions", list(raw), "positions must be finite, in m, within 1000 m")
     return values
-
-
-def _warn_outside_validity(problem: TrackProblem, frequency: NDArray) -> None:
-    low, high = problem.rail.valid_frequency_range
-    if frequency.min() < low or frequency.max() > high:
-        log.warning(
-            "rail model %r is meant for %g-%g Hz; results at %g-%g Hz lie outside (see its documentation)",
-            problem.rail.name, low, high, frequency.min(), frequency.max(),
-        )
 
 
 @dataclass(frozen=True)
@@ -127,28 +125,31 @@ class ReceptanceStudy(Study):
 
     name: ClassVar[str] = "receptance"
     description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions", "decay_spans", "tdr")
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
         return self.compute(self.prepare(cfg), progress)
 
     def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
         """Validate the whole configuration and assemble the problem; computes nothing."""
+        validate_keys(cfg)
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
         frequency = frequency_axis(cfg["frequency"])
-        n_jobs = p.integer(cfg, "n_jobs", low=-1, high=1024)
+        n_jobs = validation.n_jobs(cfg)
         solver = solver_options(cfg)
-        spans = p.integer(study, "decay_spans", "study", low=1, high=10_000)
-        with_tdr = bool(study.get("tdr", True))
+        spans = p.integer(study, "decay_spans", "study")
+        with_tdr = p.boolean(study, "tdr", "study", default=True)
         decay_distance = spans * problem.spacing
         tdr_x = en15461_positions(problem.spacing) if with_tdr else np.zeros(0)
         requested = _positions(study)
         positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
         if solver["far_field"] == "free":
-            self._check_coverage(problem, positions, with_tdr)
+            self._check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
+                                           "study.positions": requested})
         chosen = solver_for(problem, **solver)  # rejects impossible solver choices
-        _warn_outside_validity(problem, frequency)
+        warn_outside_validity(problem.rail, frequency)
         far_field = solver["far_field"] if problem.support == "discrete" else "none"
         return ReceptancePlan(
             problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field
@@ -170,19 +171,25 @@ class ReceptanceStudy(Study):
         return ds
 
     @staticmethod
-    def _check_coverage(problem: TrackProblem, positions: NDArray, with_tdr: bool) -> None:
+    def _check_coverage(problem: TrackProblem, reaches: Mapping[str, NDArray]) -> None:
+        """Refuse too few supports for the farthest response position, naming the key that asks for it.
+
+        ``reaches``: config key -> the response positions (m) it asks for.
+        """
         if problem.support != "discrete":
             return
-        reach = np.max(np.abs(problem.positions))
-        needed = np.max(np.abs(positions)) + COVERAGE_MARGIN_SPANS * problem.spacing
-        if reach < needed:
+        farthest = {key: float(np.max(np.abs(x))) for key, x in reaches.items() if np.size(x)}
+        cause = max(farthest, key=farthest.__getitem__)
+        distance = farthest[cause]
+        needed = distance + COVERAGE_MARGIN_SPANS * problem.spacing
+        if np.max(np.abs(problem.positions)) < needed:
             minimum = int(np.ceil(2 * needed / problem.spacing)) + 1
-            why = "the EN 15461 positions reach 66 bays" if with_tdr else "the response positions"
+            why, remedy = _COVERAGE_CAUSES[cause]
             raise ConfigError(
                 "track.num_supports",
                 int(problem.positions.size),
-                f"too few supports: {why} ({np.max(np.abs(positions)):.1f} m) need at least {minimum} "
-                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it, set study.tdr=false or "
+                f"too few supports: {why} at {distance:.1f} m needs at least {minimum} "
+                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it, {remedy} or set "
                 "solver.far_field=periodic",
             )
 

@@ -25,6 +25,10 @@ class PadSleeperBallast(SupportLaw):
     name: ClassVar[str] = "pad_sleeper_ballast"
     description: ClassVar[str] = "linear pad-sleeper-ballast, hysteretic damping (eq. 4.14)"
     reference: ClassVar[str] = "Wu, thesis eq. 4.14, 2.37, 3.28"
+    parameter_names: ClassVar[tuple[str, ...]] = (
+        "pad.stiffness", "pad.loss_factor", "pad.rotational_stiffness",
+        "sleeper.mass", "ballast.stiffness", "ballast.loss_factor",
+    )
 
     def dynamic_stiffness(self, omega: NDArray, values: SupportValues, ports: tuple[SupportPort, ...]) -> NDArray:
         fractions, rotational = _port_layout(ports)
