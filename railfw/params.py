@@ -85,10 +85,10 @@ def non_negative(
 
 
 def fraction(params: Mapping[str, Any], key: str, prefix: str = "", high: float | None = None) -> float:
-    """A loss factor or ratio in [0, high] (default: the table's range, at most ``LOSS_FACTOR_MAX``)."""
+    """A loss factor or ratio in [0, high] (default: the table's range, else at most 1)."""
     full = _full(key, prefix)
     if high is None and full not in plausibility.LIMITS:
-        high = plausibility.LOSS_FACTOR_MAX
+        high = plausibility.RAIL_LOSS_FACTOR_MAX
     return non_negative(params, key, prefix, high=high)
 
 

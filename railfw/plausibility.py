@@ -15,12 +15,14 @@ from dataclasses import dataclass
 
 from railfw.errors import ConfigError
 
-__all__ = ["Limit", "LIMITS", "LOSS_FACTOR_MAX", "check", "format_value"]
+__all__ = ["Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value"]
 
 log = logging.getLogger(__name__)
 
-#: upper bound of every loss factor: eta = 2 dissipates more per cycle than any real track material
+#: upper bound of support loss factors (pads, ballast): eta = 2 exceeds any real pad or ballast
 LOSS_FACTOR_MAX = 2.0
+#: upper bound of a rail's loss factor (and of fractions not in the table): steel is far below 1
+RAIL_LOSS_FACTOR_MAX = 1.0
 
 
 @dataclass(frozen=True)
@@ -33,7 +35,7 @@ class Limit:
 
 
 _KAPPA = Limit("", (0.05, 1.0), (0.2, 1.0))
-_LOSS_RAIL = Limit("", (0.0, LOSS_FACTOR_MAX), (0.0, 0.1))
+_LOSS_RAIL = Limit("", (0.0, RAIL_LOSS_FACTOR_MAX), (0.0, 0.1))
 
 #: full config key -> limits; rail keys are shared by every built-in model that reads them
 LIMITS: dict[str, Limit] = {

@@ -53,10 +53,12 @@ _NODE_HINTS = {
 
 
 def _unknown(full: str, value: Any, node_keys: Iterable[str], all_keys: Iterable[str], reader: str) -> ConfigError:
+    """The error for an unknown key, with the closest valid key of its node (else of any node)."""
     node_keys, all_keys = list(node_keys), list(all_keys)
-    close = difflib.get_close_matches(full, node_keys, n=1, cutoff=0.6) or difflib.get_close_matches(
-        full, all_keys, n=1, cutoff=0.75
-    )
+    head, _, rel = full.partition(".")
+    relative = {key.partition(".")[2] if rel else key: key for key in node_keys}
+    close = [relative[c] for c in difflib.get_close_matches(rel or head, list(relative), n=1, cutoff=0.6)]
+    close = close or difflib.get_close_matches(full, all_keys, n=1, cutoff=0.8)
     hint = f"did you mean {close[0]}?" if close else f"valid keys here: {', '.join(sorted(node_keys)) or 'none'}"
     return ConfigError(full, value, f"unknown key, read by no {reader}; {hint} (a typo would otherwise be ignored)")
 
