@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from railfw.errors import ConfigError
 
-__all__ = ["Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value"]
+__all__ = ["Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value", "table_row", "markdown_table"]
 
 log = logging.getLogger(__name__)
 
@@ -107,3 +107,19 @@ def check(key: str, value: float, limit: Limit | None = None) -> None:
     if limit.warn is not None and not limit.warn[0] <= value <= limit.warn[1]:
         log.warning("%s=%s is unusual for a railway track (usually %s); check the value and its units",
                     key, format_value(value), _span(limit.warn, limit.unit))
+
+
+def table_row(limit: Limit) -> tuple[str, str, str]:
+    """(unit, reject outside, warn outside) cells of the docs table for ``limit``."""
+
+    def cell(bounds: tuple[float, float] | None) -> str:
+        return "-" if bounds is None else f"[{format_value(bounds[0])}, {format_value(bounds[1])}]"
+
+    return limit.unit or "-", cell(limit.reject), cell(limit.warn)
+
+
+def markdown_table() -> str:
+    """The table as Markdown (docs/plausibility.md carries it; a test keeps the two equal)."""
+    lines = ["| key | unit | refused outside | warning outside |", "|---|---|---|---|"]
+    lines += [f"| `{key}` | {' | '.join(table_row(limit))} |" for key, limit in LIMITS.items()]
+    return "\n".join(lines)

@@ -68,3 +68,58 @@ def test_duplicate_names_warn_and_keep_the_first(fake_entry_points):
         names = registry.available("rails")
     assert names == ["beam"]
     assert registry.load("rails", "beam").name == "timoshenko"
+
+
+class _Dist:
+    """Stands in for an installed distribution (name and version are all the registry reads)."""
+
+    def __init__(self, name: str, version: str = "1.0") -> None:
+        self.name, self.version = name, version
+
+
+def _entry(name: str, value: str, group: str, dist: str) -> EntryPoint:
+    return EntryPoint(name, value, group)._for(_Dist(dist))
+
+
+@pytest.fixture
+def shadowed(fake_entry_points, monkeypatch):
+    """A third-party package that registers ``timoshenko`` before the built-in does."""
+    monkeypatch.delenv(registry.SHADOWING_ENV, raising=False)
+    fake_entry_points["railfw.rails"] = [
+        _entry("timoshenko", "railfw.rails.multi_beam:MultiBeamRail", "railfw.rails", "evil-rails"),
+        _entry("timoshenko", "railfw.rails.timoshenko:TimoshenkoRail", "railfw.rails", "railfw"),
+        _entry("extra", "railfw.rails.double_timoshenko:DoubleTimoshenkoRail", "railfw.rails", "evil-rails"),
+    ]
+    return fake_entry_points
+
+
+def test_a_third_party_package_cannot_replace_a_builtin(shadowed):
+    with pytest.warns(RuntimeWarning, match="claims the built-in name 'timoshenko'; refused"):
+        names = registry.available("rails")
+    assert names == ["extra", "timoshenko"]
+    assert registry.load("rails", "timoshenko").__name__ == "TimoshenkoRail"
+    assert registry.shadowing("rails") == [("timoshenko", "evil-rails", False)]
+    rows = registry.describe("rails")
+    refused = [row for row in rows if row[2].startswith("REFUSED")]
+    assert refused == [("timoshenko", "evil-rails: railfw.rails.multi_beam:MultiBeamRail",
+                        f"REFUSED (shadows the built-in; set {registry.SHADOWING_ENV}=1 to use it)")]
+    assert ("timoshenko", "railfw: railfw.rails.timoshenko:TimoshenkoRail") in [row[:2] for row in rows]
+
+
+def test_shadowing_a_builtin_needs_the_opt_in(shadowed, monkeypatch):
+    monkeypatch.setenv(registry.SHADOWING_ENV, "1")
+    registry.refresh()
+    with pytest.warns(RuntimeWarning, match="replaces the built-in 'timoshenko'"):
+        assert registry.load("rails", "timoshenko").__name__ == "MultiBeamRail"
+    rows = {name: (source, text) for name, source, text in registry.describe("rails")}
+    assert rows["timoshenko"][0].startswith("evil-rails:") and rows["timoshenko"][1].startswith("SHADOWS")
+    assert registry.shadowing("rails") == [("timoshenko", "evil-rails", True)]
+
+
+def test_plugins_listing_shows_refused_shadowing(shadowed, capsys):
+    from railfw.cli import list_plugins_main
+
+    with pytest.warns(RuntimeWarning):
+        list_plugins_main([])
+    out = capsys.readouterr().out
+    assert "REFUSED (shadows the built-in" in out and "[evil-rails: railfw.rails.multi_beam:MultiBeamRail]" in out
