@@ -9,7 +9,10 @@ import pytest
 import railfw
 import railfw.studies.receptance
 import railfw.sweep
+from railfw import registry, validation
+from railfw.api import resolved_config
 from railfw.errors import ConfigError, PluginError
+from railfw.track import build_rail, build_track
 
 CONF = Path(railfw.CONFIG_DIR)
 
@@ -18,18 +21,50 @@ def _options(group: str) -> list[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
 
 
+#: a rail preset -> the track preset it is meant for (lateral rails need the lateral track)
+_TRACK_OF_RAIL = {"uic60_lateral": "ch3_lateral", "uic60_lateral_iw": "ch3_lateral", "uic60_lateral_tuned": "ch3_lateral"}
+
+
+def _group_overrides(group: str, option: str) -> list[str]:
+    overrides = [f"{group}={option}"]
+    if group == "rail" and option in _TRACK_OF_RAIL:
+        overrides.append(f"track={_TRACK_OF_RAIL[option]}")
+    return overrides
+
+
 @pytest.mark.parametrize("group", ["rail", "track", "study", "tracking"])
-def test_every_group_option_composes(group):
+def test_every_group_option_composes_and_validates(group):
+    """Each preset composes, passes the key check and the run settings, and builds its model."""
     for option in _options(group):
-        cfg = railfw.compose([f"{group}={option}"])
-        assert cfg[group] is not None
+        plain = resolved_config(railfw.compose(_group_overrides(group, option)))
+        validation.validate(plain)
+        if group == "rail":
+            cls = registry.load("rails", plain["rail"]["model"])
+            assert set(plain["rail"]) == {"model", *cls.parameter_names}, f"rail={option} lacks parameters"
+            build_rail(plain["rail"])
+        elif group == "track":
+            law = registry.load("supports", plain["track"]["law"])
+            flat = {f"{node}.{key}" for node in ("pad", "sleeper", "ballast") for key in plain["track"][node]}
+            assert flat == set(law.parameter_names), f"track={option}"
+            build_track(plain["rail"], plain["track"], "midspan")
+        elif group == "study":
+            cls = registry.load("studies", plain["study"]["name"])
+            assert set(plain["study"]) == set(cls.config_keys), f"study={option}"
+        else:
+            assert isinstance(validation.tracking_enabled(plain), bool)
 
 
-@pytest.mark.parametrize("experiment", sorted(str(p.relative_to(CONF / "experiment").with_suffix(""))
-                                              for p in (CONF / "experiment").rglob("*.yaml")))
-def test_every_experiment_composes(experiment):
-    cfg = railfw.compose([f"+experiment={experiment}"])
-    assert cfg.frequency.num > 0
+EXPERIMENTS = sorted(str(p.relative_to(CONF / "experiment").with_suffix("")) for p in (CONF / "experiment").rglob("*.yaml"))
+
+
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_every_experiment_validates(experiment, monkeypatch):
+    """Each thesis preset passes every check before computing: run on a 3-point grid."""
+    cfg = railfw.compose([f"+experiment={experiment}", "n_jobs=1", "frequency.num=3"])
+    plain = resolved_config(cfg)
+    validation.validate(plain)
+    ds = railfw.run_study(plain)
+    assert ds.sizes["frequency"] == 3 and ds.attrs["study"] == plain["study"]["name"]
 
 
 def test_default_is_the_chapter_5_uniform_track():
