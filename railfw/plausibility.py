@@ -10,12 +10,13 @@ are applied by :mod:`railfw.params` before the table.
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 
 from railfw.errors import ConfigError
 
-__all__ = ["Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value", "table_row", "markdown_table"]
+__all__ = [
+    "Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value", "table_row", "markdown_table",
+]
 
 log = logging.getLogger(__name__)
 

@@ -22,7 +22,7 @@ def _options(group: str) -> list[str]:
 
 
 #: a rail preset -> the track preset it is meant for (lateral rails need the lateral track)
-_TRACK_OF_RAIL = {"uic60_lateral": "ch3_lateral", "uic60_lateral_iw": "ch3_lateral", "uic60_lateral_tuned": "ch3_lateral"}
+_TRACK_OF_RAIL = {name: "ch3_lateral" for name in ("uic60_lateral", "uic60_lateral_iw", "uic60_lateral_tuned")}
 
 
 def _group_overrides(group: str, option: str) -> list[str]:
@@ -54,7 +54,8 @@ def test_every_group_option_composes_and_validates(group):
             assert isinstance(validation.tracking_enabled(plain), bool)
 
 
-EXPERIMENTS = sorted(str(p.relative_to(CONF / "experiment").with_suffix("")) for p in (CONF / "experiment").rglob("*.yaml"))
+EXPERIMENTS = sorted(str(p.relative_to(CONF / "experiment").with_suffix(""))
+                     for p in (CONF / "experiment").rglob("*.yaml"))
 
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)

@@ -49,3 +49,37 @@ def test_support_is_passive_and_sleeper_follows_eq_2_19():
     np.testing.assert_allclose(kp * (1 - ratio), (kb - 150.0 * OMEGA**2) * ratio, rtol=1e-12)
     # the support's dynamic stiffness equals the pad force per rail displacement
     np.testing.assert_allclose(z, kp * (1 - ratio), rtol=1e-12)
+
+
+def test_the_law_declares_exactly_the_track_keys_that_are_read():
+    """PadSleeperBallast.parameter_names lists every ``track.*`` value the support values are built from."""
+    from collections.abc import Mapping
+
+    from railfw.track import build_support_values
+
+    read: set[str] = set()
+
+    class Recording(dict):
+        def __init__(self, name, data):
+            super().__init__(data)
+            self.name = name
+
+        def get(self, key, default=None):
+            read.add(f"{self.name}.{key}")
+            return super().get(key, default)
+
+        def __getitem__(self, key):
+            read.add(f"{self.name}.{key}")
+            return super().__getitem__(key)
+
+        def __contains__(self, key):
+            read.add(f"{self.name}.{key}")
+            return super().__contains__(key)
+
+    node = {"pad": Recording("pad", {"stiffness": 68.8e6, "loss_factor": 0.25, "rotational_stiffness": 1e5}),
+            "sleeper": Recording("sleeper", {"mass": 150.0}),
+            "ballast": Recording("ballast", {"stiffness": 151e6, "loss_factor": 0.6})}
+    assert all(isinstance(v, Mapping) for v in node.values())
+    values = build_support_values(node, 3)
+    assert read == set(PadSleeperBallast.parameter_names)
+    np.testing.assert_array_equal(values.pad_rotational_stiffness, [1e5] * 3)
