@@ -15,7 +15,8 @@ from dataclasses import dataclass
 from railfw.errors import ConfigError
 
 __all__ = [
-    "Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value", "table_row", "markdown_table",
+    "Limit", "LIMITS", "LOSS_FACTOR_MAX", "RAIL_LOSS_FACTOR_MAX", "check", "format_value", "table_row",
+    "markdown_table",
 ]
 
 log = logging.getLogger(__name__)
