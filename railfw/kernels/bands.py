@@ -1,6 +1,7 @@
 """One-third-octave bands (IEC 61260-1, base 10) and band averaging of narrow-band spectra.
 
-Exact mid-band frequencies f_m = 1000 * 10^(n/10) Hz, band edges f_m * 10^(+-1/20).
+Exact mid-band frequencies f_m = 1000 * 10^(n/10) Hz, band edges f_m * 10^(+-1/20); a band holds the
+frequencies f with lower <= f < upper. See docs/theory/decay.md#band-averaging.
 """
 
 from __future__ import annotations
@@ -8,7 +9,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["third_octave_bands", "nominal_label", "band_average"]
+__all__ = ["MIN_BAND_POINTS", "third_octave_bands", "nominal_label", "band_counts", "band_average"]
+
+#: fewest narrow-band points for a band average that represents the band (fewer: flagged, not dropped)
+MIN_BAND_POINTS = 3
 
 _NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 
@@ -31,10 +35,19 @@ def nominal_label(centre: float) -> str:
     return f"{nominal:g}"
 
 
+def band_counts(frequency: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.int64]:
+    """Number of narrow-band frequencies (Hz) inside each band [lower, upper), (B,)."""
+    f = np.asarray(frequency, dtype=float)[None, :]
+    low = np.asarray(lower, dtype=float)[:, None]
+    high = np.asarray(upper, dtype=float)[:, None]
+    return ((f >= low) & (f < high)).sum(axis=1)
+
+
 def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.float64]:
     """Mean of ``values`` (..., F) over the narrow-band frequencies inside each band, (..., B).
 
-    Bands without a frequency point give NaN. ``values`` would typically be |A|^2.
+    Bands without a frequency point give NaN (callers drop them, see :func:`band_counts`).
+    ``values`` would typically be |A|^2.
     """
     f = np.asarray(frequency, dtype=float)
     v = np.asarray(values, dtype=float)

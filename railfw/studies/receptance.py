@@ -25,7 +25,7 @@ from railfw.analysis import level_db, peaks
 from railfw.errors import ConfigError
 from railfw.frequency import frequency_axis
 from railfw.interfaces import Study
-from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
+from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.results import data_array
 from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
@@ -258,6 +258,11 @@ class ReceptanceStudy(Study):
 
     @staticmethod
     def _add_tdr(ds: xr.Dataset, frequency: NDArray, positions: NDArray, transfer: NDArray, tdr_x: NDArray) -> None:
+        """EN 15461-style TDR, narrow band and per one-third-octave band (docs/theory/decay.md#band-averaging).
+
+        Only bands holding at least one frequency are kept; ``tdr_points`` counts the frequencies of
+        each band, and a grid that leaves bands empty or under :data:`MIN_BAND_POINTS` is warned about.
+        """
         idx = np.searchsorted(positions, np.round(tdr_x, 9))
         squared = np.abs(transfer[:, idx]) ** 2  # (F, 29)
         ds["tdr_narrowband"] = data_array(
@@ -267,24 +272,44 @@ class ReceptanceStudy(Study):
             "track decay rate, narrow band (EN 15461 positions)",
         )
         centre, lower, upper = third_octave_bands(frequency[0], frequency[-1])
+        counts = band_counts(frequency, lower, upper)
+        keep = counts > 0
+        coarse = int(np.count_nonzero(keep & (counts < MIN_BAND_POINTS)))
+        dropped = int(np.count_nonzero(~keep))
+        if dropped or coarse:
+            log.warning(
+                "tdr: frequency grid too coarse for one-third-octave bands: %d of %d bands hold no frequency "
+                "(dropped), %d of the rest fewer than %d (see tdr_points); raise frequency.num (now %d)",
+                dropped, centre.size, coarse, MIN_BAND_POINTS, frequency.size,
+            )
+        centre, lower, upper, counts = centre[keep], lower[keep], upper[keep], counts[keep]
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
         ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
         ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
         ds["tdr"] = data_array(track_decay_rate(banded, tdr_x), ("band",), "dB/m", "track decay rate (EN 15461 style)")
+        ds["tdr_points"] = data_array(
+            counts, ("band",), "1", f"narrow-band frequencies averaged in the band (< {MIN_BAND_POINTS}: too coarse)"
+        )
 
     def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        """Scalar metrics for tracking; a metric that is undefined (no peak, non-finite data) is omitted."""
         frequency = dataset["frequency"].values
         level = level_db(dataset["receptance"].values)
+        decay = dataset["decay_rate"].values
         found = peaks(frequency, dataset["receptance"].values, prominence_db=1.0)
-        metrics = {
-            "max_receptance_db": float(level.max()),
-            "max_receptance_frequency": float(frequency[np.argmax(level)]),
-            "first_peak_frequency": float(found[0]) if found.size else float("nan"),
-            "mean_decay_rate": float(np.mean(dataset["decay_rate"].values)),
-            "max_decay_rate_frequency": float(frequency[np.argmax(dataset["decay_rate"].values)]),
-        }
+        metrics: dict[str, float] = {}
+        finite_level = np.isfinite(level)
+        if finite_level.any():
+            top = int(np.argmax(np.where(finite_level, level, -np.inf)))
+            metrics["max_receptance_db"] = float(level[top])
+            metrics["max_receptance_frequency"] = float(frequency[top])
+        if found.size:
+            metrics["first_peak_frequency"] = float(found[0])
+        finite_decay = np.isfinite(decay)
+        if finite_decay.any():
+            metrics["mean_decay_rate"] = float(np.mean(decay[finite_decay]))
+            metrics["max_decay_rate_frequency"] = float(frequency[np.argmax(np.where(finite_decay, decay, -np.inf))])
         if "tdr" in dataset:
             for label, value in zip(dataset["band_label"].values, dataset["tdr"].values, strict=True):
-                if np.isfinite(value):
-                    metrics[f"tdr_{label}Hz"] = float(value)
-        return metrics
+                metrics[f"tdr_{label}Hz"] = float(value)
+        return {name: value for name, value in metrics.items() if np.isfinite(value)}
