@@ -23,3 +23,7 @@ class PluginError(RailfwError, LookupError):
 
 class ModelDomainError(RailfwError, ValueError):
     """A model was asked for something outside its domain of validity."""
+
+
+class ResultFileError(RailfwError, OSError):
+    """A result file cannot be read back: not NetCDF, truncated, or its data fail their checksums."""

@@ -1,8 +1,18 @@
-"""Result datasets: the declared schema (SPEC section 10), validation, NetCDF I/O.
+"""Result datasets: the declared schema (README "Results"), validation, NetCDF I/O.
 
 Every data variable carries ``units`` and ``long_name``. Complex variables are written to NetCDF
 as two real variables ``<name>__real`` and ``<name>__imag`` (readable by every NetCDF tool) and
 joined again by :func:`open_result`.
+
+Integrity: :func:`save_result` stores, as the attribute ``railfw_sha256`` of every variable, the
+SHA-256 of its values in a canonical form (little-endian float64 / int64 / uint8, or UTF-8 text, with
+the shape), and one over the global attributes as the global attribute ``railfw_attrs_sha256``.
+:func:`open_result` recomputes them and raises :class:`~railfw.errors.ResultFileError`, naming the
+file and the variable, on a mismatch, on a lone ``__real``/``__imag`` part and on any file it cannot
+read. Files without checksums (older results) open unchecked.
+
+Beside the file, ``<file>.sha256`` holds the SHA-256 of the whole file; where it exists it is checked
+before HDF5 parses the file (some corrupted HDF5 metadata make the HDF5 library loop for ever).
 """
 
 from __future__ import annotations
@@ -16,9 +26,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["data_array", "validate_dataset", "save_result", "open_result", "config_hash", "VARIABLES"]
+from railfw.errors import ResultFileError
 
-#: the fixed result names of SPEC section 10: name -> (dims, units)
+__all__ = ["data_array", "validate_dataset", "save_result", "open_result", "data_checksum", "config_hash", "VARIABLES"]
+
+#: the fixed result names of the public contract (README "Results"): name -> (dims, units)
 VARIABLES: dict[str, tuple[tuple[str, ...], str]] = {
     "receptance": (("frequency",), "m/N"),
     "transfer_receptance": (("position", "frequency"), "m/N"),
@@ -27,6 +39,8 @@ VARIABLES: dict[str, tuple[tuple[str, ...], str]] = {
 }
 
 _REAL, _IMAG = "__real", "__imag"
+#: variable attribute holding the checksum of the variable's values; global one over the attributes
+CHECKSUM_ATTR, ATTRS_CHECKSUM_ATTR = "railfw_sha256", "railfw_attrs_sha256"
 
 
 def data_array(values: Any, dims: tuple[str, ...], units: str, long_name: str, **attrs: Any) -> xr.DataArray:
@@ -61,6 +75,44 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _canonical_bytes(values: Any) -> bytes:
+    """Values in a form independent of the on-disk dtype and byte order: numbers as little-endian
+    float64 (complex: real and imaginary float64), integers int64, booleans uint8, text UTF-8."""
+    a = np.asarray(values)
+    head = f"{a.shape}|".encode()
+    if a.dtype.kind in "fc":
+        data = np.ascontiguousarray(a, dtype="<c16" if a.dtype.kind == "c" else "<f8")
+    elif a.dtype.kind in "iu":
+        data = np.ascontiguousarray(a, dtype="<i8")
+    elif a.dtype.kind == "b":
+        data = np.ascontiguousarray(a, dtype="u1")
+    elif a.dtype.kind in "mM":
+        data = np.ascontiguousarray(a.view("i8"), dtype="<i8")
+    else:
+        return head + "\x00".join(str(v) for v in a.ravel()).encode("utf-8")
+    return head + data.tobytes()
+
+
+def data_checksum(values: Any) -> str:
+    """SHA-256 (hex) of ``values`` in the canonical form of :func:`_canonical_bytes`."""
+    return hashlib.sha256(_canonical_bytes(values)).hexdigest()
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return [_plain(v) for v in value.tolist()]
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _attrs_checksum(attrs: Mapping[str, Any]) -> str:
+    plain = {str(k): _plain(v) for k, v in attrs.items() if k != ATTRS_CHECKSUM_ATTR}
+    return hashlib.sha256(json.dumps(plain, sort_keys=True, default=str).encode()).hexdigest()
+
+
 def save_result(ds: xr.Dataset, path: str | Path) -> Path:
     """Write ``ds`` to NetCDF-4 at ``path``, complex variables split into real and imaginary parts."""
     path = Path(path)
@@ -73,19 +125,82 @@ def save_result(ds: xr.Dataset, path: str | Path) -> Path:
             out[name + _REAL] = var.real.assign_attrs(attrs, complex_part="real")
             out[name + _IMAG] = var.imag.assign_attrs(attrs, complex_part="imag")
             out = out.drop_vars(name)
+    for name in list(out.variables):
+        out[name].attrs = {**out[name].attrs, CHECKSUM_ATTR: data_checksum(out[name].values)}
+    out.attrs = {**out.attrs, ATTRS_CHECKSUM_ATTR: _attrs_checksum(out.attrs)}
     tmp = path.with_suffix(path.suffix + ".part")
     out.to_netcdf(tmp, engine="h5netcdf")
+    digest = _file_sha256(tmp)
+    sidecar = _sidecar(path)
+    sidecar.unlink(missing_ok=True)  # never a stale digest beside a new file
     tmp.replace(path)  # a half-written file never carries the final name
+    sidecar_tmp = sidecar.with_name(sidecar.name + ".part")
+    sidecar_tmp.write_text(f"{digest}  {path.name}\n")
+    sidecar_tmp.replace(sidecar)
     return path
 
 
-def open_result(path: str | Path) -> xr.Dataset:
-    """Read a result written by :func:`save_result`, re-joining complex variables."""
-    ds = xr.load_dataset(path, engine="h5netcdf")
-    for name in [n for n in ds.data_vars if str(n).endswith(_REAL)]:
-        base = str(name)[: -len(_REAL)]
-        if base + _IMAG in ds:
-            attrs = {k: v for k, v in ds[name].attrs.items() if k != "complex_part"}
-            ds[base] = (ds[name] + 1j * ds[base + _IMAG]).assign_attrs(attrs)
-            ds = ds.drop_vars([name, base + _IMAG])
+def _sidecar(path: Path) -> Path:
+    return path.with_name(path.name + ".sha256")
+
+
+def _file_sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def open_result(path: str | Path, verify: bool = True) -> xr.Dataset:
+    """Read a result written by :func:`save_result`, re-joining complex variables.
+
+    ``verify``: check the stored checksums (default). Raises :class:`~railfw.errors.ResultFileError`
+    naming the file (and the variable) when the file cannot be read, fails a checksum or holds only
+    one part of a complex variable.
+    """
+    path = Path(path)
+    sidecar = _sidecar(path)
+    if verify and path.is_file() and sidecar.is_file():
+        expected = sidecar.read_text().split()[:1]
+        if expected and _file_sha256(path) != expected[0]:
+            raise ResultFileError(
+                f"{path}: the file differs from the SHA-256 recorded in {sidecar.name} when it was saved "
+                "(corrupted or edited); open_result(path, verify=False) skips the check"
+            )
+    try:
+        ds = xr.load_dataset(path, engine="h5netcdf")
+    except Exception as exc:  # truncated, not NetCDF/HDF5, unreadable: h5py/OSError/ValueError alike
+        raise ResultFileError(f"{path}: not a readable railfw result file ({type(exc).__name__}: {exc})") from exc
+    if verify:
+        _verify(ds, path)
+    for var in ds.variables.values():
+        var.attrs.pop(CHECKSUM_ATTR, None)
+    ds.attrs.pop(ATTRS_CHECKSUM_ATTR, None)
+    names = {str(n) for n in ds.data_vars}
+    for name in sorted(names):
+        for part, other in ((_REAL, _IMAG), (_IMAG, _REAL)):
+            if name.endswith(part) and name[: -len(part)] + other not in names:
+                raise ResultFileError(
+                    f"{path}: variable {name[: -len(part)]!r} has its {part} part but no {other} part "
+                    "(the file is incomplete or was edited)"
+                )
+    for name in [n for n in names if n.endswith(_REAL)]:
+        base = name[: -len(_REAL)]
+        attrs = {k: v for k, v in ds[name].attrs.items() if k != "complex_part"}
+        ds[base] = (ds[name] + 1j * ds[base + _IMAG]).assign_attrs(attrs)
+        ds = ds.drop_vars([name, base + _IMAG])
     return ds
+
+
+def _verify(ds: xr.Dataset, path: Path) -> None:
+    for name, var in ds.variables.items():
+        stored = var.attrs.get(CHECKSUM_ATTR)
+        if stored is not None and data_checksum(var.values) != stored:
+            raise ResultFileError(
+                f"{path}: variable {str(name)!r} fails its checksum: the data were changed or corrupted "
+                "after saving; open_result(path, verify=False) reads it anyway"
+            )
+    stored = ds.attrs.get(ATTRS_CHECKSUM_ATTR)
+    if stored is not None and _attrs_checksum(ds.attrs) != stored:
+        raise ResultFileError(f"{path}: the global attributes (configuration, versions) fail their checksum")
