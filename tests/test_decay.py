@@ -1,4 +1,4 @@
-"""Decay-rate kernels: the thesis definition and the EN 15461-style track decay rate (SPEC 4.1)."""
+"""Decay-rate kernels: the thesis definition and the EN 15461-style track decay rate (docs/theory/decay.md)."""
 
 from __future__ import annotations
 

@@ -81,7 +81,7 @@ def test_plot_is_written(tmp_path):
 def test_free_double_beam_cuton_frequencies():
     ds = _study("+experiment=thesis/fig2_4")
     cuts = ds["cuton_frequency"].values
-    assert np.any(np.abs(cuts - 5576.0) <= 0.005 * 5576.0)  # SPEC 9: foot flapping, 5576 Hz from the parameters
+    assert np.any(np.abs(cuts - 5576.0) <= 0.005 * 5576.0)  # foot flapping, 5576 Hz from the parameters (docs/validation.md)
     assert cuts[0] == 0.0 and cuts[1] == pytest.approx(5106.5, rel=1e-3) and cuts[3] > 32e3
 
 

@@ -1,7 +1,7 @@
-"""Double Timoshenko beam rail (thesis ch. 2, SPEC 2.2 and 9): matrices, supports, thesis numbers.
+"""Double Timoshenko beam rail (thesis ch. 2; docs/theory/rail_models.md#double-timoshenko-beam): matrices, supports, thesis numbers.
 
 Measured values are printed (``pytest -s``) and recorded as junit properties; the tolerances are
-the framework's claims against numbers read off the thesis's plots (SPEC section 9).
+the framework's claims against numbers read off the thesis's plots (docs/validation.md).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from railfw.solvers.discrete import DiscreteGreenSolver
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
 
 SPACING = 0.6
-#: single Timoshenko beam of the same UIC 60 rail (ch. 6 / SPEC 2.1)
+#: single Timoshenko beam of the same UIC 60 rail (ch. 6; docs/theory/rail_models.md#single-timoshenko-beam)
 SINGLE = dict(E=2.1e11, G=0.77e11, density=7850.0, area=7.69e-3, second_moment=30.55e-6, shear_coefficient=0.4)
 
 
@@ -115,7 +115,7 @@ def test_cuton_frequencies_k0_problem(record_property):
     report(record_property, "cuton_frequencies_hz", [round(float(c), 2) for c in cuts])
     assert cuts[0] == 0.0  # rigid vertical motion of the whole section
     flapping = cuts[2]
-    assert flapping == pytest.approx(5576.0, rel=0.005)  # SPEC 9: 5576 Hz from the parameters
+    assert flapping == pytest.approx(5576.0, rel=0.005)  # 5576 Hz from the parameters (docs/validation.md)
     # closed form: the two masses on k_f, omega^2 = k_f (1/(rho A_h) + 1/(rho A_f))
     rho = UIC60_DOUBLE["density"]
     closed = np.sqrt(5.33e9 * (1 / (rho * 7.09e-3) + 1 / (rho * 0.60e-3))) / (2 * np.pi)

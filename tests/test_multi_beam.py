@@ -1,4 +1,4 @@
-"""Multiple beam model for lateral vibration (thesis ch. 3, App. B/C; SPEC 2.3 and 9).
+"""Multiple beam model for lateral vibration (thesis ch. 3, App. B/C; docs/theory/rail_models.md#multiple-beam-lateral).
 
 Values measured with this implementation (recorded so that regressions show):
 

@@ -1,5 +1,5 @@
 """Thesis presets of chapters 2 and 3 (``+experiment=thesis/fig*``): they compose, run, and their
-headline numbers hold (SPEC section 9; the thesis values are read off its plots).
+headline numbers hold (docs/validation.md; the thesis values are read off its plots).
 
 Values measured with the presets (1 Hz grids where the preset has them; the coarser test grids
 give the same to the grid step):

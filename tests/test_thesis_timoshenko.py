@@ -1,4 +1,4 @@
-"""Thesis numbers for the single Timoshenko track (ch. 5.4, ch. 6.2; SPEC section 9).
+"""Thesis numbers for the single Timoshenko track (ch. 5.4, ch. 6.2; docs/validation.md).
 
 The frequencies the thesis gives are read off its plots; the measured values are recorded in
 docs/validation.md. Each run goes through the public API with the thesis presets.

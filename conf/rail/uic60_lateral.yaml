@@ -1,4 +1,4 @@
-# Multiple beam I (thesis ch. 3.2.4, SPEC 2.3): simplified UIC 60, lateral; web I_w + 10 %.
+# Multiple beam I (thesis ch. 3.2.4; docs/theory/rail_models.md): simplified UIC 60, lateral; web I_w + 10 %.
 # Web-bending cut-ons 1299 and 3632 Hz.
 model: multi_beam
 E: 2.1e11

@@ -1,4 +1,4 @@
-# Multiple beam II (thesis ch. 3.2.4, SPEC 2.3): simplified UIC 60, lateral; web I_w as is.
+# Multiple beam II (thesis ch. 3.2.4; docs/theory/rail_models.md): simplified UIC 60, lateral; web I_w as is.
 # Web-bending cut-ons 1237 and 3460 Hz.
 model: multi_beam
 E: 2.1e11

@@ -1,4 +1,4 @@
-"""Decay rates of vibration along the rail (thesis eq. 2.24, ch. 2.5.4/5.4; SPEC section 4.1).
+"""Decay rates of vibration along the rail (thesis eq. 2.24, ch. 2.5.4/5.4; docs/theory/decay.md).
 
 Pure numpy. Levels are 20 log10 |A|; positions in m from the excitation point.
 """
@@ -23,7 +23,7 @@ EN15461_BAYS = np.array([
     10.5, 12.5, 16.5, 20.5, 24.5, 30.5, 36.5, 42.5, 48.5, 54.5, 66.5,
 ])
 
-#: 10 log10(e): converts the energy integral to dB/m (SPEC 4.1 writes 4.343)
+#: 10 log10(e) = 4.343: converts the energy integral to dB/m (docs/theory/decay.md#track-decay-rate-en-15461)
 _DB_PER_NEPER_POWER = 10 * np.log10(np.e)
 
 
