@@ -298,3 +298,33 @@ def test_rejects_rails_without_waveguide_matrices():
 def test_rejects_unknown_far_field():
     with pytest.raises(ValueError, match="far_field"):
         WaveScatteringSolver(far_field="absorbing")  # type: ignore[arg-type]
+
+
+# --------------------------------------------------------------------------------------------
+# uniform track, periodic far field: the chain covers only the evaluation points
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("layout, count", [(midspan, 80), (above_sleeper, 81), (midspan, 2)],
+                         ids=["midspan-80", "above-sleeper-81", "midspan-2"])
+@pytest.mark.parametrize("rail", [None, TwoBeamRail()], ids=["timoshenko", "two-beam"])
+def test_uniform_periodic_fast_path_equals_the_full_periodic_sweep(layout, count, rail):
+    positions = np.round(np.concatenate([np.linspace(-4.0, 9.0, 27), [0.0, 0.3]]), 6)
+    problem = track(layout(count), rail=rail)
+    fast = WaveScatteringSolver(far_field="periodic").solve(OMEGA, problem, positions)
+    full = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False).solve(OMEGA, problem, positions)
+    assert_same_response(fast, full, tolerance=1e-10)
+
+
+def test_uniform_periodic_fast_path_is_disabled_by_any_perturbation():
+    """A perturbation of 0 keeps the fast path; a real one falls back to the full sweep (same physics)."""
+    z = midspan(40)
+    ballast = np.full(40, 151e6)
+    ballast[3] *= 1.0 + 1e-12
+    positions = np.round(np.linspace(-3.0, 6.0, 10), 6)
+    solver = WaveScatteringSolver(far_field="periodic")
+    assert solver._lattice(z, np.zeros(40, dtype=np.intp), (0.0, 6.0)) is not None
+    assert solver._lattice(z + np.where(np.arange(40) == 5, 1e-6, 0.0), np.zeros(40, dtype=np.intp), (0.0, 6.0)) is None
+    perturbed = solver.solve(OMEGA, track(z, ballast_stiffness=ballast), positions)
+    reference = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False).solve(OMEGA, track(z), positions)
+    assert_same_response(perturbed, reference, tolerance=1e-9)

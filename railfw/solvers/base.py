@@ -64,3 +64,35 @@ class TrackSolver(ABC):
     @abstractmethod
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         """Responses at angular frequencies ``omega`` (F,) rad/s and response ``positions`` (P,) m."""
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Working memory of :meth:`solve` per frequency, bytes (sizes the frequency chunks).
+
+        Default: the dense Green's function superposition, a few (N p)^2 systems and the
+        (P, N) observation matrices.
+        """
+        unknowns = _unknowns(problem)
+        return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
+
+    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Estimated run time of :meth:`solve` per frequency on one core, s (for run-time warnings).
+
+        Default: the dense superposition, an LU solve of size N p plus the Green's function
+        evaluations of the system and of the observations.
+        """
+        unknowns = _unknowns(problem)
+        outputs = len(problem.rail.outputs())
+        return _DENSE_FLOP_COST * (8 / 3 * unknowns**3) + _DENSE_ENTRY_COST * unknowns * (
+            unknowns + num_positions * outputs
+        )
+
+
+#: cost constants of the default :meth:`TrackSolver.seconds_per_frequency` (s per flop / per entry)
+_DENSE_FLOP_COST = 1.0e-9
+_DENSE_ENTRY_COST = 5.0e-8
+
+
+def _unknowns(problem: TrackProblem) -> int:
+    """Unknown port displacements N p of a discrete track (p for a continuous foundation)."""
+    ports = len(problem.rail.support_ports())
+    return problem.positions.size * ports if problem.support == "discrete" else ports

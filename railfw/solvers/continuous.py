@@ -27,3 +27,14 @@ class ContinuousSolver(TrackSolver):
         transfer = green(np.asarray(positions, float), outputs[:, :1], force)[:, :, 0, 0]
         at_ports = green(np.zeros(1), problem.port_matrix(), force)[:, :, :, 0]  # (F, 1, p) at z = 0
         return TrackResponse(point, transfer, at_ports)
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Working memory per frequency, bytes: the waveguide's eigen-decomposition and P projections."""
+        n = int(problem.port_matrix().shape[0])
+        outputs = len(problem.rail.outputs())
+        return 16.0 * (40 * n * n + 4 * (num_positions + 1) * n * (outputs + 1))
+
+    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Estimated run time per frequency, s: one eigen-decomposition of size 2n and P projections."""
+        n = int(problem.port_matrix().shape[0])
+        return 1.0e-8 * (2 * n) ** 3 + 1.0e-8 * (num_positions + 1) * n

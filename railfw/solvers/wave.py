@@ -247,18 +247,25 @@ def _forward_backward(factors: NDArray, gaps: NDArray) -> tuple[NDArray, NDArray
 # --------------------------------------------------------------------------------------------
 
 
-def _cross(sweep: _SweepWaves, stiffness: NDArray, rho: NDArray) -> tuple[NDArray, NDArray]:
-    """Pass a support of port stiffness ``stiffness`` (2, p, p, F), N/m, with ``rho`` (2, n, n, F) outside it.
+def _cross(sweep: _SweepWaves, gains: tuple[NDArray, NDArray], rho: NDArray) -> tuple[NDArray, NDArray]:
+    """Pass a support with ``rho`` (2, n, n, F) outside it.
 
-    Returns Y = (I - w g_b Z)^-1 w (2, p, n, F), the port displacement per incident backward
-    amplitude (m), and rho on the support's inner side, rho + (g_f + rho g_b) Z Y, where
+    ``gains`` = (g_b Z, g_f Z), each (2, n, p, F): the support's port stiffness Z (N/m) times the
+    signed gains. Returns Y = (I - w g_b Z)^-1 w (2, p, n, F), the port displacement per incident
+    backward amplitude (m), and rho on the support's inner side, rho + (g_f Z + rho g_b Z) Y, where
     w = v_b + v_f rho.
     """
+    backward, forward = gains
     w = sweep.shape_backward + _mm(sweep.shape_forward, rho)
-    system = _identity(stiffness.shape[-2]) - _mm(w, _mm(sweep.gain_backward, stiffness))
-    displacement = _solve(system, w)
-    rho_inner = rho + _mm(sweep.gain_forward + _mm(rho, sweep.gain_backward), _mm(stiffness, displacement))
+    displacement = _solve(_identity(backward.shape[-2]) - _mm(w, backward), w)
+    rho_inner = rho + _mm(forward + _mm(rho, backward), displacement)
     return displacement, rho_inner
+
+
+def _gain_tables(sweep: _SweepWaves, stiffness: NDArray) -> tuple[NDArray, NDArray]:
+    """g_b Z and g_f Z of every distinct support row on both sides, each (U + 1, 2, n, p, F)."""
+    rows = stiffness[:, None]  # (U + 1, 1, p, p, F)
+    return _mm(sweep.gain_backward[None], rows), _mm(sweep.gain_forward[None], rows)
 
 
 # --------------------------------------------------------------------------------------------
@@ -463,9 +470,9 @@ class _NodeAmplitudes:
         self.slot[wanted] = np.arange(wanted.size)
         self.values = np.zeros((wanted.size, *shape), dtype=complex)
 
-    def wants(self, node: int) -> bool:
-        """Whether ``node``'s amplitudes are kept."""
-        return bool(self.slot[node] >= 0)
+    def wants(self, nodes: NDArray[np.intp]) -> NDArray[np.bool_]:
+        """Whether each of ``nodes`` (-1: none) is kept."""
+        return (nodes >= 0) & (self.slot[np.clip(nodes, 0, None)] >= 0)
 
     def __setitem__(self, node: int, value: NDArray) -> None:
         if self.slot[node] >= 0:
@@ -493,6 +500,41 @@ class _Probes:
         return cls(at, left, left + 1)
 
 
+#: relative deviation from the mean spacing below which supports count as uniformly spaced
+_LATTICE_TOLERANCE = 1e-10
+
+
+@dataclass(frozen=True)
+class _Lattice:
+    """Uniform track with a periodic far field: the supports the chain needs, and all others' place.
+
+    Every support has the same values and the supports lie on the lattice z_0 + j d. The chain
+    holds the lattice points ``z`` (L,), m, from the one at or left of the leftmost evaluation
+    point (or the excitation) to the one at or right of the rightmost; the periodic far field is
+    the rest of the infinite track. ``offset`` (N,): each problem support's lattice index relative
+    to z[0]. The chain adds one far-field image at each end (:func:`_with_images`), so chain
+    support c sits at lattice offset c - 1.
+    """
+
+    z: NDArray
+    offset: NDArray[np.intp]
+    spacing: float
+
+    @classmethod
+    def of(cls, positions: NDArray, cover: tuple[float, float]) -> _Lattice | None:
+        """The lattice of ``positions`` (N,), m, or None where they are not uniformly spaced."""
+        if positions.size < 2:
+            return None
+        z = np.sort(positions)
+        spacing = float(z[-1] - z[0]) / (z.size - 1)
+        if not spacing > 0 or np.max(np.abs(np.diff(z) - spacing)) > _LATTICE_TOLERANCE * spacing:
+            return None
+        first = int(np.floor((cover[0] - z[0]) / spacing + _LATTICE_TOLERANCE))
+        last = int(np.ceil((cover[1] - z[0]) / spacing - _LATTICE_TOLERANCE))
+        index = np.rint((positions - z[0]) / spacing).astype(np.intp)
+        return cls(z[0] + spacing * np.arange(first, last + 1), index - first, spacing)
+
+
 class WaveScatteringSolver(TrackSolver):
     """Discretely supported rail by wave scattering, O(N) per frequency; drop-in for DiscreteGreenSolver.
 
@@ -505,18 +547,31 @@ class WaveScatteringSolver(TrackSolver):
     tolerance : periodic far field: doubling stops when the product of the norms of the chain's
         two transmission matrices is below this at every frequency.
     max_doublings : at most 2^max_doublings far-field cells, then ModelDomainError.
+    uniform_fast_path : periodic far field on a uniform track (identical support values, uniform
+        spacing): the track is one infinite periodic track whatever N, so the chain holds only the
+        supports spanning the evaluation points and the excitation, and the port displacements of
+        the other supports follow by marching the periodic cell outwards; cost independent of N
+        (but for filling the (F, N, p) port displacements). False: sweep every support (the same
+        result to round-off).
 
     The rail must provide waveguide matrices (:meth:`~railfw.interfaces.RailModel.matrices`);
     other rails raise :class:`~railfw.errors.ModelDomainError` (use DiscreteGreenSolver). With a
     periodic far field, ``port_displacement`` covers the problem's supports only.
     """
 
-    def __init__(self, far_field: FarField = "free", tolerance: float = 1e-14, max_doublings: int = 64) -> None:
+    def __init__(
+        self,
+        far_field: FarField = "free",
+        tolerance: float = 1e-14,
+        max_doublings: int = 64,
+        uniform_fast_path: bool = True,
+    ) -> None:
         if far_field not in ("free", "periodic"):
             raise ValueError(f"far_field={far_field!r}: expected 'free' or 'periodic'")
         self.far_field = far_field
         self.tolerance = tolerance
         self.max_doublings = max_doublings
+        self.uniform_fast_path = uniform_fast_path
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -527,17 +582,55 @@ class WaveScatteringSolver(TrackSolver):
         stiffness, index = _distinct_stiffness(omega, problem)
         z = np.atleast_1d(np.asarray(problem.positions, dtype=float))
         cover = (min(0.0, float(positions.min(initial=0.0))), max(0.0, float(positions.max(initial=0.0))))
-        chain = _Chain.build(z, cover, self.far_field, problem.spacing)
-        distinct = np.append(index[chain.support], stiffness.shape[0] - 1)  # chain support -> Z row; -1: none
+        lattice = self._lattice(z, index, cover)
+        if lattice is None:
+            chain = _Chain.build(z, cover, self.far_field, problem.spacing)
+            distinct = np.append(index[chain.support], stiffness.shape[0] - 1)  # chain support -> Z row; -1: none
+        else:
+            chain = _Chain.build(lattice.z, cover, "periodic", lattice.spacing)
+            distinct = np.append(np.zeros(chain.z.size, dtype=np.intp), stiffness.shape[0] - 1)
 
+        sweep = _SweepWaves.of(waves)
+        gains = _gain_tables(sweep, stiffness)
+        rho = self._outer_reflection(waves, chain, stiffness, distinct)
         point, transfer = _Probes.locate(chain.nodes, np.zeros(1)), _Probes.locate(chain.nodes, positions)
-        right, left, port = self._field(waves, chain, stiffness, distinct, (point, transfer))
+        right, left, port, leaving = _field(waves, sweep, chain, gains, distinct, rho, (point, transfer))
         point_values = _evaluate(waves.output_right, waves.output_left, waves, chain.nodes, right, left, point)
         first_right, first_left = waves.output_right[:1], waves.output_left[:1]
         transfer_values = _evaluate(first_right, first_left, waves, chain.nodes, right, left, transfer)
-        port_displacement = np.empty((z.size, waves.ports, omega.size), dtype=complex)
-        port_displacement[chain.support[chain.real]] = port[chain.real]
+        if lattice is None:
+            port_displacement = np.empty((z.size, waves.ports, omega.size), dtype=complex)
+            port_displacement[chain.support[chain.real]] = port[chain.real]
+        else:
+            row = (gains[0][0, [0, 1]], gains[1][0, [0, 1]])
+            port_displacement = _lattice_ports(waves, sweep, row, rho, leaving, port, lattice)
         return TrackResponse(point_values[:, 0], transfer_values[..., 0], np.moveaxis(port_displacement, -1, 0))
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Working memory per frequency, bytes: the sweep's stored Y (K p n per support) dominates."""
+        n, p, o, rows = _sizes(problem)
+        k = self._chain_size(problem)
+        stored = 2 * k * p * (n + 1) + 4 * rows * n * p + 2 * p * p * rows  # Y, ports, gain tables, Z
+        outputs = 2 * problem.positions.size * p + 6 * num_positions * (o + 1) * n  # port output, evaluation
+        modes = 40 * n * n + 8 * (n * n + 4 * n * p + 2 * o * n)  # eig, inverse, waves, far-field doubling
+        return 16.0 * (stored + outputs + modes)
+
+    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Cost model, s per frequency: stacked small products per sweep step plus the eigen-decomposition."""
+        n, p, _, _ = _sizes(problem)
+        per_step = _WAVE_STEP_COST * (n * n * (n + p) + 8)
+        marching = _WAVE_STEP_COST * problem.positions.size * p
+        return self._chain_size(problem) * per_step + marching + _WAVE_MODES_COST * (2 * n) ** 3
+
+    def _chain_size(self, problem: TrackProblem) -> int:
+        """Upper bound of the number of chain supports (the fast path often needs far fewer)."""
+        return int(problem.positions.size) + 2
+
+    def _lattice(self, z: NDArray, index: NDArray[np.intp], cover: tuple[float, float]) -> _Lattice | None:
+        """The uniform-track lattice where the fast path applies, else None."""
+        if self.far_field != "periodic" or not self.uniform_fast_path or np.any(index != index[:1]):
+            return None
+        return _Lattice.of(z, cover)
 
     def _outer_reflection(
         self, waves: RailWaves, chain: _Chain, stiffness: NDArray, distinct: NDArray[np.intp]
@@ -548,73 +641,129 @@ class WaveScatteringSolver(TrackSolver):
         outermost = stiffness[distinct[[0, chain.z.size - 1]]]
         return _periodic_reflection(waves, outermost, chain.outer_spacings(), self.tolerance, self.max_doublings)
 
-    def _field(
-        self,
-        waves: RailWaves,
-        chain: _Chain,
-        stiffness: NDArray,
-        distinct: NDArray[np.intp],
-        probes: tuple[_Probes, ...],
-    ) -> tuple[_NodeAmplitudes, _NodeAmplitudes, NDArray]:
-        """Sweep both halves inwards, solve at the excitation, back-substitute outwards.
 
-        ``stiffness`` (U + 1, p, p, F): the distinct supports' Z, N/m; ``distinct`` (K + 1,): row of
-        each chain support (last entry: the zero row). Returns the right- and left-going amplitudes
-        leaving the nodes the ``probes`` need, and the port displacements (K, p, F), m/N.
-        """
-        num_nodes, shape = chain.nodes.size, waves.exponents_right.shape
-        right = _NodeAmplitudes(np.concatenate([p.left for p in probes]), num_nodes, shape)
-        left = _NodeAmplitudes(np.concatenate([p.right for p in probes]), num_nodes, shape)
-        outgoing = ((left, right), (right, left))  # per side: (backward, forward) amplitudes
-        sweep = _SweepWaves.of(waves)
-        factors = waves.propagation(chain.lengths)
-        steps, gaps = chain.schedule()
-
-        rho = self._outer_reflection(waves, chain, stiffness, distinct)
-        records: list[_Record] = []
-        for step, gap in zip(steps, gaps, strict=True):
-            keep = any(k >= 0 and outgoing[side][1].wants(k + side) for side, k in enumerate(step))
-            outside, rows = rho, distinct[step]
-            displacement, rho = _cross(sweep, stiffness[rows], rho)
-            records.append(_Record(step, gap, rows, displacement, outside if keep else None))
-            forward, backward = _forward_backward(factors, gap)
-            rho = forward[:, :, None, :] * rho * backward[:, None, :, :]
-
-        right[chain.split], left[chain.split] = at_force = _excitation(waves, rho)
-        port = np.empty((chain.z.size, waves.ports, shape[-1]), dtype=complex)
-        leaving = np.stack(at_force[::-1])  # backward amplitudes leaving the excitation: (left-, right-going)
-        for record in reversed(records):
-            incident = _forward_backward(factors, record.gap)[1] * leaving
-            displacement = _mv(record.displacement, incident)
-            force = _mv(stiffness[record.rows], displacement)
-            leaving = incident + _mv(sweep.gain_backward, force)
-            for side, support in enumerate(record.step):
-                if support < 0:
-                    continue
-                port[support] = displacement[side]
-                backward, forward = outgoing[side]
-                node = support + side  # side 0: support k is node k; side 1: node k + 1
-                backward[node] = leaving[side]
-                if forward.wants(node):
-                    gain = _mv(sweep.gain_forward[side], force[side])
-                    forward[node] = _mv(record.reflection[side], leaving[side]) + gain
-        return right, left, port
+#: cost constants of :meth:`WaveScatteringSolver.seconds_per_frequency`, s per unit (calibrated, one thread)
+_WAVE_STEP_COST = 2.0e-9
+_WAVE_MODES_COST = 1.0e-8
 
 
-@dataclass(frozen=True)
-class _Record:
-    """One sweep step kept for the back-substitution (both sides stacked).
+def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:
+    """(n coordinates, p ports, outputs, distinct support rows + 1) of a problem."""
+    n = int(problem.port_matrix().shape[0])
+    values = problem.values
+    columns = [np.broadcast_to(np.asarray(getattr(values, f.name), dtype=float), (values.count,)) for f in fields(values)]
+    rows = int(np.unique(np.stack(columns, axis=1), axis=0).shape[0]) + 1 if values.count else 1
+    return n, len(problem.rail.support_ports()), len(problem.rail.outputs()), rows
 
-    ``step``, ``gap``, ``rows`` (2,): chain support (-1: none), span index and row of the support's
-    Z per side; ``displacement`` (2, p, n, F): Y of :func:`_cross`, m; ``reflection``
-    (2, n, n, F): rho outside the support, kept only where a probe needs the forward amplitudes.
+
+def _field(
+    waves: RailWaves,
+    sweep: _SweepWaves,
+    chain: _Chain,
+    gains: tuple[NDArray, NDArray],
+    distinct: NDArray[np.intp],
+    rho: NDArray,
+    probes: tuple[_Probes, ...],
+) -> tuple[_NodeAmplitudes, _NodeAmplitudes, NDArray, NDArray]:
+    """Sweep both halves inwards from ``rho`` (2, n, n, F), solve at the excitation, back-substitute outwards.
+
+    ``gains`` (U + 1, 2, n, p, F) each: g_b Z and g_f Z of the distinct supports
+    (:func:`_gain_tables`); ``distinct`` (K + 1,): row of each chain support (last entry: the
+    zero row). Returns the right- and left-going amplitudes leaving the nodes the ``probes`` need,
+    the port displacements (K, p, F), m/N, and the backward amplitudes (2, n, F) leaving the
+    outermost chain support of each side outwards.
+
+    Each step is a few stacked small-matrix operations over all frequencies and both sides; the
+    Python loop runs once per support pair, never per frequency.
     """
+    num_nodes, shape = chain.nodes.size, waves.exponents_right.shape
+    right = _NodeAmplitudes(np.concatenate([p.left for p in probes]), num_nodes, shape)
+    left = _NodeAmplitudes(np.concatenate([p.right for p in probes]), num_nodes, shape)
+    factors = waves.propagation(chain.lengths)  # (2, G, n, F): right-going, left-going
+    steps, gaps = chain.schedule()
+    sides = np.array([0, 1])
+    nodes = np.where(steps >= 0, steps + sides, -1)  # side 0: support k is node k; side 1: node k + 1
+    want_backward = np.stack([left.wants(nodes[:, 0]), right.wants(nodes[:, 1])], axis=1)
+    want_forward = np.stack([right.wants(nodes[:, 0]), left.wants(nodes[:, 1])], axis=1)
+    keep = want_forward.any(axis=1)
+    rows = distinct[steps]  # (S, 2); -1 -> the zero row
+    backward_gain, forward_gain = gains
 
-    step: NDArray[np.intp]
-    gap: NDArray[np.intp]
-    rows: NDArray[np.intp]
-    displacement: NDArray
-    reflection: NDArray | None
+    count, ports = steps.shape[0], waves.ports
+    displacements = np.empty((count, 2, ports, waves.size, shape[-1]), dtype=complex)
+    reflections: dict[int, NDArray] = {}
+    for i in range(count):
+        if keep[i]:
+            reflections[i] = rho
+        step_gains = (backward_gain[rows[i], sides], forward_gain[rows[i], sides])
+        displacements[i], rho = _cross(sweep, step_gains, rho)
+        forward, backward = factors[sides, gaps[i]], factors[1 - sides, gaps[i]]
+        rho = forward[:, :, None, :] * rho * backward[:, None, :, :]
+
+    at_force = _excitation(waves, rho)
+    right[chain.split], left[chain.split] = at_force
+    leaving = np.stack(at_force[::-1])  # backward amplitudes leaving the excitation: (left-, right-going)
+    port_steps = np.empty((count, 2, ports, shape[-1]), dtype=complex)
+    stores = ((left, right), (right, left))  # per side: (backward, forward)
+    for i in range(count - 1, -1, -1):
+        incident = factors[1 - sides, gaps[i]] * leaving
+        displacement = _mv(displacements[i], incident)
+        leaving = incident + _mv(backward_gain[rows[i], sides], displacement)
+        port_steps[i] = displacement
+        for side in np.flatnonzero(want_backward[i] | want_forward[i]):
+            backward, forward = stores[side]
+            backward[nodes[i, side]] = leaving[side]
+            if want_forward[i, side]:
+                gain = _mv(forward_gain[rows[i, side], side], displacement[side])
+                forward[nodes[i, side]] = _mv(reflections[i][side], leaving[side]) + gain
+    port = np.empty((chain.z.size, ports, shape[-1]), dtype=complex)
+    real = steps >= 0
+    port[steps[real]] = port_steps[real]
+    return right, left, port, leaving
+
+
+def _lattice_ports(
+    waves: RailWaves,
+    sweep: _SweepWaves,
+    gains: tuple[NDArray, NDArray],
+    rho: NDArray,
+    leaving: NDArray,
+    port: NDArray,
+    lattice: _Lattice,
+) -> NDArray:
+    """Port displacements (N, p, F), m/N, of every support of a uniform periodic track.
+
+    Chain supports (lattice offsets -1 .. L, chain support c = offset + 1) come from the sweep.
+    Beyond the chain every support has the far field's reflection ``rho`` outside it, so one cell
+    maps the backward amplitudes leaving a support outwards to those leaving the next:
+    a_j = M a_j-1 with M = (I + g_b Z Y) E_b and y_j = Y E_b a_j-1 (Y of :func:`_cross` at
+    ``rho``, E_b the backward propagation over one spacing); ``leaving`` (2, n, F) is a_0 at the
+    chain's outermost supports and the powers of M are applied by doubling (O(log N) products).
+    """
+    chain_size = port.shape[0]
+    response, _ = _cross(sweep, gains, rho)  # (2, p, n, F)
+    factors = waves.propagation(np.array([lattice.spacing]))[:, 0]  # (2, n, F)
+    backward = factors[[1, 0]]  # side 0: left-going, side 1: right-going
+    cell = (_identity(waves.size) + _mm(gains[0], response)) * backward[:, None]
+    observe = response * backward[:, None]
+    out = np.empty((lattice.offset.size, *port.shape[1:]), dtype=complex)
+    inside = (lattice.offset >= -1) & (lattice.offset <= chain_size - 2)
+    out[inside] = port[lattice.offset[inside] + 1]
+    for side, beyond in ((0, -1 - lattice.offset), (1, lattice.offset - (chain_size - 2))):
+        outside = beyond >= 1
+        if np.any(outside):
+            marched = _march(observe[side], cell[side], leaving[side], int(beyond[outside].max()))
+            out[outside] = marched[beyond[outside] - 1]
+    return out
+
+
+def _march(observe: NDArray, cell: NDArray, start: NDArray, count: int) -> NDArray:
+    """observe M^j a for j = 0 .. count - 1: (count, p, F) from observe (p, n, F), M (n, n, F), a (n, F)."""
+    amplitudes, power = start[None], cell[None]
+    while amplitudes.shape[0] < count:
+        amplitudes = np.concatenate([amplitudes, _mv(power, amplitudes)])
+        power = _mm(power, power)
+    return _mv(observe[None], amplitudes[:count])
 
 
 def _excitation(waves: RailWaves, rho: NDArray) -> tuple[NDArray, NDArray]:
