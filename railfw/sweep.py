@@ -1,37 +1,56 @@
 """Frequency-chunked evaluation over joblib worker processes.
 
-The only module that imports joblib. Chunks are fixed by the frequency count and a memory
-budget, never by ``n_jobs``, and every frequency is computed independently, so results are
-identical for any ``n_jobs``. BLAS is held to one thread per process (threadpoolctl): stacked
-small solves are faster that way, and parallelism comes from the processes (ECOSYSTEM.md).
+The only module that imports joblib. Chunking rule (:func:`frequency_chunks`): as few chunks as
+the chosen solver's working memory allows (:data:`MEMORY_BUDGET` per chunk), at least one per
+worker, and about ten for long runs (progress); a serial short run is one chunk, so fixed
+per-chunk costs (the solver's per-support steps, the waves) are paid once. Every frequency is
+computed independently (numerics act per frequency), so results are identical for any
+``n_jobs`` and any chunking (tested bitwise).
+
+BLAS is held to one thread per process: stacked small solves are faster that way, and
+parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
+:class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
+
+Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.sweep``
+logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
 """
 
 from __future__ import annotations
 
+import logging
 import math
 import os
+import sys
+import time
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs"]
+__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "MEMORY_BUDGET"]
 
 T = TypeVar("T")
 
-#: target size (bytes) of the largest per-chunk array
-MEMORY_BUDGET = 64 * 2**20
-#: at most this many chunks' worth of frequencies per chunk when memory allows (progress granularity)
-MIN_CHUNKS = 8
+log = logging.getLogger(__name__)
+
+#: working memory (bytes) of one chunk, per process, as estimated by the solver
+MEMORY_BUDGET = 256 * 2**20
+#: seconds between progress log lines when no progress bar is shown
+PROGRESS_INTERVAL = 10.0
 
 
-def frequency_chunks(num_frequencies: int, bytes_per_frequency: float) -> list[slice]:
-    """Contiguous slices covering ``num_frequencies``, each within :data:`MEMORY_BUDGET`."""
-    by_memory = max(1, int(MEMORY_BUDGET // max(bytes_per_frequency, 1.0)))
-    by_count = max(1, math.ceil(num_frequencies / MIN_CHUNKS))
-    size = min(by_memory, by_count)
-    return [slice(i, min(i + size, num_frequencies)) for i in range(0, num_frequencies, size)]
+def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: int = 1) -> list[slice]:
+    """Contiguous slices covering ``num_frequencies``: the fewest within :data:`MEMORY_BUDGET`, at least ``parts``.
+
+    Chunk sizes differ by at most one frequency (balanced workers).
+    """
+    if num_frequencies <= 0:
+        return []
+    by_memory = max(1, int(MEMORY_BUDGET // max(float(bytes_per_frequency), 1.0)))
+    count = min(num_frequencies, max(int(parts), 1, math.ceil(num_frequencies / by_memory)))
+    bounds = [i * num_frequencies // count for i in range(count + 1)]
+    return [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
 
 def effective_jobs(n_jobs: int) -> int:
@@ -56,11 +75,55 @@ def _inside_worker() -> bool:
     return _CURRENT_DEPTH > 0
 
 
-def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
-    from threadpoolctl import threadpool_limits
+_BLAS: Any = None
 
-    with threadpool_limits(limits=1):
+
+def _blas() -> Any:
+    """This process's threadpoolctl controller, created (BLAS libraries probed) on first use."""
+    global _BLAS
+    if _BLAS is None:
+        from threadpoolctl import ThreadpoolController
+
+        _BLAS = ThreadpoolController()
+    return _BLAS
+
+
+def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
+    with _blas().limit(limits=1):
         return func(chunk)
+
+
+class _Progress:
+    """Progress of a sweep: a tqdm bar on a terminal (``bar=True``), else throttled INFO log lines."""
+
+    def __init__(self, total: int, description: str, bar: bool) -> None:
+        self.total, self.description, self.done = total, description, 0
+        self.start = self.last = time.perf_counter()
+        self.logged = False
+        self.bar: Any = None
+        if bar and total and sys.stderr.isatty():
+            from tqdm.auto import tqdm
+
+            self.bar = tqdm(total=total, desc=description, unit="freq", leave=False)
+
+    def update(self, count: int) -> None:
+        self.done += count
+        if self.bar is not None:
+            self.bar.update(count)
+            return
+        now = time.perf_counter()
+        if now - self.last >= PROGRESS_INTERVAL and self.done < self.total:
+            elapsed = now - self.start
+            remaining = elapsed * (self.total - self.done) / max(self.done, 1)
+            log.info("%s: %d/%d frequencies (%.0f %%), %.0f s elapsed, about %.0f s left",
+                     self.description, self.done, self.total, 100 * self.done / self.total, elapsed, remaining)
+            self.last, self.logged = now, True
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        elif self.logged:
+            log.info("%s: %d frequencies in %.1f s", self.description, self.total, time.perf_counter() - self.start)
 
 
 def map_chunks(
@@ -71,23 +134,21 @@ def map_chunks(
     progress: bool = False,
     description: str = "frequencies",
 ) -> list[T]:
-    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes, with an optional progress bar.
+    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes.
 
-    ``func`` must be picklable (a module-level function or a ``functools.partial`` of one).
+    ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
+    :data:`PROGRESS_INTERVAL` log INFO progress lines. ``func`` must be picklable (a module-level
+    function or a ``functools.partial`` of one).
     """
     jobs = effective_jobs(n_jobs)
-    bar: Any = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(values), desc=description, unit="Hz-pt", leave=False)
+    tracker = _Progress(sum(c.stop - c.start for c in chunks), description, bool(progress))
     results: list[T] = []
     try:
         if jobs == 1 or len(chunks) == 1:
-            for c in chunks:
-                results.append(_run_single_threaded(func, values[c]))
-                if bar is not None:
-                    bar.update(c.stop - c.start)
+            with _blas().limit(limits=1):
+                for c in chunks:
+                    results.append(func(values[c]))
+                    tracker.update(c.stop - c.start)
         else:
             from joblib import Parallel, delayed
 
@@ -95,9 +156,7 @@ def map_chunks(
             outputs = parallel(delayed(_run_single_threaded)(func, np.asarray(values[c])) for c in chunks)
             for c, out in zip(chunks, outputs, strict=True):
                 results.append(out)
-                if bar is not None:
-                    bar.update(c.stop - c.start)
+                tracker.update(c.stop - c.start)
     finally:
-        if bar is not None:
-            bar.close()
+        tracker.close()
     return results

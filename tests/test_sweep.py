@@ -1,14 +1,25 @@
-"""Frequency chunking over processes: no oversubscription, chunks independent of n_jobs, progress."""
+"""Frequency chunking over processes: no oversubscription, chunking rule, identical results, progress."""
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
+import pytest
 from joblib import Parallel, delayed
 
+import railfw.sweep as sweep
 from railfw.sweep import MEMORY_BUDGET, effective_jobs, frequency_chunks, map_chunks
 
 
 def _square(values):
+    return values**2
+
+
+def _slow_square(values):
+    import time
+
+    time.sleep(0.02)
     return values**2
 
 
@@ -17,7 +28,16 @@ def test_chunks_cover_the_axis_and_respect_the_memory_budget():
     assert chunks[0].start == 0 and chunks[-1].stop == 1451
     assert all(a.stop == b.start for a, b in zip(chunks, chunks[1:], strict=False))
     assert max(c.stop - c.start for c in chunks) * 1e6 <= MEMORY_BUDGET
-    assert len(frequency_chunks(1451, 1.0)) >= 8  # progress granularity
+    sizes = [c.stop - c.start for c in chunks]
+    assert max(sizes) - min(sizes) <= 1  # balanced
+
+
+def test_small_serial_runs_are_one_chunk_and_parallel_runs_one_per_worker():
+    assert frequency_chunks(1451, 1e3) == [slice(0, 1451)]
+    two = frequency_chunks(1451, 1e3, parts=2)
+    assert [c.stop - c.start for c in two] == [725, 726]
+    assert len(frequency_chunks(5, 1e3, parts=8)) == 5  # never an empty chunk
+    assert frequency_chunks(0, 1e3) == []
 
 
 def test_inner_sweeps_inside_a_worker_run_serially():
@@ -28,8 +48,57 @@ def test_inner_sweeps_inside_a_worker_run_serially():
 
 def test_map_chunks_is_ordered_and_identical_for_any_job_count(capsys):
     values = np.arange(100.0)
-    chunks = frequency_chunks(values.size, 1.0)
+    chunks = frequency_chunks(values.size, 1.0, parts=8)
     one = np.concatenate(map_chunks(_square, values, chunks, n_jobs=1, progress=True))
     two = np.concatenate(map_chunks(_square, values, chunks, n_jobs=2))
     np.testing.assert_array_equal(one, values**2)
     np.testing.assert_array_equal(two, one)
+
+
+def test_blas_libraries_are_probed_once_per_process(monkeypatch):
+    created = []
+    import threadpoolctl
+
+    class Counting(threadpoolctl.ThreadpoolController):
+        def __init__(self):
+            created.append(1)
+            super().__init__()
+
+    monkeypatch.setattr(threadpoolctl, "ThreadpoolController", Counting)
+    monkeypatch.setattr(sweep, "_BLAS", None)
+    values = np.arange(40.0)
+    for _ in range(3):
+        map_chunks(_square, values, frequency_chunks(values.size, 1.0, parts=4))
+    assert len(created) == 1
+
+
+def test_progress_is_logged_without_a_terminal(monkeypatch, caplog):
+    monkeypatch.setattr(sweep, "PROGRESS_INTERVAL", 0.0)
+    values = np.arange(40.0)
+    with caplog.at_level(logging.INFO, logger="railfw.sweep"):
+        map_chunks(_slow_square, values, frequency_chunks(values.size, 1.0, parts=4), progress=False, description="t")
+    lines = [r.getMessage() for r in caplog.records if r.name == "railfw.sweep"]
+    assert any("10/40 frequencies" in line for line in lines), lines
+    assert lines[-1].startswith("t: 40 frequencies in")
+
+
+@pytest.mark.parametrize("far_field", ["free", "periodic"])
+def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field):
+    from railfw.interfaces import SupportValues
+    from railfw.rails.timoshenko import TimoshenkoRail
+    from railfw.solvers import TrackProblem, WaveScatteringSolver
+    from railfw.studies.receptance import solve_track
+    from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
+
+    rail = TimoshenkoRail({"E": 2.1e11, "G": 0.77e11, "density": 8000.0, "area": 7.69e-3,
+                           "second_moment": 30.55e-6, "shear_coefficient": 0.4, "loss_factor": 0.01})
+    full = lambda value: np.full(30, value, dtype=float)  # noqa: E731
+    values = SupportValues(full(68.8e6), full(0.25), full(150.0), full(151e6), full(0.6), full(0.0))
+    problem = TrackProblem(rail, PadSleeperBallast(), values, (np.arange(30) - 14.5) * 0.6, "discrete", 0.6)
+    frequency = np.linspace(50.0, 1500.0, 301)
+    positions = np.round(np.linspace(0.0, 6.0, 11), 6)
+    solver = WaveScatteringSolver(far_field=far_field)
+    one = solve_track(problem, frequency, positions, n_jobs=1, solver=solver)
+    two = solve_track(problem, frequency, positions, n_jobs=2, solver=solver)
+    for name in ("point", "transfer", "port_displacement"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(two, name))

@@ -74,22 +74,21 @@ class TrackSolver(ABC):
         unknowns = _unknowns(problem)
         return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
 
-    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
-        """Estimated run time of :meth:`solve` per frequency on one core, s (for run-time warnings).
+    def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
+        """Estimated run time of one :meth:`solve` call on ``num_frequencies`` on one core, s (warnings, chunking).
 
-        Default: the dense superposition, an LU solve of size N p plus the Green's function
-        evaluations of the system and of the observations.
+        Default: the dense superposition, Green's function entries O((N p)^2) and one LU of size N p
+        per frequency (constants calibrated on the chapter 5 and double Timoshenko tracks).
         """
         unknowns = _unknowns(problem)
         outputs = len(problem.rail.outputs())
-        return _DENSE_FLOP_COST * (8 / 3 * unknowns**3) + _DENSE_ENTRY_COST * unknowns * (
-            unknowns + num_positions * outputs
-        )
+        entries = unknowns * (unknowns + np.size(positions) * outputs)
+        return num_frequencies * (_DENSE_ENTRY_COST * entries + _DENSE_LU_COST * unknowns**3)
 
 
-#: cost constants of the default :meth:`TrackSolver.seconds_per_frequency` (s per flop / per entry)
-_DENSE_FLOP_COST = 1.0e-9
-_DENSE_ENTRY_COST = 5.0e-8
+#: cost constants of the default :meth:`TrackSolver.estimated_seconds` (s per matrix entry / per (N p)^3)
+_DENSE_ENTRY_COST = 9.0e-8
+_DENSE_LU_COST = 2.0e-10
 
 
 def _unknowns(problem: TrackProblem) -> int:

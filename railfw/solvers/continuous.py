@@ -34,7 +34,7 @@ class ContinuousSolver(TrackSolver):
         outputs = len(problem.rail.outputs())
         return 16.0 * (40 * n * n + 4 * (num_positions + 1) * n * (outputs + 1))
 
-    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
-        """Estimated run time per frequency, s: one eigen-decomposition of size 2n and P projections."""
+    def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
+        """Estimated run time, s: one eigen-decomposition of size 2n and P projections per frequency."""
         n = int(problem.port_matrix().shape[0])
-        return 1.0e-8 * (2 * n) ** 3 + 1.0e-8 * (num_positions + 1) * n
+        return num_frequencies * (1.2e-7 * (2 * n) ** 3 + 1.0e-7 * (np.size(positions) + 1) * n)

@@ -609,22 +609,30 @@ class WaveScatteringSolver(TrackSolver):
     def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
         """Working memory per frequency, bytes: the sweep's stored Y (K p n per support) dominates."""
         n, p, o, rows = _sizes(problem)
-        k = self._chain_size(problem)
-        stored = 2 * k * p * (n + 1) + 4 * rows * n * p + 2 * p * p * rows  # Y, ports, gain tables, Z
-        outputs = 2 * problem.positions.size * p + 6 * num_positions * (o + 1) * n  # port output, evaluation
+        k = self._chain_size(problem, rows)
+        stored = k * p * (n + 2) + 4 * rows * n * p + 2 * p * p * rows  # Y, ports per step, gain tables, Z
+        outputs = 2 * problem.positions.size * p + 6 * num_positions * (o + 1) * n  # port outputs, evaluation
         modes = 40 * n * n + 8 * (n * n + 4 * n * p + 2 * o * n)  # eig, inverse, waves, far-field doubling
         return 16.0 * (stored + outputs + modes)
 
-    def seconds_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
-        """Cost model, s per frequency: stacked small products per sweep step plus the eigen-decomposition."""
-        n, p, _, _ = _sizes(problem)
-        per_step = _WAVE_STEP_COST * (n * n * (n + p) + 8)
-        marching = _WAVE_STEP_COST * problem.positions.size * p
-        return self._chain_size(problem) * per_step + marching + _WAVE_MODES_COST * (2 * n) ** 3
+    def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
+        """Estimated run time of one solve on one core, s: per chain support a fixed cost (the stacked
+        operations' overhead) plus n^2 (n + p) per frequency; per frequency one eigen-decomposition."""
+        n, p, _, rows = _sizes(problem)
+        per_support = _WAVE_STEP_OVERHEAD * (n + 1) + num_frequencies * _WAVE_STEP_COST * (n * n * (n + p) + 5)
+        chain = self._chain_size(problem, rows, np.asarray(positions, dtype=float))
+        marching = num_frequencies * _WAVE_STEP_COST * problem.positions.size * p
+        return chain * per_support + marching + num_frequencies * _WAVE_MODES_COST * (2 * n) ** 3
 
-    def _chain_size(self, problem: TrackProblem) -> int:
-        """Upper bound of the number of chain supports (the fast path often needs far fewer)."""
-        return int(problem.positions.size) + 2
+    def _chain_size(self, problem: TrackProblem, rows: int, positions: NDArray | None = None) -> int:
+        """Supports the sweeps pass (an upper bound without ``positions``), far-field images included."""
+        z = np.atleast_1d(np.asarray(problem.positions, dtype=float))
+        if positions is not None and rows == 2 and self.far_field == "periodic" and self.uniform_fast_path:
+            cover = (min(0.0, float(positions.min(initial=0.0))), max(0.0, float(positions.max(initial=0.0))))
+            lattice = _Lattice.of(z, cover)
+            if lattice is not None:
+                return int(lattice.z.size) + 2
+        return int(z.size) + 2
 
     def _lattice(self, z: NDArray, index: NDArray[np.intp], cover: tuple[float, float]) -> _Lattice | None:
         """The uniform-track lattice where the fast path applies, else None."""
@@ -642,9 +650,11 @@ class WaveScatteringSolver(TrackSolver):
         return _periodic_reflection(waves, outermost, chain.outer_spacings(), self.tolerance, self.max_doublings)
 
 
-#: cost constants of :meth:`WaveScatteringSolver.seconds_per_frequency`, s per unit (calibrated, one thread)
-_WAVE_STEP_COST = 2.0e-9
-_WAVE_MODES_COST = 1.0e-8
+#: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s (calibrated on one thread:
+#: chapter 5, double Timoshenko and multiple beam tracks, N = 200 and 2000, 32 and 1451 frequencies)
+_WAVE_STEP_OVERHEAD = 1.0e-5
+_WAVE_STEP_COST = 8.0e-9
+_WAVE_MODES_COST = 1.2e-7
 
 
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:

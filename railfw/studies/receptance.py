@@ -29,7 +29,7 @@ from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.results import data_array
 from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
-from railfw.sweep import frequency_chunks, map_chunks
+from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
@@ -38,16 +38,24 @@ log = logging.getLogger(__name__)
 
 #: supports needed beyond the farthest response position (spans) before a response counts as converged
 COVERAGE_MARGIN_SPANS = 10
+#: estimated run time (s) above which solve_track warns before starting
+LONG_RUN_WARNING = 60.0
+#: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
+PROGRESS_CHUNKS_AFTER = 10.0
 
 
 def _solve_chunk(solver: TrackSolver, problem: TrackProblem, positions: NDArray, frequency: NDArray) -> TrackResponse:
     return solver.solve(2 * np.pi * frequency, problem, positions)
 
 
-def _bytes_per_frequency(problem: TrackProblem, num_positions: int) -> float:
-    ports = len(problem.rail.support_ports())
-    unknowns = problem.positions.size * ports if problem.support == "discrete" else ports
-    return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
+def _bytes_per_frequency(problem: TrackProblem, num_positions: int, solver: TrackSolver | None = None) -> float:
+    """Working memory per frequency of the solver that will run (default: the problem's), bytes."""
+    return (solver or solver_for(problem)).bytes_per_frequency(problem, num_positions)
+
+
+def _estimated_seconds(solver: TrackSolver, problem: TrackProblem, positions: NDArray, chunks: list[slice]) -> float:
+    """One-core run time of all ``chunks``, s, from the solver's cost model."""
+    return sum(solver.estimated_seconds(problem, positions, c.stop - c.start) for c in chunks)
 
 
 def solver_options(cfg: Mapping[str, Any]) -> dict[str, str]:
@@ -70,18 +78,32 @@ def solve_track(
 ) -> TrackResponse:
     """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
 
-    ``solver``: default :func:`railfw.solvers.solver_for` of the problem.
+    ``solver``: default :func:`railfw.solvers.solver_for` of the problem. Chunks follow the
+    solver's own memory estimate (:func:`railfw.sweep.frequency_chunks`): one per worker for
+    short runs, about ten per worker when the estimated run time exceeds
+    :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated above :data:`LONG_RUN_WARNING` s
+    log a WARNING first.
     """
     solver = solver or solver_for(problem)
-    chunks = frequency_chunks(frequency.size, _bytes_per_frequency(problem, positions.size))
+    jobs = effective_jobs(n_jobs)
+    per_chunk = _bytes_per_frequency(problem, positions.size, solver)
+    chunks = frequency_chunks(frequency.size, per_chunk, jobs)
+    estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
+    if estimate > PROGRESS_CHUNKS_AFTER:
+        chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
+        estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
+    label = f"{problem.rail.name} on {problem.positions.size if problem.support == 'discrete' else 'continuous'} supports"
+    if estimate > LONG_RUN_WARNING:
+        log.warning(
+            "%s, %d frequencies in %d chunks, %s on %d process(es): estimated run time %.0f s", label,
+            frequency.size, len(chunks), type(solver).__name__, jobs, estimate,
+        )
     parts = map_chunks(
-        functools.partial(_solve_chunk, solver, problem, positions),
-        frequency,
-        chunks,
-        n_jobs,
-        progress,
-        description=f"{problem.rail.name} on {problem.support} supports",
+        functools.partial(_solve_chunk, solver, problem, positions), frequency, chunks, jobs, progress,
+        description=label,
     )
+    if len(parts) == 1:
+        return parts[0]
     return TrackResponse(
         *(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement"))
     )
