@@ -64,3 +64,34 @@ class TrackSolver(ABC):
     @abstractmethod
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         """Responses at angular frequencies ``omega`` (F,) rad/s and response ``positions`` (P,) m."""
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Working memory of :meth:`solve` per frequency, bytes (sizes the frequency chunks).
+
+        Default: the dense Green's function superposition, a few (N p)^2 systems and the
+        (P, N) observation matrices.
+        """
+        unknowns = _unknowns(problem)
+        return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
+
+    def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
+        """Estimated run time of one :meth:`solve` call on ``num_frequencies`` on one core, s (warnings, chunking).
+
+        Default: the dense superposition, Green's function entries O((N p)^2) and one LU of size N p
+        per frequency (constants calibrated on the chapter 5 and double Timoshenko tracks).
+        """
+        unknowns = _unknowns(problem)
+        outputs = len(problem.rail.outputs())
+        entries = unknowns * (unknowns + np.size(positions) * outputs)
+        return num_frequencies * (_DENSE_ENTRY_COST * entries + _DENSE_LU_COST * unknowns**3)
+
+
+#: cost constants of the default :meth:`TrackSolver.estimated_seconds` (s per matrix entry / per (N p)^3)
+_DENSE_ENTRY_COST = 9.0e-8
+_DENSE_LU_COST = 2.0e-10
+
+
+def _unknowns(problem: TrackProblem) -> int:
+    """Unknown port displacements N p of a discrete track (p for a continuous foundation)."""
+    ports = len(problem.rail.support_ports())
+    return problem.positions.size * ports if problem.support == "discrete" else ports
