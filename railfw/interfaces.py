@@ -11,10 +11,13 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from railfw.kernels.waveguide import WaveguideModes
 
 __all__ = [
     "GreenFunction", "SectionMatrices", "SupportPort", "RailModel", "SupportLaw", "SupportValues", "Study", "Output",
@@ -78,9 +81,10 @@ class Output:
 class RailModel(ABC):
     """A beam-type rail as a waveguide (SPEC section 2).
 
-    Subclasses set the class variables and implement :meth:`matrices`, :meth:`excitation`,
-    :meth:`outputs` and :meth:`support_ports`. ``outputs()[0]`` is the point receptance
-    observable (rail head, vertical; or top of head, lateral).
+    Subclasses set the class variables and implement :meth:`matrices` (or, in closed form,
+    :meth:`free_waves`), :meth:`excitation`, :meth:`outputs` and :meth:`support_ports`.
+    ``outputs()[0]`` is the point receptance observable (rail head, vertical; or top of head,
+    lateral).
     """
 
     name: ClassVar[str]
@@ -97,28 +101,49 @@ class RailModel(ABC):
     def matrices(self, omega: NDArray) -> SectionMatrices:
         """Mass, D, G and rail stiffness K_R at angular frequencies ``omega`` (rad/s).
 
-        Models with a closed-form Green's function may skip this and override
-        :meth:`green_function` instead (they then have no dispersion or cut-on analysis).
+        Models without waveguide matrices skip this and override :meth:`free_waves` (every
+        solver then works; the dispersion study and a continuous foundation through the generic
+        engine do not) or :meth:`green_function`.
         """
         from railfw.errors import ModelDomainError
 
         raise ModelDomainError(f"rail model {self.name!r} does not provide waveguide matrices")
 
+    def free_waves(self, omega: NDArray) -> WaveguideModes:
+        """Waves of the free rail at ``omega`` (F,) rad/s, split by direction (eq. 2.14-2.17, 2.31).
+
+        Returns :class:`~railfw.kernels.waveguide.WaveguideModes`: n exponents lambda per
+        direction (1/m), wave shapes in q (columns) and modal amplitudes per unit generalised
+        force (rows), such that g(z > 0) = -Phi_R exp(lambda_R z) P_R and
+        g(z < 0) = +Phi_L exp(lambda_L z) P_L. The default eigen-decomposes the state matrix of
+        :meth:`matrices`; a closed-form rail overrides this instead of :meth:`matrices`.
+        """
+        from railfw.errors import ModelDomainError
+        from railfw.kernels.waveguide import waveguide_modes
+
+        if not self.has_waveguide_matrices():
+            raise ModelDomainError(
+                f"rail model {self.name!r} provides neither waveguide matrices nor its free waves"
+            )
+        mats = self.matrices(omega)
+        return waveguide_modes(omega, mats.mass, mats.d2, mats.d1, mats.stiffness)
+
     def green_function(self, omega: NDArray, foundation: NDArray | None = None) -> GreenFunction:
         """Green's function of the free rail, or of the rail on a continuous foundation.
 
         ``foundation`` (F, p, p): per-length dynamic stiffness at the support ports (N/m^2), added
-        to K as B Z B^T (eq. 2.23). The default uses the generic waveguide engine (SPEC section 2).
+        to K as B Z B^T (eq. 2.23), which needs :meth:`matrices` (a rail with waves only overrides
+        this for the supported case). The free rail is built from :meth:`free_waves` (eq. 2.31).
         """
         import functools
 
         from railfw.kernels.waveguide import green_matrix, supported_stiffness, waveguide_modes
 
+        if foundation is None:
+            return functools.partial(green_matrix, self.free_waves(omega))
         mats = self.matrices(omega)
-        stiffness = mats.stiffness
-        if foundation is not None:
-            b = np.stack([port.vector for port in self.support_ports()], axis=1).astype(float)
-            stiffness = supported_stiffness(stiffness, b, foundation)
+        b = np.stack([port.vector for port in self.support_ports()], axis=1).astype(float)
+        stiffness = supported_stiffness(mats.stiffness, b, foundation)
         modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, stiffness)
         return functools.partial(green_matrix, modes)
 
@@ -138,6 +163,11 @@ class RailModel(ABC):
     def has_waveguide_matrices(cls) -> bool:
         """Whether the model gives M, D, G, K_R (else only its own Green's function)."""
         return cls.matrices is not RailModel.matrices
+
+    @classmethod
+    def has_waves(cls) -> bool:
+        """Whether :meth:`free_waves` works: waveguide matrices, or the model's own waves."""
+        return cls.has_waveguide_matrices() or cls.free_waves is not RailModel.free_waves
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.params})"

@@ -30,11 +30,12 @@ def solver_for(
 
     Continuous foundation: :class:`ContinuousSolver`. Discrete supports: ``"wave"`` scattering
     (O(N), ``far_field`` free or periodic), ``"dense"`` Green's function superposition (any rail,
-    finite layout only), ``"auto"``: wave scattering when the rail has waveguide matrices.
+    finite layout only), ``"auto"``: wave scattering when the rail has waves
+    (:meth:`~railfw.interfaces.RailModel.has_waves`: waveguide matrices or closed-form waves).
     """
     if problem.support == "continuous":
         return ContinuousSolver()
-    if name == "wave" or (name == "auto" and problem.rail.has_waveguide_matrices()):
+    if name == "wave" or (name == "auto" and problem.rail.has_waves()):
         return WaveScatteringSolver(far_field=far_field)
     if far_field != "free":
         from railfw.errors import ConfigError

@@ -9,11 +9,22 @@ one dense complex system of size N p per frequency, solved stacked over frequenc
 positions work (random spacing). When the layout, the support values and the projected Green's
 functions are all symmetric about the excitation point the system is folded to its half
 (y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the dense solve.
+
+Round-off floor
+---------------
+The transfer receptance is a sum of O(1) terms (eq. 2.42) of the size of the point receptance, so
+its absolute error is about eps N p |alpha(0)| (measured 1.4-2.4 eps N p on the chapter 5 and 6
+tracks, N = 200, p = 1). Far transfer receptances below that floor (strong decay, e.g. 15 m at
+250-400 Hz on the chapter 6 track) are lost. :func:`roundoff_limited` flags every value whose
+estimated error exceeds 1 % (0.1 dB) and the solver logs a warning naming the positions and
+frequencies; the wave scattering solver has no such floor.
 """
 
 from __future__ import annotations
 
 from typing import Literal
+
+import logging
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,10 +32,43 @@ from numpy.typing import NDArray
 from railfw.interfaces import GreenFunction
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
-__all__ = ["DiscreteGreenSolver", "mirror_index"]
+__all__ = ["DiscreteGreenSolver", "mirror_index", "roundoff_limited"]
+
+log = logging.getLogger(__name__)
 
 #: positions closer than this (m) count as equal when looking for repeated separations
 _POSITION_RESOLUTION = 1e-9
+#: absolute error of the dense transfer receptance in units of eps N p |point| (measured <= 2.4)
+ROUNDOFF_FACTOR = 2.0
+#: relative error of a transfer receptance above which it counts as lost (1 %, about 0.1 dB)
+ROUNDOFF_TOLERANCE = 1e-2
+
+
+def roundoff_limited(point: NDArray, transfer: NDArray, unknowns: int) -> NDArray[np.bool_]:
+    """Transfer receptances (F, P) the dense solve cannot resolve: estimated relative error > 1 %.
+
+    ``point`` (F,) and ``transfer`` (F, P) in m/N; ``unknowns`` N p of the dense system. The error
+    estimate is ROUNDOFF_FACTOR eps N p |point| / |transfer| (module docstring).
+    """
+    floor = ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE
+    return np.abs(transfer) < floor * np.abs(np.asarray(point))[:, None]
+
+
+def _warn_roundoff(omega: NDArray, positions: NDArray, lost: NDArray[np.bool_], unknowns: int) -> None:
+    if not lost.any():
+        return
+    frequency = np.asarray(omega, dtype=float) / (2 * np.pi)
+    where = ", ".join(
+        f"{positions[j]:g} m ({frequency[lost[:, j]].min():.4g}-{frequency[lost[:, j]].max():.4g} Hz)"
+        for j in np.flatnonzero(lost.any(axis=0))
+    )
+    log.warning(
+        "dense solver: transfer receptances at %s lie below its round-off floor (|transfer| / |point| < %.2g, "
+        "relative precision ~%.1g = %g eps N p): they may be wrong by more than 0.1 dB, as may decay rates "
+        "computed from them; use solver.name=wave",
+        where, ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE,
+        ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns, ROUNDOFF_FACTOR,
+    )
 
 
 def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
@@ -92,8 +136,11 @@ class DiscreteGreenSolver(TrackSolver):
 
         support_force = np.einsum("fnpq,fnq->fnp", stiffness, port_disp)  # Z_n y_n, (F, N, p)
         point = self._observe(green, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
-        transfer = self._observe(green, np.asarray(positions, float), z, outputs[:, :1], b, force, support_force)
-        return TrackResponse(point, transfer[..., 0], port_disp)
+        at = np.atleast_1d(np.asarray(positions, float))
+        transfer = self._observe(green, at, z, outputs[:, :1], b, force, support_force)[..., 0]
+        unknowns = z.size * b.shape[1]
+        _warn_roundoff(omega, at, roundoff_limited(point[:, 0], transfer, unknowns), unknowns)
+        return TrackResponse(point, transfer, port_disp)
 
     def _mirror(self, problem, green, b, force, outputs) -> NDArray[np.intp] | None:
         if self.symmetry == "off":

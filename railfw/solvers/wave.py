@@ -70,7 +70,6 @@ from numpy.typing import NDArray
 
 from railfw.errors import ModelDomainError
 from railfw.interfaces import RailModel, SupportValues
-from railfw.kernels.waveguide import waveguide_modes
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
 __all__ = ["WaveScatteringSolver", "RailWaves", "rail_waves"]
@@ -170,26 +169,25 @@ class RailWaves:
 
 
 def rail_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArray, outputs: NDArray) -> RailWaves:
-    """Free-rail waves from the rail's waveguide matrices (eq. 2.11-2.17, 2.31).
+    """Free-rail waves of :meth:`~railfw.interfaces.RailModel.free_waves`, projected (eq. 2.14-2.17, 2.31).
 
     Parameters
     ----------
-    rail : rail model providing :meth:`~railfw.interfaces.RailModel.matrices`.
+    rail : rail model with waves (waveguide matrices, or its own closed-form free waves).
     omega : (F,) angular frequencies, rad/s.
     ports : (n, p) support-port vectors B.
     force : (n,) generalised force f of the unit excitation.
     outputs : (n, o) observables C.
 
-    Raises :class:`~railfw.errors.ModelDomainError` for rails without waveguide matrices.
+    Raises :class:`~railfw.errors.ModelDomainError` for rails without waves.
     """
     try:
-        mats = rail.matrices(omega)
+        modes = rail.free_waves(omega)
     except ModelDomainError as exc:
         raise ModelDomainError(
-            f"the wave scattering solver needs waveguide matrices, which rail model {rail.name!r} does not "
+            f"the wave scattering solver needs the rail's free waves, which rail model {rail.name!r} does not "
             f"provide ({exc}); use DiscreteGreenSolver for this rail"
         ) from exc
-    modes = waveguide_modes(omega, mats.mass, mats.d2, mats.d1, mats.stiffness)
 
     def last(array: NDArray) -> NDArray:
         return np.ascontiguousarray(np.moveaxis(array, 0, -1))

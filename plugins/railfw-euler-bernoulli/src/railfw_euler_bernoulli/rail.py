@@ -23,6 +23,24 @@ fourth root lies in that quarter, found by taking arg(k^4) in (-2pi, 0] and divi
 Passivity: for the undamped free rail g(0) = -(1 + i) / (4 EI k^3), so Im g(0) < 0 as required
 by the e^{+i omega t} convention.
 
+Generalised coordinates q = (u, u') with the work-conjugate generalised forces (F, M): a force on
+u and a moment on the slope u'. A unit moment is the force dipole -delta'(z), so its deflection is
+-g'(z), and the full 2 x 2 Green's function matrix is, with s = sign(z) (s = +1 at z = 0),
+
+    g_uF  = -(i e_p + e_n) / (4 EI k^3),        g_u'F = -s (e_p - e_n) / (4 EI k^2),
+    g_uM  = +s (e_p - e_n) / (4 EI k^2),        g_u'M = (-i e_p + e_n) / (4 EI k),
+
+e_p = exp(-ik|z|), e_n = exp(-k|z|). Its waves (``free_waves``) are the propagating pair
+lambda = -+ik and the near fields lambda = -+k, 2 per direction, with shapes (1, lambda) and modal
+amplitudes per unit (F, M), written in the residue form of the waveguide engine
+g(z > 0) = -Phi_R exp(lambda_R z) P_R, g(z < 0) = +Phi_L exp(lambda_L z) P_L:
+
+    z > 0: lambda_R = (-ik, -k),   P_R = [[ i/(4 EI k^3), -1/(4 EI k^2)],
+                                          [ 1/(4 EI k^3),  1/(4 EI k^2)]],
+    z < 0: lambda_L = (+ik, +k),   P_L = -P_R with the moment column's sign flipped
+                                       = [[-i/(4 EI k^3), -1/(4 EI k^2)],
+                                          [-1/(4 EI k^3),  1/(4 EI k^2)]].
+
 =========  ==================  ==========================================
 symbol     variable            meaning, unit
 =========  ==================  ==========================================
@@ -47,8 +65,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from railfw import params as p
 from railfw.interfaces import GreenFunction, Output, RailModel, SupportPort
+from railfw.kernels.waveguide import WaveguideModes
 
-__all__ = ["EulerBernoulliRail", "bending_wavenumber", "euler_bernoulli_green"]
+__all__ = ["EulerBernoulliRail", "bending_wavenumber", "euler_bernoulli_green", "euler_bernoulli_waves"]
 
 logger = logging.getLogger(__name__)
 
@@ -92,8 +111,50 @@ def _green_of_wavenumber(k: NDArray, separation: ArrayLike, bending_stiffness: c
     return -(1j * np.exp(-1j * k * z) + np.exp(-k * z)) / (4.0 * bending_stiffness * k**3)
 
 
+def _green_matrix_of_wavenumber(k: NDArray, separation: ArrayLike, bending_stiffness: complex) -> NDArray:
+    """The 2 x 2 Green's function matrix of q = (u, u') per unit (F, M), shape (F, P, 2, 2) (module docstring)."""
+    z = np.atleast_1d(np.asarray(separation, dtype=float))[None, :]
+    sign = np.where(z < 0.0, -1.0, 1.0)
+    k = k[:, None]
+    propagating, near = np.exp(-1j * k * np.abs(z)), np.exp(-k * np.abs(z))
+    scale = 1.0 / (4.0 * bending_stiffness * k)
+    out = np.empty((k.shape[0], z.shape[1], 2, 2), dtype=complex)
+    out[..., 0, 0] = -(1j * propagating + near) * scale / k**2
+    out[..., 1, 0] = -sign * (propagating - near) * scale / k
+    out[..., 0, 1] = -out[..., 1, 0]
+    out[..., 1, 1] = (-1j * propagating + near) * scale
+    return out
+
+
+def euler_bernoulli_waves(k: ArrayLike, bending_stiffness: complex) -> WaveguideModes:
+    """Waves of the Euler-Bernoulli beam for wavenumbers k (F,), arg k in (-pi/2, 0] (module docstring).
+
+    q = (u, u'), generalised forces (F, M); exponents in 1/m, amplitudes in 1/N (force) and
+    1/(N m) (moment) per unit wave shape (1, lambda).
+    """
+    k = np.atleast_1d(np.asarray(k, dtype=complex))
+    exponents_right = np.stack([-1j * k, -k], axis=-1)  # (F, 2)
+    exponents_left = -exponents_right
+    force = np.stack([1j * np.ones_like(k), np.ones_like(k)], axis=-1) / (4.0 * bending_stiffness * k[:, None] ** 3)
+    moment = np.stack([-np.ones_like(k), np.ones_like(k)], axis=-1) / (4.0 * bending_stiffness * k[:, None] ** 2)
+    amplitudes_right = np.stack([force, moment], axis=-1)  # (F, wave, generalised force)
+    amplitudes_left = np.stack([-force, moment], axis=-1)
+
+    def shapes(exponents: NDArray) -> NDArray:
+        return np.stack([np.ones_like(exponents), exponents], axis=-2)  # (F, q, wave): columns (1, lambda)
+
+    return WaveguideModes(
+        exponents_right, shapes(exponents_right), amplitudes_right,
+        exponents_left, shapes(exponents_left), amplitudes_left,
+    )
+
+
 class EulerBernoulliRail(RailModel):
-    """Vertical bending of one Euler-Bernoulli beam, q = (u,), with a closed-form Green's function.
+    """Vertical bending of one Euler-Bernoulli beam, q = (u, u'), with closed-form waves and Green's function.
+
+    The closed-form :meth:`free_waves` make every solver work (wave scattering with free or
+    periodic far field, Green's function superposition); there are no waveguide matrices, so the
+    dispersion study is not available.
 
     Parameters (``rail.*``): ``E`` (Pa), ``density`` (kg/m^3), ``area`` (m^2), ``second_moment``
     (m^4), ``loss_factor`` (eta_r, applied to E). The Timoshenko keys ``G`` and
@@ -104,9 +165,9 @@ class EulerBernoulliRail(RailModel):
     """
 
     name: ClassVar[str] = "euler_bernoulli"
-    description: ClassVar[str] = "single Euler-Bernoulli beam, vertical, closed-form Green's function"
+    description: ClassVar[str] = "single Euler-Bernoulli beam, vertical, closed-form waves and Green's function"
     reference: ClassVar[str] = "classical beam Green's function; e.g. Thompson, Railway Noise and Vibration, ch. 3"
-    dof_names: ClassVar[tuple[str, ...]] = ("u",)
+    dof_names: ClassVar[tuple[str, ...]] = ("u", "slope")
     parameter_names: ClassVar[tuple[str, ...]] = ("E", "density", "area", "second_moment", "loss_factor")
     valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, 500.0)
 
@@ -133,37 +194,45 @@ class EulerBernoulliRail(RailModel):
         """rho A, kg/m."""
         return self.density * self.area
 
-    def green_function(self, omega: NDArray, foundation: NDArray | None = None) -> GreenFunction:
-        """Closed-form Green's function; ``foundation`` (F, 1, 1) per-length stiffness at the port, N/m^2."""
+    def wavenumber(self, omega: NDArray, foundation: NDArray | None = None) -> NDArray[np.complex128]:
+        """Bending wavenumber k (F,), arg k in (-pi/2, 0], of k^4 = (m omega^2 - Z) / EI (1/m)."""
         w = np.atleast_1d(np.asarray(omega, dtype=float))
-        if foundation is None:
-            stiffness = None
-        else:
+        bending_stiffness = self.bending_stiffness()
+        k4 = self.mass_per_length() * w**2 / bending_stiffness
+        if foundation is not None:
             foundation = np.asarray(foundation, dtype=complex)
             if foundation.ndim != 3 or foundation.shape[1:] != (1, 1):
                 raise ValueError(f"foundation of shape {foundation.shape} does not fit ({w.size}, 1, 1)")
-            stiffness = np.broadcast_to(foundation[:, 0, 0], w.shape)
+            k4 = k4 - np.broadcast_to(foundation[:, 0, 0], w.shape) / bending_stiffness
+        return bending_wavenumber(k4)
+
+    def free_waves(self, omega: NDArray) -> WaveguideModes:
+        """Closed-form waves of the free rail: lambda = -+ik, -+k (module docstring)."""
+        return euler_bernoulli_waves(self.wavenumber(omega), self.bending_stiffness())
+
+    def green_function(self, omega: NDArray, foundation: NDArray | None = None) -> GreenFunction:
+        """Closed-form Green's function; ``foundation`` (F, 1, 1) per-length stiffness at the port, N/m^2."""
+        wavenumber = self.wavenumber(omega, foundation)  # (F,), once per frequency chunk
         bending_stiffness = self.bending_stiffness()
-        k4 = self.mass_per_length() * w**2 / bending_stiffness
-        if stiffness is not None:
-            k4 = k4 - stiffness / bending_stiffness
-        wavenumber = bending_wavenumber(k4)  # (F,), once per frequency chunk
 
         def green(separation: ArrayLike, outputs: ArrayLike | None = None, inputs: ArrayLike | None = None) -> NDArray:
-            c = np.ones((1, 1)) if outputs is None else np.asarray(outputs)
-            b = np.ones((1, 1)) if inputs is None else np.asarray(inputs)
-            if c.shape[0] != 1 or b.shape[0] != 1:
-                raise ValueError(f"outputs {c.shape} and inputs {b.shape} must have one row (q = (u,))")
-            scalar = _green_of_wavenumber(wavenumber, separation, bending_stiffness)  # (F, P)
-            return scalar[:, :, None, None] * (c[0][:, None] * b[0][None, :])[None, None]
+            c = np.eye(2) if outputs is None else np.asarray(outputs)
+            b = np.eye(2) if inputs is None else np.asarray(inputs)
+            if c.shape[0] != 2 or b.shape[0] != 2:
+                raise ValueError(f"outputs {c.shape} and inputs {b.shape} must have two rows (q = (u, u'))")
+            if not c[1].any() and not b[1].any():  # deflection per force only: the scalar closed form
+                scalar = _green_of_wavenumber(wavenumber, separation, bending_stiffness)  # (F, P)
+                return scalar[:, :, None, None] * (c[0][:, None] * b[0][None, :])[None, None]
+            matrix = _green_matrix_of_wavenumber(wavenumber, separation, bending_stiffness)
+            return np.einsum("ia,fpij,jb->fpab", c, matrix, b)
 
         return green
 
     def excitation(self) -> NDArray:
-        return np.array([1.0])
+        return np.array([1.0, 0.0])
 
     def outputs(self) -> tuple[Output, ...]:
-        return (Output("receptance", np.array([1.0]), "vertical point receptance of the rail"),)
+        return (Output("receptance", np.array([1.0, 0.0]), "vertical point receptance of the rail"),)
 
     def support_ports(self) -> tuple[SupportPort, ...]:
-        return (SupportPort("vertical", np.array([1.0])),)
+        return (SupportPort("vertical", np.array([1.0, 0.0])),)
