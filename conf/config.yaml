@@ -19,7 +19,7 @@ progress: auto      # auto (when stderr is a terminal) | true | false
 
 solver:
   name: auto        # auto | wave (O(N) scattering) | dense (Green's function superposition, any rail)
-  far_field: free   # free: rail unsupported beyond the N supports (thesis) | periodic: supports continue for ever
+  far_field: periodic  # periodic: supports continue for ever (no truncation) | free: none beyond the N (thesis, dense)
   symmetry: auto    # dense solver: fold symmetric problems to half size (auto) or not (off)
 
 paths:

@@ -40,5 +40,8 @@ def solver_for(
     if far_field != "free":
         from railfw.errors import ConfigError
 
-        raise ConfigError("solver.far_field", far_field, "the dense solver models the finite layout only; use free")
+        raise ConfigError(
+            "solver.far_field", far_field,
+            "the dense solver models the finite layout only: add solver.far_field=free (or use solver.name=wave)",
+        )
     return DiscreteGreenSolver(symmetry=symmetry)

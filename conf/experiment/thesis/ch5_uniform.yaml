@@ -7,3 +7,5 @@ frequency:
   start: 50.0
   stop: 1500.0
   num: 1451
+solver:
+  far_field: free       # the thesis's finite layout of N supports

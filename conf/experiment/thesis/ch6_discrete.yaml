@@ -9,3 +9,5 @@ frequency:
   start: 50.0
   stop: 5000.0
   num: 4951
+solver:
+  far_field: free       # the thesis's finite layout of N supports

@@ -23,3 +23,5 @@ frequency:
   stop: 6500.0
   num: 6451              # 1 Hz steps (sharp pinned-pinned and foot-flapping features)
   spacing: linear
+solver:
+  far_field: free       # the thesis's finite layout of N supports

@@ -28,3 +28,5 @@ frequency:
   stop: 5000.0
   num: 400
   spacing: log
+solver:
+  far_field: free       # the thesis's finite layout of N supports

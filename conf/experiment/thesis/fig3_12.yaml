@@ -22,3 +22,5 @@ frequency:
   stop: 5000.0
   num: 4951              # 1 Hz steps (sharp pinned-pinned and cut-on peaks)
   spacing: linear
+solver:
+  far_field: free       # the thesis's finite layout of N supports

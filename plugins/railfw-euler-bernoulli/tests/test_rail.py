@@ -25,10 +25,11 @@ FREQUENCIES = np.array([1.0, 10.0, 50.0, 100.0, 300.0, 1000.0, 3000.0, 5000.0])
 PASSIVE_FOUNDATION = 7.3e7 * (1 + 0.3j)  # N/m^2, pad and ballast in series per metre, with loss
 
 
+DEFLECTION = np.array([[1.0], [0.0]])  # q = (u, u'): deflection observable, unit force
+
+
 def _green(rail: EulerBernoulliRail, omega, separation, foundation=None):
-    return rail.green_function(omega, foundation)(np.asarray(separation, float), np.ones((1, 1)), np.ones((1, 1)))[
-        ..., 0, 0
-    ]
+    return rail.green_function(omega, foundation)(np.asarray(separation, float), DEFLECTION, DEFLECTION)[..., 0, 0]
 
 
 # --- (1) registration ------------------------------------------------------------------------------
@@ -44,16 +45,17 @@ def test_entry_point_registers_the_class():
 
 def test_interface_vectors():
     rail = EulerBernoulliRail(RAIL)
-    assert rail.dof_names == ("u",)
-    np.testing.assert_array_equal(rail.excitation(), [1.0])
+    assert rail.dof_names == ("u", "slope")
+    np.testing.assert_array_equal(rail.excitation(), [1.0, 0.0])
     (out,) = rail.outputs()
     assert out.name == "receptance" and out.units == "m/N"
-    np.testing.assert_array_equal(out.vector, [1.0])
+    np.testing.assert_array_equal(out.vector, [1.0, 0.0])
     (port,) = rail.support_ports()
     assert port.name == "vertical" and port.kind == "translational"
-    np.testing.assert_array_equal(port.vector, [1.0])
+    np.testing.assert_array_equal(port.vector, [1.0, 0.0])
     with pytest.raises(ModelDomainError):
         rail.matrices(np.array([1.0]))
+    assert rail.has_waves() and not rail.has_waveguide_matrices()
 
 
 # --- (2) closed form: branch, ODE, inverse Fourier transform --------------------------------------------
@@ -224,16 +226,60 @@ def test_projection_shapes():
     rail = EulerBernoulliRail(RAIL)
     omega = 2 * np.pi * np.array([100.0, 200.0, 300.0])
     green = rail.green_function(omega)
-    out = green(np.array([0.0, 0.6]), np.array([[1.0, 2.0]]), np.array([[1.0, -1.0, 0.5]]))
+    out = green(np.array([0.0, 0.6]), np.array([[1.0, 2.0], [0.0, 0.0]]), np.array([[1.0, -1.0, 0.5], [0.0, 0.0, 0.0]]))
     assert out.shape == (3, 2, 2, 3) and out.dtype == complex
     scalar = out[:, :, 0, 0]
     np.testing.assert_allclose(out, scalar[..., None, None] * np.outer([1.0, 2.0], [1.0, -1.0, 0.5]))
-    assert green(np.zeros(1)).shape == (3, 1, 1, 1)  # identity projections by default
+    full = green(np.array([0.0, 0.6]))  # identity projections by default
+    assert full.shape == (3, 2, 2, 2)
+    np.testing.assert_allclose(full[..., 0, 0], scalar)
+    with pytest.raises(ValueError, match="two rows"):
+        green(np.zeros(1), np.ones((1, 1)), np.ones((1, 1)))
     with pytest.raises(ValueError, match="foundation"):
         rail.green_function(omega, np.zeros((3, 2, 2)))
 
 
-# --- (5) parameters --------------------------------------------------------------------------------------
+# --- (5) closed-form waves ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("loss_factor", [0.0, 0.01, 0.3])
+def test_waves_rebuild_the_closed_form_green_matrix(loss_factor):
+    """The waves through the engine's residue sum (green_matrix) equal the closed form, all four entries.
+
+    Measured: <= 6e-16 of the largest entry per frequency.
+    """
+    from railfw.kernels.waveguide import green_matrix
+
+    rail = EulerBernoulliRail(dict(RAIL, loss_factor=loss_factor))
+    omega = 2 * np.pi * np.array([1.0, 50.0, 300.0, 1000.0, 5000.0])
+    z = np.array([-7.3, -0.6, -1e-3, 0.0, 1e-3, 0.6, 3.1, 15.0])
+    closed = rail.green_function(omega)(z)
+    from_waves = green_matrix(rail.free_waves(omega), z)
+    scale = np.abs(closed).max(axis=(1, 2, 3), keepdims=True)
+    assert np.all(np.abs(from_waves - closed) <= 1e-13 * scale)
+    # per entry where it does not vanish (g_u'F and g_uM are zero at z = 0)
+    nonzero = np.abs(closed) > 1e-6 * scale
+    assert np.max(np.abs(from_waves - closed)[nonzero] / np.abs(closed)[nonzero]) <= 1e-10
+
+
+def test_waves_are_outgoing_and_the_green_matrix_is_reciprocal():
+    rail = EulerBernoulliRail(RAIL)
+    omega = 2 * np.pi * FREQUENCIES
+    modes = rail.free_waves(omega)
+    assert np.all(modes.exponents_right.real < 0) and np.all(modes.exponents_left.real > 0)
+    np.testing.assert_allclose(modes.exponents_left, -modes.exponents_right)
+    k = rail.wavenumber(omega)
+    np.testing.assert_allclose(k**4 * rail.bending_stiffness(), MASS * omega**2, rtol=1e-12)
+    z = np.array([0.3, 1.1, 4.0])
+    g = rail.green_function(omega)
+    # g_ij(z) = g_ji(-z); the slope per force is the derivative of the deflection per force
+    np.testing.assert_allclose(g(z), np.swapaxes(g(-z), -1, -2), rtol=1e-12)
+    h = 1e-6
+    slope = (g(z + h)[..., 0, 0] - g(z - h)[..., 0, 0]) / (2 * h)
+    np.testing.assert_allclose(g(z)[..., 1, 0], slope, rtol=1e-6)
+
+
+# --- (6) parameters --------------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize(
