@@ -79,3 +79,57 @@ def test_continuous_and_discrete_agree_at_low_frequency():
     # up to the pinned-pinned region the continuous model sits between mid-span and above-sleeper results
     band = FREQ <= 900
     assert np.abs(0.5 * (to_mid + to_above)[band]).max() < 2.0  # the discrete pad resonance sits ~4 % lower
+
+
+# --- round-off floor of the dense sum -------------------------------------------------------------------
+
+
+def _dense_study(caplog, overrides):
+    import logging
+
+    import railfw
+
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="railfw.solvers.discrete"):
+        ds = railfw.run_study(railfw.compose([*overrides, "solver.name=dense", "n_jobs=1"]))
+    return ds, [r.getMessage() for r in caplog.records if r.name == "railfw.solvers.discrete"]
+
+
+def test_roundoff_warning_on_the_chapter6_dense_track(caplog):
+    """Chapter 6 discrete track, dense: the 15 m transfer (decay rate) near 300 Hz is below the floor."""
+    _, messages = _dense_study(caplog, ["+experiment=thesis/ch6_discrete", "frequency.start=250",
+                                        "frequency.stop=400", "frequency.num=16"])
+    assert messages
+    text = " ".join(messages)
+    assert "15 m" in text and "solver.name=wave" in text
+
+
+def test_no_roundoff_warning_on_the_chapter5_defaults(caplog):
+    """Chapter 5 track (defaults), dense: the decay-rate position (15 m) is resolved everywhere.
+
+    With the EN 15461 positions the far ones (>= 21.6 m) are lost below ~250 Hz (measured up to
+    140 dB off at 39.6 m, 50 Hz) and named; the 15 m position never is.
+    """
+    low = ["solver.far_field=free", "frequency.stop=400", "frequency.num=36"]
+    _, messages = _dense_study(caplog, [*low, "study.tdr=false"])
+    assert messages == []
+    _, messages = _dense_study(caplog, low)
+    text = " ".join(messages)
+    assert "39.6 m" in text and " 15 m" not in text and "(50-" in text
+
+
+def test_roundoff_flag_matches_the_wave_solver():
+    """Every value the floor does not flag agrees with the wave sweep to 0.1 dB; every value off by more is flagged."""
+    from railfw.solvers import WaveScatteringSolver
+    from railfw.solvers.discrete import roundoff_limited
+
+    problem = make_problem(CH6_RAIL, CH6_SUPPORT, count=200)
+    omega = 2 * np.pi * np.arange(50.0, 1001.0, 25.0)
+    at = np.array([3.0, 9.0, 15.0, 21.6, 30.0])
+    dense = DiscreteGreenSolver().solve(omega, problem, at)
+    wave = WaveScatteringSolver().solve(omega, problem, at)
+    error = np.abs(level_db(dense.transfer) - level_db(wave.transfer))
+    lost = roundoff_limited(dense.point[:, 0], dense.transfer, problem.positions.size)
+    assert lost.any() and not lost.all()
+    assert np.max(error[~lost]) <= 0.1
+    assert np.all(lost[error > 0.1])

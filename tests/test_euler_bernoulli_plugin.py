@@ -1,7 +1,7 @@
 """The third-party Euler-Bernoulli rail plugin (plugins/railfw-euler-bernoulli) inside railfw.
 
 Skipped unless the plugin is installed (``pip install -e plugins/railfw-euler-bernoulli``). Checks
-discovery through the registry, the comparison with the built-in Timoshenko rail on the chapter-6
+discovery through the registry, its closed-form waves through the wave scattering solver, the comparison with the built-in Timoshenko rail on the chapter-6
 track (discrete and continuous), passivity and symmetry through the solvers. The closed form on its
 own (ODE, inverse Fourier transform, branch, parameter errors) is covered by the plugin's tests.
 """
@@ -19,7 +19,14 @@ from railfw import registry  # noqa: E402
 from railfw.interfaces import SectionMatrices, SupportValues  # noqa: E402
 from railfw.kernels.timoshenko import timoshenko_section  # noqa: E402
 from railfw.rails.timoshenko import TimoshenkoRail  # noqa: E402
-from railfw.solvers import ContinuousSolver, DiscreteGreenSolver, TrackProblem  # noqa: E402
+from railfw.solvers import (  # noqa: E402
+    ContinuousSolver,
+    DiscreteGreenSolver,
+    TrackProblem,
+    WaveScatteringSolver,
+    solver_for,
+)
+from railfw.track import support_positions  # noqa: E402
 from railfw.solvers.continuous import foundation_stiffness  # noqa: E402
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast  # noqa: E402
 
@@ -217,7 +224,7 @@ def test_discrete_folding_and_symmetry(euler_bernoulli):
     omega = 2 * np.pi * frequencies
     green = rail.green_function(omega)
     z = np.linspace(0.0, 12.0, 25)
-    unit = np.ones((1, 1))
+    unit = np.array([[1.0], [0.0]])  # q = (u, u'): deflection per force
     np.testing.assert_array_equal(green(z, unit, unit), green(-z, unit, unit))
     at = np.array([-1.5, -0.3, 0.3, 1.5])
     folded = DiscreteGreenSolver().solve(omega, _problem(rail, "discrete"), at)
@@ -225,3 +232,71 @@ def test_discrete_folding_and_symmetry(euler_bernoulli):
     np.testing.assert_allclose(folded.point, full.point, rtol=1e-10)
     np.testing.assert_allclose(folded.transfer, full.transfer, rtol=1e-9, atol=1e-22)
     np.testing.assert_allclose(full.transfer, full.transfer[:, ::-1], rtol=1e-9, atol=1e-22)
+
+
+# --- (5) closed-form waves: the wave scattering solver --------------------------------------------------
+
+
+def _uniform_problem(rail, count: int, excitation: str) -> TrackProblem:
+    z = support_positions(count, SPACING, excitation)
+    values = SupportValues(*(np.full(z.size, v[0]) for v in VALUES.__dict__.values()))
+    return TrackProblem(rail, PadSleeperBallast(), values, z, "discrete", SPACING)
+
+
+@pytest.mark.parametrize("excitation", ["midspan", "sleeper"])
+def test_wave_solver_equals_dense_solver(euler_bernoulli, excitation):
+    """Free far field: the same finite layout by wave scattering and by the dense superposition.
+
+    Measured: point 5e-14, port displacements 6e-14 relative; transfer receptances 6e-12 relative
+    where |transfer| > 1e-3 |point| and everywhere within 4e-14 |point| (the dense round-off floor).
+    """
+    problem = _uniform_problem(euler_bernoulli(RAIL), N_SUPPORTS, excitation)
+    assert isinstance(solver_for(problem), WaveScatteringSolver)  # auto: the rail has waves
+    omega = 2 * np.pi * np.linspace(10.0, 3000.0, 120)
+    at = np.array([-2.1, 0.3, 1.5, 6.0, 12.0])
+    dense = DiscreteGreenSolver().solve(omega, problem, at)
+    wave = WaveScatteringSolver().solve(omega, problem, at)
+    np.testing.assert_allclose(wave.point, dense.point, rtol=1e-10)
+    scale = np.abs(dense.port_displacement).max()
+    np.testing.assert_allclose(wave.port_displacement, dense.port_displacement, rtol=1e-8, atol=1e-12 * scale)
+    point = np.abs(dense.point[:, :1])
+    resolved = np.abs(wave.transfer) > 1e-3 * point
+    assert resolved.mean() > 0.5
+    relative = np.abs(wave.transfer - dense.transfer) / np.abs(wave.transfer)
+    assert np.max(relative[resolved]) <= 1e-8
+    assert np.max(np.abs(wave.transfer - dense.transfer) / point) <= 1e-12
+
+
+def test_periodic_far_field(euler_bernoulli):
+    """Periodic far field: independent of N (4 vs 160 supports, uniform) and close to the free layout of N = 400."""
+    omega = 2 * np.pi * np.linspace(20.0, 1500.0, 75)
+    rail = euler_bernoulli(RAIL)
+
+    def solve(count: int, far_field: str):
+        problem = _uniform_problem(rail, count, "midspan")
+        return WaveScatteringSolver(far_field=far_field).solve(omega, problem, np.array([3.0]))
+
+    short, long = solve(4, "periodic"), solve(160, "periodic")
+    np.testing.assert_allclose(short.point, long.point, rtol=1e-8)
+    np.testing.assert_allclose(short.transfer, long.transfer, rtol=1e-8)
+    free = solve(400, "free")
+    assert np.max(np.abs(_db(free.point[:, 0], long.point[:, 0]))) <= 0.05
+    assert np.all(long.point[:, 0].imag < 0)
+
+
+def test_wave_solver_on_the_track_through_the_study(euler_bernoulli):
+    """The receptance study with rail.model=euler_bernoulli runs the wave solver by default (periodic)."""
+    import railfw
+
+    cfg = railfw.compose(["rail=uic60_timoshenko", "rail.model=euler_bernoulli", "frequency.num=30", "n_jobs=1",
+                          "frequency.stop=500"])
+    ds = railfw.run_study(cfg)
+    assert ds.attrs["solver"] == "WaveScatteringSolver" and ds.attrs["far_field"] == "periodic"
+    dense = railfw.run_study(railfw.compose(["rail=uic60_timoshenko", "rail.model=euler_bernoulli",
+                                             "frequency.num=30", "n_jobs=1", "frequency.stop=500",
+                                             "solver.name=dense", "solver.far_field=free", "study.tdr=false"]))
+    free = railfw.run_study(railfw.compose(["rail=uic60_timoshenko", "rail.model=euler_bernoulli",
+                                            "frequency.num=30", "n_jobs=1", "frequency.stop=500",
+                                            "solver.far_field=free", "study.tdr=false"]))
+    np.testing.assert_allclose(free.receptance, dense.receptance, rtol=1e-10)
+    assert np.all(np.isfinite(ds.tdr_narrowband))
