@@ -1,8 +1,9 @@
 """The third-party Euler-Bernoulli rail plugin (plugins/railfw-euler-bernoulli) inside railfw.
 
 Skipped unless the plugin is installed (``pip install -e plugins/railfw-euler-bernoulli``). Checks
-discovery through the registry, its closed-form waves through the wave scattering solver, the comparison with the built-in Timoshenko rail on the chapter-6
-track (discrete and continuous), passivity and symmetry through the solvers. The closed form on its
+discovery through the registry, the comparison with the built-in Timoshenko rail on the chapter-6
+track (discrete and continuous), passivity and symmetry through the solvers, and its closed-form
+waves through the wave scattering solver (against the dense solver, periodic far field, study). The closed form on its
 own (ODE, inverse Fourier transform, branch, parameter errors) is covered by the plugin's tests.
 """
 

@@ -63,11 +63,11 @@ def _warn_roundoff(omega: NDArray, positions: NDArray, lost: NDArray[np.bool_], 
         for j in np.flatnonzero(lost.any(axis=0))
     )
     log.warning(
-        "dense solver: transfer receptances at %s lie below its round-off floor (|transfer| / |point| < %.2g, "
-        "relative precision ~%.1g = %g eps N p): they may be wrong by more than 0.1 dB, as may decay rates "
-        "computed from them; use solver.name=wave",
+        "dense solver: transfer receptances at %s are below its round-off floor (|transfer| / |point| < %.1g, "
+        "precision ~%.0g |point|): likely off by more than 0.1 dB, and so are decay rates using them; "
+        "use solver.name=wave",
         where, ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE,
-        ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns, ROUNDOFF_FACTOR,
+        ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns,
     )
 
 

@@ -1,4 +1,4 @@
-"""Euler-Bernoulli rail for railfw: a third-party rail plugin with a closed-form Green's function.
+"""Euler-Bernoulli rail for railfw: a third-party rail plugin with closed-form waves and Green's function.
 
 Installing the distribution registers :class:`~railfw_euler_bernoulli.rail.EulerBernoulliRail`
 as ``euler_bernoulli`` in the ``railfw.rails`` entry-point group; select it with
@@ -7,7 +7,7 @@ as ``euler_bernoulli`` in the ``railfw.rails`` entry-point group; select it with
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from railfw_euler_bernoulli.rail import EulerBernoulliRail  # noqa: E402
 

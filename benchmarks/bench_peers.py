@@ -1,0 +1,225 @@
+"""railfw against a peer package (rolland) and against itself: timings, peak memory, answers.
+
+Run ``python benchmarks/bench_peers.py`` in a Python >= 3.12 environment with railfw, the
+Euler-Bernoulli plugin and ``rolland`` installed (``pip install -e .[peers]``); without rolland it
+prints a message and exits 0. Every case runs in its own subprocess with BLAS/LAPACK limited to
+one thread (threadpoolctl, plus the usual environment variables), after a short warm-up, and
+reports its wall time and its peak resident memory (``ru_maxrss`` of that process). Answers are
+compared as the maximum level difference 20 log10 |a / b| in dB.
+
+Cases (chapter 5 track unless stated: rail E 2.1e11 Pa, G 0.77e11 Pa, rho 8000 kg/m^3, A 7.69e-3 m^2,
+I 30.55e-6 m^4, kappa 0.4, eta_r 0.01; pad 68.8e6 N/m, eta 0.25; sleeper 150 kg; ballast 151e6 N/m,
+eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
+
+- rolland ``TSBDiscr2L`` (discretely supported Timoshenko beam on pad-sleeper-ballast) at
+  N = 201, against railfw's whole receptance study with the free far field (target >= 30x,
+  point receptance within 0.01 dB);
+- railfw periodic far field at N = 80, 201, 2000 (cost independent of N within 20 %, >= 100x rolland);
+- wave against dense solver at N = 201 and 1000 (targets >= 5x and >= 50x);
+- ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x);
+- the command line with 10 frequencies without and with MLflow tracking (<= 1.5 s, <= 3 s).
+
+Making the models identical: railfw's N = 201 at mid-span gives 202 supports (N rounded up to
+even, symmetric about the load), so rolland gets ``num_mount=202`` with the load at 100.5 spans.
+rolland's rail mass per length ``mr`` is independent of its density, so it is set to
+rho A = 61.52 kg/m and ``rho`` to 8000 (rotary inertia rho I); the loss factor acts on E and G in
+both; ``kapz`` is the shear coefficient; the sleeper is the plain mass (``equi_sm=False``, no
+equivalent-sleeper factor, ``f_z = 1``) and ``damp_type="hysteretic"`` gives the same complex pad and
+ballast stiffnesses k (1 + i eta) in series with the sleeper mass. The lateral, longitudinal and
+rotational component values rolland's classes require do not enter ``TSBDiscr2L``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SPACING = 0.6
+FREQUENCY = np.linspace(50.0, 1500.0, 1451)
+ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+
+
+# --------------------------------------------------------------------------------------------------
+# cases (run inside a child process)
+# --------------------------------------------------------------------------------------------------
+
+
+def _rolland(count: int) -> tuple[float, dict[str, np.ndarray]]:
+    import dataclasses
+
+    from rolland.components import Ballast, DiscrPad, Sleeper
+    from rolland.database.rail.db_rail import UIC60
+    from rolland.methods import TSBDiscr2L
+    from rolland.track import SimplePeriodicBallastedSingleRailTrack
+
+    def build(frequency: np.ndarray) -> np.ndarray:
+        rail = dataclasses.replace(UIC60, E=2.1e11, G=0.77e11, kapz=0.4, mr=8000.0 * 7.69e-3, rho=8000.0,
+                                   etar=0.01, Ar=7.69e-3, Iyr=30.55e-6)
+        pad = DiscrPad(sp_z=68.8e6, sp_y=68.8e6, sp_x=68.8e6, etap_z=0.25, etap_y=0.25, etap_x=0.25,
+                       etap_r=0.25, wdthp=0.15)
+        sleeper = Sleeper(ms=150.0, Is_x=1.0, Is_y=1.0, Is_z=1.0, rhos=2500.0, lengs=2.5, wdths=0.25,
+                          heights=0.2, z_st=0.1, z_sb=0.1, equi_sm=False)
+        ballast = Ballast(sb_z=151e6, sb_y=151e6, sb_x=151e6, etab_z=0.6, etab_y=0.6, etab_x=0.6, etab_r=0.6)
+        mounts = count + count % 2  # railfw: mid-span, symmetric, N rounded up to even
+        track = SimplePeriodicBallastedSingleRailTrack(rail=rail, pad=pad, sleeper=sleeper, ballast=ballast,
+                                                       distance=SPACING, num_mount=mounts, z_f=0.076, y_f=0.0)
+        method = TSBDiscr2L(track=track, f=frequency, x_excit=(mounts - 1) / 2 * SPACING, damp_type="hysteretic")
+        return np.atleast_1d(method.receptance)
+
+    build(FREQUENCY[:4])  # warm-up
+    start = time.perf_counter()
+    receptance = build(FREQUENCY)
+    return time.perf_counter() - start, {"point": receptance}
+
+
+def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, dict[str, np.ndarray]]:
+    import railfw
+
+    railfw.run_study(railfw.compose([*overrides, *(warm or ["frequency.num=4"]), "progress=false"]))
+    cfg = railfw.compose([*overrides, "progress=false"])
+    start = time.perf_counter()
+    ds = railfw.run_study(cfg)
+    seconds = time.perf_counter() - start
+    answers = {"point": ds["receptance"].values}
+    if "tdr" in ds:
+        answers["tdr"] = ds["tdr"].values
+        answers["transfer"] = ds["transfer_receptance"].values
+    return seconds, answers
+
+
+def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1) -> list[str]:
+    return [f"track.num_supports={count}", f"solver.far_field={far_field}", f"solver.name={solver}", f"n_jobs={n_jobs}"]
+
+
+def _cli(tracking: bool) -> tuple[float, dict[str, np.ndarray]]:
+    args = [sys.executable, "-m", "railfw", "frequency.num=10", "study.tdr=false",
+            f"tracking.enabled={'true' if tracking else 'false'}"]
+    with tempfile.TemporaryDirectory() as runs:
+        env = {key: value for key, value in os.environ.items() if key != "MLFLOW_TRACKING_URI"}
+        env.update(ONE_THREAD, RAILFW_RUNS_DIR=runs)
+        start = time.perf_counter()
+        subprocess.run(args, check=True, cwd=ROOT, env=env, capture_output=True)
+        seconds = time.perf_counter() - start
+    return seconds, {}
+
+
+CASES = {
+    "rolland N=201": lambda: _rolland(201),
+    "railfw free N=201": lambda: _study(_chapter5(201, "free")),
+    "railfw periodic N=80": lambda: _study(_chapter5(80, "periodic")),
+    "railfw periodic N=201": lambda: _study(_chapter5(201, "periodic")),
+    "railfw periodic N=2000": lambda: _study(_chapter5(2000, "periodic")),
+    "wave N=201": lambda: _study(_chapter5(201, "free", "wave")),
+    "dense N=201": lambda: _study(_chapter5(201, "free", "dense")),
+    "wave N=1000": lambda: _study(_chapter5(1000, "free", "wave")),
+    "dense N=1000": lambda: _study(_chapter5(1000, "free", "dense")),
+    "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"], ["frequency.num=4"]),
+    "fig2_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
+    "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"]),
+    "fig3_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
+    "cli untracked": lambda: _cli(False),
+    "cli tracked": lambda: _cli(True),
+}
+
+
+def _child(name: str, out: Path) -> None:
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        seconds, answers = CASES[name]()
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux: KiB)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    np.savez(out, **answers)
+    out.with_suffix(".json").write_text(json.dumps({"seconds": seconds, "peak_mib": max(peak, children)}))
+
+
+# --------------------------------------------------------------------------------------------------
+# driver
+# --------------------------------------------------------------------------------------------------
+
+
+def _run(name: str, folder: Path) -> dict:
+    out = folder / f"case{list(CASES).index(name)}.npz"
+    env = {**os.environ, **ONE_THREAD}
+    subprocess.run([sys.executable, __file__, "--case", name, "--out", str(out)], check=True, env=env)
+    record = json.loads(out.with_suffix(".json").read_text())
+    with np.load(out) as data:
+        record["answers"] = {key: data[key] for key in data.files}
+    return record
+
+
+def _db(a: np.ndarray, b: np.ndarray) -> float:
+    """Maximum |20 log10 |a / b||, dB, over finite entries."""
+    level = np.abs(20 * np.log10(np.abs(a) / np.abs(b)))
+    return float(np.nanmax(level[np.isfinite(level)])) if np.isfinite(level).any() else float("nan")
+
+
+def _compare(results: dict, a: str, b: str, key: str = "point") -> str:
+    if key not in results[a]["answers"] or key not in results[b]["answers"]:
+        return ""
+    return f"max {key} diff {_db(results[a]['answers'][key], results[b]['answers'][key]):.2e} dB"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--case", help=argparse.SUPPRESS)
+    parser.add_argument("--out", help=argparse.SUPPRESS)
+    parser.add_argument("--only", nargs="*", help="run only these cases (names as printed)")
+    args = parser.parse_args()
+    if args.case:
+        _child(args.case, Path(args.out))
+        return 0
+    if importlib.util.find_spec("rolland") is None:
+        print("rolland is not installed (pip install -e .[peers], Python >= 3.12): peer benchmark skipped")
+        return 0
+    names = args.only or list(CASES)
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            results[name] = _run(name, Path(tmp))
+            r = results[name]
+            print(f"{name:24s} {r['seconds']:9.3f} s   peak {r['peak_mib']:7.0f} MiB", flush=True)
+
+    def ratio(slow: str, fast: str, target: float, what: str, key: str = "point") -> None:
+        if slow in results and fast in results:
+            value = results[slow]["seconds"] / results[fast]["seconds"]
+            verdict = "ok" if value >= target else "below target"
+            answers = _compare(results, slow, fast, key)
+            print(f"  {what:44s} {value:8.1f}x (target >= {target:g}x, {verdict})  {answers}")
+
+    print("\nratios (time of the first / time of the second) and answers")
+    ratio("rolland N=201", "railfw free N=201", 30, "rolland / railfw study, free, N=201")
+    for count in (80, 201, 2000):
+        ratio("rolland N=201", f"railfw periodic N={count}", 100, f"rolland / railfw periodic N={count}")
+    periodic = [results[k]["seconds"] for k in results if k.startswith("railfw periodic")]
+    if len(periodic) > 1:
+        spread = max(periodic) / min(periodic) - 1
+        print(f"  {'periodic cost spread over N':44s} {100 * spread:7.0f} % (target <= 20 %)  "
+              f"{_compare(results, 'railfw periodic N=80', 'railfw periodic N=2000')}")
+    for count, target in ((201, 5), (1000, 50)):
+        ratio(f"dense N={count}", f"wave N={count}", target, f"dense / wave N={count}")
+        if f"dense N={count}" in results and f"wave N={count}" in results:
+            print(f"  {'':44s} {'':9s} {_compare(results, f'dense N={count}', f'wave N={count}', 'tdr')}")
+    for fig in ("fig2_12", "fig3_12"):
+        ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", 1.8, f"{fig}: n_jobs=1 / n_jobs=2")
+    for name, limit in (("cli untracked", 1.5), ("cli tracked", 3.0)):
+        if name in results:
+            seconds = results[name]["seconds"]
+            print(f"  {name + ' (10 frequencies)':44s} {seconds:7.2f} s (target <= {limit:g} s, "
+                  f"{'ok' if seconds <= limit else 'above target'})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
