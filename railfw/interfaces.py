@@ -161,7 +161,7 @@ class RailModel(ABC):
 
     @classmethod
     def has_waveguide_matrices(cls) -> bool:
-        """Whether the model gives M, D, G, K_R (else only its own Green's function)."""
+        """Whether the model gives M, D, G, K_R (else only closed-form waves or Green's function)."""
         return cls.matrices is not RailModel.matrices
 
     @classmethod

@@ -13,8 +13,8 @@ functions are all symmetric about the excitation point the system is folded to i
 Round-off floor
 ---------------
 The transfer receptance is a sum of O(1) terms (eq. 2.42) of the size of the point receptance, so
-its absolute error is about eps N p |alpha(0)| (measured 1.4-2.4 eps N p on the chapter 5 and 6
-tracks, N = 200, p = 1). Far transfer receptances below that floor (strong decay, e.g. 15 m at
+its absolute error is about eps N p |alpha(0)| (measured 1.4-2.4 eps N p on the chapter 2, 3, 5
+and 6 tracks, N = 200, p = 1 and 2). Far transfer receptances below that floor (strong decay, e.g. 15 m at
 250-400 Hz on the chapter 6 track) are lost. :func:`roundoff_limited` flags every value whose
 estimated error exceeds 1 % (0.1 dB) and the solver logs a warning naming the positions and
 frequencies; the wave scattering solver has no such floor.
