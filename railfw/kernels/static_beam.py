@@ -1,0 +1,363 @@
+"""Static rail deflection on the non-linear foundation and the per-support preloads (thesis ch. 4.3-4.4, 7.2).
+
+Pure numpy/scipy, no configuration. Positions in m along the rail (the axis of the wheel and
+support positions), loads in N, deflection in m (downwards positive). See docs/theory/preload.md.
+
+* :func:`solve_static_beam`: EI u'''' = -F(u)/d (eq. 4.5, 7.1) for any number of point loads, one
+  boundary-value problem over [min(wheels) - L, max(wheels) + L] (scipy ``solve_bvp``): the span is
+  cut at the loads into segments that share one mapped mesh; u, u', u'' are continuous at a load
+  and u''' jumps by P/EI (a single symmetric load reproduces eq. 4.6: u'(0) = 0, u'''(0+) = P/(2EI));
+  u = u' = 0 at both far ends (eq. 4.6c-d, 7.2-7.3 imposed at the finite distance L).
+* :func:`tributary_preloads`: eq. 4.9, P_f = integral of F(u)/d over each support's cell (half way
+  to the neighbours, i.e. Fig. 4.8's limits for regular spacing).
+* :func:`winkler_deflection`, :func:`equivalent_linear_modulus`: eq. 7.4-7.6;
+  :func:`equal_deflection_modulus`: eq. 4.8.
+* :func:`support_preloads`: all of it, exact or equivalent linear, for a preload study or a loaded
+  dynamic track (pad and ballast preloads per support, eq. 4.10).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import solve_bvp
+from scipy.optimize import minimize_scalar
+
+from railfw.errors import ConfigError, ModelDomainError
+from railfw.kernels.preload_laws import SeriesFoundation, initial_preloads
+
+__all__ = [
+    "RAIL_BENDING_STIFFNESS",
+    "SPAN",
+    "StaticBeamSolution",
+    "SupportPreloads",
+    "solve_static_beam",
+    "tributary_preloads",
+    "winkler_deflection",
+    "equivalent_linear_modulus",
+    "equal_deflection_modulus",
+    "support_preloads",
+]
+
+#: UIC 60 rail bending stiffness EI, N m^2 (ch. 4.3.2)
+RAIL_BENDING_STIFFNESS = 6.4e6
+#: sleeper spacing d, m
+SPAN = 0.6
+
+_GAUSS_T, _GAUSS_W = np.polynomial.legendre.leggauss(24)
+
+
+def _wheels(wheel_positions: ArrayLike, wheel_loads: ArrayLike) -> tuple[NDArray, NDArray]:
+    z = np.atleast_1d(np.asarray(wheel_positions, dtype=float))
+    p = np.atleast_1d(np.asarray(wheel_loads, dtype=float))
+    if z.ndim != 1 or z.size == 0 or not np.all(np.isfinite(z)):
+        raise ConfigError("vehicle.wheel_positions", wheel_positions, "a non-empty list of finite positions in m")
+    if p.shape != z.shape:
+        raise ConfigError("vehicle.wheel_loads", wheel_loads, f"{z.size} loads in N, one per wheel position")
+    if not np.all(np.isfinite(p)) or np.any(p <= 0):
+        raise ConfigError("vehicle.wheel_loads", wheel_loads, "static wheel loads in N, all > 0")
+    order = np.argsort(z, kind="stable")
+    z, p = z[order], p[order]
+    if np.any(np.diff(z) <= 1e-9):
+        raise ConfigError("vehicle.wheel_positions", wheel_positions, "distinct positions (two wheels cannot stand at one point)")
+    return z, p
+
+
+def _positive(name: str, value: float) -> float:
+    x = float(value)
+    if not np.isfinite(x) or x <= 0:
+        raise ConfigError(name, value, "a finite number > 0")
+    return x
+
+
+def winkler_deflection(
+    z: ArrayLike, wheel_positions: ArrayLike, wheel_loads: ArrayLike, modulus: float,
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS, derivative: int = 0,
+) -> NDArray:
+    """Deflection of an infinite beam on a linear foundation of ``modulus`` k (N/m^2), eq. 4.7 / 7.4.
+
+    u(z) = sum_j P_j beta/(2k) exp(-beta x)(cos beta x + sin beta x), x = |z - z_j|,
+    beta = (k/(4EI))^(1/4) (eq. 7.5). ``derivative`` 0..3 gives d^n u/dz^n.
+    """
+    zw, pw = _wheels(wheel_positions, wheel_loads)
+    beta = (modulus / (4 * bending_stiffness)) ** 0.25
+    r = np.asarray(z, dtype=float)[..., None] - zw
+    x, sign = beta * np.abs(r), np.sign(r)
+    e = np.exp(-x)
+    amp = pw * beta / (2 * modulus)
+    shapes = {
+        0: e * (np.cos(x) + np.sin(x)),
+        1: -2 * beta * sign * e * np.sin(x),
+        2: -2 * beta**2 * e * (np.cos(x) - np.sin(x)),
+        3: 4 * beta**3 * sign * e * np.cos(x),
+    }
+    return np.sum(amp * shapes[derivative], axis=-1)
+
+
+@dataclass(frozen=True)
+class StaticBeamSolution:
+    """Deflection of the rail on the non-linear foundation; zero outside ``domain``.
+
+    ``deflection(z)`` m, ``slope``/``curvature``/``third_derivative`` its derivatives,
+    ``reaction(z)`` = F(u(z))/d the foundation force per length, N/m.
+    """
+
+    wheel_positions: NDArray
+    wheel_loads: NDArray
+    domain: tuple[float, float]
+    spacing: float
+    bending_stiffness: float
+    foundation: SeriesFoundation
+    _evaluate: Callable[[NDArray], NDArray]
+    mesh_size: int
+
+    def derivatives(self, z: ArrayLike) -> NDArray:
+        """u, u', u'', u''' at ``z``, shape (4, *z.shape); zero outside the domain."""
+        return self._evaluate(np.asarray(z, dtype=float))
+
+    def deflection(self, z: ArrayLike) -> NDArray:
+        """Rail deflection u(z), m (downwards positive)."""
+        return self.derivatives(z)[0]
+
+    def reaction(self, z: ArrayLike) -> NDArray:
+        """Foundation reaction per length F(u(z))/d, N/m; zero outside the domain."""
+        z = np.asarray(z, dtype=float)
+        inside = (z >= self.domain[0]) & (z <= self.domain[1])
+        return np.where(inside, self.foundation.load(self.deflection(z)) / self.spacing, 0.0)
+
+
+def solve_static_beam(
+    wheel_positions: ArrayLike,
+    wheel_loads: ArrayLike,
+    foundation: SeriesFoundation,
+    spacing: float = SPAN,
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+    domain_length: float = 6.0,
+    tol: float = 1e-6,
+    max_nodes: int = 20000,
+) -> StaticBeamSolution:
+    """Beam on the non-linear foundation under point loads (eq. 4.5-4.6, 7.1-7.3), via ``solve_bvp``.
+
+    ``domain_length`` L: distance from the outermost loads to where u = u' = 0 is imposed (the
+    thesis used L = 4 m; L >= 6 m is converged). The problem is scaled by the linear (Winkler)
+    solution with the foundation's tangent modulus at a mid-range load, which is also the initial
+    guess. Raises ModelDomainError if the solver does not converge.
+    """
+    zw, pw = _wheels(wheel_positions, wheel_loads)
+    d = _positive("track.preload.spacing", spacing)
+    ei = _positive("rail.bending_stiffness", bending_stiffness)
+    length = _positive("track.preload.domain_length", domain_length)
+    ends = np.concatenate([[zw[0] - length], zw, [zw[-1] + length]])
+    h = np.diff(ends)  # segment lengths, (m + 1,)
+    nseg = h.size
+
+    # scales from a linear foundation whose modulus is the tangent one at ~P/3 per support
+    k_lin = float(foundation.tangent_stiffness_at_load(pw.max() / 3)) / d
+    beta = (k_lin / (4 * ei)) ** 0.25
+    ell = 1 / beta
+    u_scale = float(np.max(np.abs(winkler_deflection(zw, zw, pw, k_lin, ei))))
+    scale = np.array([u_scale, u_scale / ell, u_scale / ell**2, u_scale / ell**3])
+    coef = ell**4 / (d * ei * u_scale)  # y4' = -coef F(U y0) in units of ell
+    jumps = pw * ell**3 / (ei * u_scale)
+
+    def fun(t, y):
+        out = np.empty_like(y)
+        ys = y.reshape(nseg, 4, -1)
+        o = out.reshape(nseg, 4, -1)
+        lengths = (h / ell)[:, None]
+        o[:, 0:3] = lengths[:, None] * ys[:, 1:4]
+        o[:, 3] = -lengths * coef * foundation.load(u_scale * ys[:, 0])
+        return out
+
+    def fun_jac(t, y):
+        n = y.shape[0]
+        jac = np.zeros((n, n, y.shape[1]))
+        ys = y.reshape(nseg, 4, -1)
+        kt = foundation.tangent_stiffness(u_scale * ys[:, 0])  # (nseg, m)
+        for s in range(nseg):
+            b = 4 * s
+            for i in range(3):
+                jac[b + i, b + i + 1] = h[s] / ell
+            jac[b + 3, b] = -(h[s] / ell) * coef * u_scale * kt[s]
+        return jac
+
+    def bc(ya, yb):
+        a = ya.reshape(nseg, 4)
+        b = yb.reshape(nseg, 4)
+        res = [a[0, 0], a[0, 1], b[-1, 0], b[-1, 1]]
+        for j in range(nseg - 1):
+            res += [b[j, 0] - a[j + 1, 0], b[j, 1] - a[j + 1, 1], b[j, 2] - a[j + 1, 2],
+                    a[j + 1, 3] - b[j, 3] - jumps[j]]
+        return np.array(res)
+
+    t0 = np.linspace(0.0, 1.0, 41)
+    z0 = ends[:-1, None] + h[:, None] * t0  # (nseg, 41)
+    # initial guess: Winkler solution with a tiny offset off the wheels so u''' takes each side
+    eps = 1e-9 * np.array([1.0] + [0.0] * 39 + [-1.0])
+    guess = np.stack([winkler_deflection(z0 + eps, zw, pw, k_lin, ei, n) / scale[n] for n in range(4)], axis=1)
+    sol = solve_bvp(fun, bc, t0, guess.reshape(4 * nseg, -1), fun_jac=fun_jac, tol=tol, max_nodes=max_nodes)
+    if not sol.success:
+        raise ModelDomainError(f"static beam on the non-linear foundation did not converge: {sol.message}")
+
+    def evaluate(z: NDArray) -> NDArray:
+        seg = np.clip(np.searchsorted(ends, z, side="right") - 1, 0, nseg - 1)
+        t = np.clip((z - ends[seg]) / h[seg], 0.0, 1.0)
+        y = sol.sol(t.ravel()).reshape(nseg, 4, -1)  # (nseg, 4, n)
+        picked = y[seg.ravel(), :, np.arange(seg.size)].T  # (4, n)
+        inside = ((z >= ends[0]) & (z <= ends[-1])).ravel()
+        return (picked * scale[:, None] * inside).reshape((4, *z.shape))
+
+    return StaticBeamSolution(zw, pw, (float(ends[0]), float(ends[-1])), d, ei, foundation, evaluate, sol.x.size)
+
+
+def _cells(support_positions: ArrayLike, spacing: float) -> tuple[NDArray, NDArray, NDArray]:
+    zs = np.atleast_1d(np.asarray(support_positions, dtype=float))
+    if zs.ndim != 1 or zs.size == 0 or not np.all(np.isfinite(zs)):
+        raise ConfigError("track.support_positions", support_positions, "a non-empty list of finite positions in m")
+    order = np.argsort(zs)
+    s = zs[order]
+    if np.any(np.diff(s) <= 0):
+        raise ConfigError("track.support_positions", support_positions, "distinct support positions")
+    mid = 0.5 * (s[1:] + s[:-1])
+    lo = np.concatenate([[s[0] - spacing / 2], mid])
+    hi = np.concatenate([mid, [s[-1] + spacing / 2]])
+    return order, lo, hi
+
+
+def tributary_preloads(
+    reaction: Callable[[NDArray], NDArray], support_positions: ArrayLike, spacing: float = SPAN,
+    breakpoints: ArrayLike = (),
+) -> NDArray:
+    """Wheel-induced load per support P_f = integral over its cell of the reaction per length (eq. 4.9), N.
+
+    Each support takes the rail from half way to its left neighbour to half way to its right one
+    (the outermost ones d/2 beyond), which for spacing d is Fig. 4.8: above a sleeper, support 0
+    takes [-d/2, d/2]; at mid-span, support n takes [(n-1)d, nd]. ``reaction(z)`` in N/m; cells are
+    split at ``breakpoints`` (the wheel positions, where u''' jumps) for 24-point Gauss quadrature.
+    """
+    order, lo, hi = _cells(support_positions, spacing)
+    cuts = np.sort(np.asarray(breakpoints, dtype=float))
+    # sub-interval edges per cell: the cell limits plus the cuts that fall inside (vectorised)
+    edges = np.concatenate([np.broadcast_to(lo[:, None], (lo.size, 1)),
+                            np.clip(np.broadcast_to(cuts, (lo.size, cuts.size)), lo[:, None], hi[:, None]),
+                            hi[:, None]], axis=1)
+    a, b = edges[:, :-1], edges[:, 1:]
+    half = 0.5 * (b - a)
+    nodes = (0.5 * (a + b))[..., None] + half[..., None] * _GAUSS_T
+    pf = np.sum(half * np.sum(_GAUSS_W * reaction(nodes), axis=-1), axis=-1)
+    out = np.empty_like(pf)
+    out[order] = pf
+    return out
+
+
+def equal_deflection_modulus(load: float, deflection: float, bending_stiffness: float = RAIL_BENDING_STIFFNESS) -> float:
+    """Modulus k (N/m^2) whose single-load Winkler deflection u(0) = P beta/(2k) equals ``deflection`` (eq. 4.8)."""
+    p = _positive("load", load)
+    u0 = _positive("deflection", deflection)
+    return float((p / (2 * u0 * (4 * bending_stiffness) ** 0.25)) ** (4 / 3))
+
+
+def equivalent_linear_modulus(
+    wheel_positions: ArrayLike,
+    wheel_loads: ArrayLike,
+    foundation: SeriesFoundation,
+    spacing: float = SPAN,
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+    fit_half_length: float = 7.0,
+    points: int = 2801,
+) -> float:
+    """Modulus k (N/m^2) minimising integral_{c-L}^{c+L} (k u - F_nl(u)/d)^2 dz, u from eq. 7.4 (eq. 7.6).
+
+    c is the centre of the wheel group, L = ``fit_half_length`` (7 m in the thesis) must reach past
+    the outer wheels. Bounded scalar search in log k over 1e5..1e10 N/m^2.
+    """
+    zw, pw = _wheels(wheel_positions, wheel_loads)
+    d = _positive("track.preload.spacing", spacing)
+    half = _positive("track.preload.fit_half_length", fit_half_length)
+    c = 0.5 * (zw[0] + zw[-1])
+    if half <= zw[-1] - c:
+        raise ConfigError("track.preload.fit_half_length", fit_half_length, f"more than half the wheel group's extent ({zw[-1] - c:g} m)")
+    z = np.linspace(c - half, c + half, points)
+    w = np.full(points, z[1] - z[0])
+    w[[0, -1]] *= 0.5
+
+    def objective(logk: float) -> float:
+        k = np.exp(logk)
+        u = winkler_deflection(z, zw, pw, k, bending_stiffness)
+        return float(np.sum(w * (k * u - foundation.load(u) / d) ** 2))
+
+    res = minimize_scalar(objective, bounds=(np.log(1e5), np.log(1e10)), method="bounded", options={"xatol": 1e-7})
+    return float(np.exp(res.x))
+
+
+@dataclass(frozen=True)
+class SupportPreloads:
+    """Static state of the loaded track.
+
+    Per support (order of ``support_positions``): ``foundation_load`` P_f, ``pad_preload`` and
+    ``ballast_preload`` (N, eq. 4.10). On ``positions`` (m): ``deflection`` (m) and ``reaction``
+    (N/m). ``equivalent_modulus`` (N/m^2): the eq. 7.6 fit. ``load_balance``: sum of P_f over the
+    supports / sum of wheel loads.
+    """
+
+    method: str
+    support_positions: NDArray
+    foundation_load: NDArray
+    pad_preload: NDArray
+    ballast_preload: NDArray
+    positions: NDArray
+    deflection: NDArray
+    reaction: NDArray
+    equivalent_modulus: float
+    load_balance: float
+
+
+def support_preloads(
+    wheel_positions: ArrayLike,
+    wheel_loads: ArrayLike,
+    support_positions: ArrayLike,
+    foundation: SeriesFoundation,
+    spacing: float = SPAN,
+    method: Literal["exact", "equivalent_linear"] = "exact",
+    domain_length: float = 6.0,
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+    fit_half_length: float = 7.0,
+    grid_step: float = 0.01,
+) -> SupportPreloads:
+    """Pad and ballast preloads at every support under static wheel loads (eq. 4.5-4.10, 7.4-7.6).
+
+    ``method="exact"``: the beam on the non-linear foundation (:func:`solve_static_beam`, far ends
+    ``domain_length`` beyond the outer wheels). ``"equivalent_linear"``: the deflection of the
+    eq. 7.6 equivalent linear foundation, with the reaction from the non-linear law at that
+    deflection (it carries only about 96 % of the loads). Either way P_f by eq. 4.9.
+    The dynamic stiffnesses follow from the pad and ballast laws at these preloads.
+    """
+    zw, pw = _wheels(wheel_positions, wheel_loads)
+    d = _positive("track.preload.spacing", spacing)
+    zs = np.atleast_1d(np.asarray(support_positions, dtype=float))
+    modulus = equivalent_linear_modulus(zw, pw, foundation, d, bending_stiffness, fit_half_length)
+    if method == "exact":
+        solution = solve_static_beam(zw, pw, foundation, d, bending_stiffness, domain_length)
+        lo, hi = solution.domain
+        reaction = solution.reaction
+        deflection = solution.deflection
+    elif method == "equivalent_linear":
+        lo, hi = zw[0] - fit_half_length, zw[-1] + fit_half_length
+
+        def deflection(z):
+            return winkler_deflection(z, zw, pw, modulus, bending_stiffness)
+
+        def reaction(z):
+            return foundation.load(deflection(z)) / d
+    else:
+        raise ConfigError("track.preload.method", method, "'exact' or 'equivalent_linear'")
+    pf = tributary_preloads(reaction, zs, d, breakpoints=zw)
+    pad, ballast = initial_preloads(pf, foundation.clip_load, foundation.rail_weight, foundation.sleeper_weight)
+    grid = np.arange(lo, hi + 0.5 * grid_step, grid_step)
+    return SupportPreloads(
+        method, zs, pf, pad, ballast, grid, deflection(grid), reaction(grid), modulus, float(pf.sum() / pw.sum()),
+    )
