@@ -16,7 +16,6 @@ track:
   support: discrete
   num_supports: 80
 study:
-  excitations: [midspan, sleeper]
   tdr: false
 frequency:
   start: 50.0
