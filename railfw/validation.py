@@ -104,6 +104,12 @@ def _declared(obj: Any, attribute: str, where: str) -> tuple[str, ...] | None:
     return tuple(keys)
 
 
+def _plugin(kind: str, name: Any, key: str) -> Any:
+    if not isinstance(name, str) or not name:
+        raise ConfigError(key, name, f"select one of {', '.join(registry.available(kind)) or 'none installed'}")
+    return registry.load(kind, name, config_key=key)
+
+
 def validate_keys(plain: Mapping[str, Any]) -> None:
     """Refuse every key no model, law, study or the framework reads (naming the closest valid key).
 
@@ -115,9 +121,9 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
             raise _unknown(str(key), value, TOP_LEVEL_KEYS, TOP_LEVEL_KEYS, "part of railfw")
     rail, track, study, frequency = (_node(plain, name) for name in REQUIRED_NODES)
 
-    study_cls = registry.load("studies", str(study.get("name")), config_key="study.name")
-    rail_cls = registry.load("rails", str(rail.get("model")), config_key="rail.model")
-    law_cls = registry.load("supports", str(track.get("law", "pad_sleeper_ballast")), config_key="track.law")
+    study_cls = _plugin("studies", study.get("name"), "study.name")
+    rail_cls = _plugin("rails", rail.get("model"), "rail.model")
+    law_cls = _plugin("supports", track.get("law", "pad_sleeper_ballast"), "track.law")
     check_rail = getattr(study_cls, "check_rail_model", None)
     if check_rail is not None:  # e.g. the dispersion study needs waveguide matrices
         check_rail(rail_cls)

@@ -162,10 +162,11 @@ def configs(draw) -> tuple[dict, list[str]]:
             if target != path:
                 _set(cfg, target, value)
                 log.append(f"+{'.'.join(map(str, target))}={value!r}")
-        else:
-            cfg["frequency"]["num"] = draw(st.integers(1, 3))
-            cfg["frequency"]["stop"] = draw(st.sampled_from([cfg["frequency"].get("start", 50.0), 60.0, 1e5, 2e5]))
-            log.append(f"frequency.num={cfg['frequency']['num']} frequency.stop={cfg['frequency']['stop']}")
+        elif isinstance(cfg.get("frequency"), dict):  # a tiny grid (unless the node was deleted or replaced)
+            grid = cfg["frequency"]
+            grid["num"] = draw(st.integers(1, 3))
+            grid["stop"] = draw(st.sampled_from([grid.get("start", 50.0), 60.0, 1e5, 2e5]))
+            log.append(f"frequency.num={grid['num']} frequency.stop={grid['stop']}")
     return cfg, log
 
 
