@@ -11,6 +11,7 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 from __future__ import annotations
 
 import functools
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -31,9 +32,10 @@ from railfw.results import data_array
 from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
 from railfw.sweep import frequency_chunks, map_chunks
 from railfw.track import build_track
-from railfw.validation import validate_keys
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
+
+log = logging.getLogger(__name__)
 
 #: supports needed beyond the farthest response position (spans) before a response counts as converged
 COVERAGE_MARGIN_SPANS = 10
@@ -132,7 +134,7 @@ class ReceptanceStudy(Study):
 
     def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
         """Validate the whole configuration and assemble the problem; computes nothing."""
-        validate_keys(cfg)
+        validation.validate_keys(cfg)
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
