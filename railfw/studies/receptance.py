@@ -32,7 +32,6 @@ from railfw.results import data_array
 from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
 from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
-from railfw.validation import validate_keys
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
 
@@ -157,7 +156,7 @@ class ReceptanceStudy(Study):
 
     def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
         """Validate the whole configuration and assemble the problem; computes nothing."""
-        validate_keys(cfg)
+        validation.validate_keys(cfg)
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
