@@ -209,7 +209,8 @@ def test_continuous_point_receptance_peaks(rail):
     alpha = response.point[:, 0]
     assert np.all(alpha.imag < 0)
     peaks, _ = find_peaks(np.abs(alpha))
-    assert freq[peaks] == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.1)
+    assert freq[peaks] == pytest.approx([94.0, 163.0, 389.0, 1481.0, 3660.0], abs=5.0)  # railfw, one 5 Hz step
+    assert freq[peaks] == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.065)  # thesis plot readings
     assert freq[peaks][3] > 1400.0  # the foundation stiffens web bending I above its free cut-on 1299 Hz
     # Fig. 3.11: the head usually responds more than the foot, and the head displacement has
     # almost no peak at the second web-bending cut-on, whereas the rotations do

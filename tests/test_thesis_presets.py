@@ -145,7 +145,10 @@ def test_fig3_10_continuous_lateral_peaks():
     assert ds.attrs["support"] == "continuous" and ds.attrs["rail_model"] == "multi_beam"
     found = peaks(ds["frequency"].values, ds["receptance"].values, prominence_db=0.1)
     print("fig3_10 peaks", found)
-    assert found == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.1)
+    step = 5.0  # FAST grid
+    assert found == pytest.approx([94.0, 163.0, 389.0, 1481.0, 3660.0], abs=step)  # railfw (docs/validation.md)
+    # thesis plot readings; the supports stiffen the web-bending cut-on, so 1400 Hz sits 5.8 % higher
+    assert found == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.065)
     assert "cross_receptance" in ds and ds["cross_receptance"].sizes["output"] == 4
 
 
@@ -155,12 +158,14 @@ def test_fig3_12_discrete_lateral_pinned_pinned():
     mid = dict(excitation="midspan")
     bending = _extremum(ds, "receptance", 400, 600, **mid)
     print("fig3_12 bending pinned-pinned", bending)
-    assert bending == pytest.approx(500.0, rel=0.05)
-    assert _extremum(ds, "receptance", 400, 600, np.argmin, excitation="sleeper") == pytest.approx(bending, rel=0.05)
+    step = 5.0  # FAST grid; railfw's values from docs/validation.md, thesis values as plot readings
+    assert bending == pytest.approx(484.0, abs=step) and bending == pytest.approx(500.0, rel=0.04)
+    trough = _extremum(ds, "receptance", 400, 600, np.argmin, excitation="sleeper")
+    assert trough == pytest.approx(500.0, abs=step) and trough == pytest.approx(bending, rel=0.04)
     foot = _extremum(ds, "cross_receptance", 750, 1000, output="foot_displacement", **mid)
-    assert 850.0 * 0.95 <= foot <= 900.0 * 1.05  # torsional pinned-pinned (b)
+    assert foot == pytest.approx(846.0, abs=step) and 850.0 * 0.99 <= foot <= 900.0  # torsional pinned-pinned (b)
     web = _extremum(ds, "cross_receptance", 1400, 1900, output="head_rotation", **mid)
-    assert web == pytest.approx(1700.0, rel=0.05)  # web-bending pinned-pinned (c)
+    assert web == pytest.approx(1632.0, abs=step) and web == pytest.approx(1700.0, rel=0.045)  # web (c)
     f = ds["frequency"].values
     low = f < 300  # below ~400 Hz mid-span and above-sleeper responses are almost the same
     ratio = np.abs(ds["receptance"].sel(**mid).values / ds["receptance"].sel(excitation="sleeper").values)
@@ -173,6 +178,7 @@ def test_fig3_13_larger_span_lowers_the_pinned_pinned_frequency():
     pinned_06 = _extremum(short, "receptance", 300, 600, excitation="midspan")
     pinned_07 = _extremum(long, "receptance", 300, 600, excitation="midspan")
     print("pinned-pinned d = 0.6 / 0.7 m:", pinned_06, pinned_07)
+    assert pinned_07 == pytest.approx(374.0, abs=5.0)  # railfw, docs/validation.md
     assert pinned_07 < 0.85 * pinned_06
     assert pinned_07 / pinned_06 > (0.6 / 0.7) ** 2 * 0.95  # about 1/d^2 (Euler beam), a little less
     # the other peaks and troughs of Fig. 3.12/3.13 move down with them (measured at d = 0.6 / 0.7 m:
@@ -186,7 +192,7 @@ def test_fig3_13_larger_span_lowers_the_pinned_pinned_frequency():
         assert np.all(first[1] < first[0])
     # above a sleeper the bending pinned-pinned frequency is still a trough
     dip = _extremum(long, "receptance", 0.85 * pinned_07, 1.15 * pinned_07, np.argmin, excitation="sleeper")
-    assert dip == pytest.approx(pinned_07, rel=0.06)  # measured 391 Hz
+    assert dip == pytest.approx(391.0, abs=5.0) and dip == pytest.approx(pinned_07, rel=0.06)
 
 
 # --------------------------------------------------------------------------------------------
