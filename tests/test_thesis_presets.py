@@ -81,12 +81,13 @@ def test_fig2_9_continuous_peaks_and_foot_response():
     found = peaks(f, ds["receptance"].values, prominence_db=0.5)
     print("fig2_9 peaks", found)
     assert found.size == 3
-    assert found[0] == pytest.approx(80.0, rel=0.06) and found[1] == pytest.approx(520.0, rel=0.06)
-    assert found[2] == pytest.approx(5600.0, rel=0.03)
+    assert found == pytest.approx([76.0, 544.0, 5705.0], abs=2.0)  # railfw (docs/validation.md), one 2 Hz step
+    assert found == pytest.approx([80.0, 520.0, 5600.0], rel=0.06)  # thesis plot readings
     ratio = np.abs(ds["foot_response"].values / ds["receptance"].values)
     i = int(np.argmax(ratio))
     print(f"fig2_9 foot/head {ratio[i]:.2f} at {f[i]:.0f} Hz")
-    assert 7.5 < ratio[i] < 10.0 and f[i] == pytest.approx(5600.0, rel=0.03)
+    assert ratio[i] == pytest.approx(8.62, rel=0.01) and f[i] == pytest.approx(5626.0, abs=2.0)  # railfw
+    assert 7.5 < ratio[i] < 10.0 and f[i] == pytest.approx(5600.0, rel=0.01)  # thesis: up to x10 near 5600 Hz
     assert np.all(ratio[f < 2000] < 1.25)  # foot and head alike below 2 kHz
 
 
@@ -100,22 +101,29 @@ def test_fig2_12_midspan_and_above_sleeper():
     pinned = _extremum(ds, "receptance", 900, 1200, **mid)
     trough = _extremum(ds, "receptance", 2600, 3050, np.argmin, **mid)
     print("fig2_12 mid-span pinned-pinned", pinned, "trough", trough)
-    assert pinned == pytest.approx(1050.0, rel=0.03)
-    assert trough == pytest.approx(2800.0, rel=0.03)
-    assert _extremum(ds, "receptance", 2600, 3050, np.argmin, **above) == pytest.approx(2800.0, rel=0.03)
-    assert _extremum(ds, "receptance", 4300, 4900, **mid) == pytest.approx(4600.0, rel=0.03)
-    assert _extremum(ds, "foot_response", 5550, 6000, **mid) == pytest.approx(5600.0, rel=0.03)
-    for where in (mid, above):
-        assert _extremum(ds, "foot_response", 5550, 6000, np.argmin, **where) == pytest.approx(5700.0, rel=0.03)
+    step = 5.0  # FAST grid; first railfw's value (docs/validation.md) within a step, then the thesis reading
+    assert pinned == pytest.approx(1066.0, abs=step) and pinned == pytest.approx(1050.0, rel=0.02)
+    assert trough == pytest.approx(2841.0, abs=step) and trough == pytest.approx(2800.0, rel=0.02)
+    trough_above = _extremum(ds, "receptance", 2600, 3050, np.argmin, **above)
+    assert trough_above == pytest.approx(2841.0, abs=step) and trough_above == pytest.approx(2800.0, rel=0.02)
+    third = _extremum(ds, "receptance", 4300, 4900, **mid)
+    assert third == pytest.approx(4564.0, abs=step) and third == pytest.approx(4600.0, rel=0.01)
+    flapping = _extremum(ds, "foot_response", 5550, 6000, **mid)
+    assert flapping == pytest.approx(5611.0, abs=step) and flapping == pytest.approx(5600.0, rel=0.01)
+    for where, computed in ((mid, 5824.0), (above, 5728.0)):
+        foot_trough = _extremum(ds, "foot_response", 5550, 6000, np.argmin, **where)
+        assert foot_trough == pytest.approx(computed, abs=step) and foot_trough == pytest.approx(5700.0, rel=0.025)
     # above a sleeper the pinned-pinned frequency is a dip, not a peak
-    assert _extremum(ds, "receptance", 900, 1200, np.argmin, **above) == pytest.approx(1050.0, rel=0.06)
+    dip = _extremum(ds, "receptance", 900, 1200, np.argmin, **above)
+    assert dip == pytest.approx(1102.0, abs=step) and dip == pytest.approx(1050.0, rel=0.06)
     # below ~800 Hz both excitations give the same two peaks (80, 520 Hz)
     f = ds["frequency"].values
     low = f < 700
     for where in (mid, above):
         found = peaks(f[low], ds["receptance"].sel(**where).values[low], prominence_db=0.5)
         assert found.size == 2
-        assert found[0] == pytest.approx(80.0, rel=0.08) and found[1] == pytest.approx(520.0, rel=0.05)
+        assert found == pytest.approx([75.0, 505.0], abs=step)  # railfw (docs/validation.md)
+        assert found == pytest.approx([80.0, 520.0], rel=0.07)  # thesis plot readings
 
 
 def test_fig2_15_decay_rate_over_25_spans():
@@ -125,7 +133,8 @@ def test_fig2_15_decay_rate_over_25_spans():
     decay = ds["decay_rate"].values
     assert np.all(decay[f <= 500] > 3.0)  # high at low frequency
     assert np.all((decay[f >= 2000] > 0.4) & (decay[f >= 2000] < 1.5))  # low at high frequency
-    assert _extremum(ds, "decay_rate", 900, 1200, np.argmin) == pytest.approx(1050.0, rel=0.03)  # pinned-pinned
+    dip = _extremum(ds, "decay_rate", 900, 1200, np.argmin)  # pinned-pinned; 400 log steps of 1 %
+    assert dip == pytest.approx(1052.0, rel=0.011) and dip == pytest.approx(1050.0, rel=0.015)
     # the continuous model without rail damping underestimates the decay at high frequency (Fig. 2.15)
     continuous = railfw.run_study(railfw.compose([
         "n_jobs=1", "+experiment=thesis/fig2_4", "study.support=supported", "study.damped=true",
