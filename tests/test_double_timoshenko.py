@@ -1,4 +1,4 @@
-"""Double Timoshenko beam rail (thesis ch. 2; docs/theory/rail_models.md#double-timoshenko-beam): matrices, supports, thesis numbers.
+"""Double Timoshenko beam rail (thesis ch. 2; docs/theory/rail_models.md): matrices, supports, thesis numbers.
 
 Measured values are printed (``pytest -s``) and recorded as junit properties; the tolerances are
 the framework's claims against numbers read off the thesis's plots (docs/validation.md).
@@ -215,8 +215,9 @@ def test_continuous_point_receptance_peaks(continuous, eta, record_property):
     peaks = peak_frequencies(freq, point[:, 0])
     report(record_property, f"continuous_peaks_hz_eta{eta}", peaks.tolist())
     assert peaks.size == 3
-    for found, thesis in zip(peaks, (80.0, 520.0, 5600.0), strict=True):
-        assert found == pytest.approx(thesis, rel=0.05)
+    computed = {0.0: (76.0, 544.0, 5705.0), 0.01: (76.0, 544.0, 5706.0)}[eta]  # docs/validation.md
+    assert peaks == pytest.approx(computed, abs=1.0)  # one 1 Hz grid step
+    assert peaks == pytest.approx([80.0, 520.0, 5600.0], rel=0.05)  # thesis plot readings
 
 
 def test_continuous_foot_to_head_ratio(continuous, record_property):
@@ -225,11 +226,13 @@ def test_continuous_foot_to_head_ratio(continuous, record_property):
     ratio = np.abs(point[:, 1] / point[:, 0])
     i = int(np.argmax(ratio))
     report(record_property, "continuous_foot_head_ratio_max", (float(ratio[i]), float(freq[i])))
+    assert ratio[i] == pytest.approx(8.62, rel=0.005) and freq[i] == pytest.approx(5626.0, abs=1.0)  # railfw
     assert 7.0 < ratio[i] < 13.0  # "up to a factor 10" near the foot-flapping cut-on
-    assert freq[i] == pytest.approx(5600.0, rel=0.03)
+    assert freq[i] == pytest.approx(5600.0, rel=0.01)
     low = freq < 2000
     report(record_property, "continuous_foot_head_ratio_below_2k", (float(ratio[low].min()), float(ratio[low].max())))
     assert ratio[low].min() > 0.8 and ratio[low].max() < 1.25  # "very similar below 2000 Hz"
+    assert ratio[low].min() == pytest.approx(0.88, abs=0.01) and ratio[low].max() == pytest.approx(1.16, abs=0.01)
 
 
 @pytest.mark.parametrize("eta", [0.0, 0.01])
@@ -326,13 +329,13 @@ def test_discrete_midspan_pinned_pinned_and_troughs(discrete, record_property):
     report(record_property, "discrete_midspan_hz",
            dict(pinned_pinned=float(pp), trough=float(trough), pinned_pinned_3=float(pp3),
                 foot_trough=float(foot_trough), flapping_peak=float(flapping_peak), low_peaks=low_peaks.tolist()))
-    assert pp == pytest.approx(1050.0, rel=0.03)
-    assert trough == pytest.approx(2800.0, rel=0.03)
-    assert pp3 == pytest.approx(4600.0, rel=0.03)
-    assert foot_trough == pytest.approx(5700.0, rel=0.03)
-    assert flapping_peak == pytest.approx(5600.0, rel=0.03)
-    assert low_peaks.size == 2
-    assert low_peaks[0] == pytest.approx(80.0, rel=0.08) and low_peaks[1] == pytest.approx(520.0, rel=0.05)
+    # railfw's values (docs/validation.md) within one grid step (1 Hz; 2 Hz below 900 Hz) ...
+    found = [pp, trough, pp3, foot_trough, flapping_peak]
+    assert found == pytest.approx([1066.0, 2841.0, 4564.0, 5824.0, 5611.0], abs=1.0)
+    assert low_peaks.size == 2 and low_peaks == pytest.approx([74.0, 504.0], abs=2.0)
+    # ... and the thesis plot readings
+    assert found == pytest.approx([1050.0, 2800.0, 4600.0, 5700.0, 5600.0], rel=0.025)
+    assert low_peaks == pytest.approx([80.0, 520.0], rel=0.08)
 
 
 def test_discrete_above_sleeper_troughs(discrete, record_property):
@@ -346,8 +349,9 @@ def test_discrete_above_sleeper_troughs(discrete, record_property):
     pp_dip = f[np.argmin(level[:, 0])]
     report(record_property, "discrete_sleeper_hz",
            dict(trough=float(trough), foot_trough=float(foot_trough), pinned_pinned_dip=float(pp_dip)))
-    assert trough == pytest.approx(2800.0, rel=0.03)
-    assert foot_trough == pytest.approx(5700.0, rel=0.03)
+    assert [trough, foot_trough, pp_dip] == pytest.approx([2841.0, 5728.0, 1102.0], abs=1.0)  # railfw, 1 Hz
+    assert trough == pytest.approx(2800.0, rel=0.02)  # thesis plot readings
+    assert foot_trough == pytest.approx(5700.0, rel=0.01)
     assert pp_dip == pytest.approx(1050.0, rel=0.06)
     # midspan and above-sleeper responses are similar at low frequency (ch. 2.5.3): same two peaks
     f, mid = _band(discrete, "midspan", "low")
@@ -355,7 +359,7 @@ def test_discrete_above_sleeper_troughs(discrete, record_property):
     peaks_mid = peak_frequencies(f, 10 ** (mid[:, 0] / 20))
     peaks_slp = peak_frequencies(f, 10 ** (slp[:, 0] / 20))
     report(record_property, "discrete_low_peaks_hz", dict(midspan=peaks_mid.tolist(), sleeper=peaks_slp.tolist()))
-    np.testing.assert_allclose(peaks_slp, peaks_mid, rtol=0.05)
+    np.testing.assert_allclose(peaks_slp, peaks_mid, atol=2.0 * 2)  # two grid steps (2 Hz)
     at_peaks = np.isin(f, peaks_mid)
     assert np.max(np.abs(mid[at_peaks, 0] - slp[at_peaks, 0])) < 3.0
 
