@@ -81,7 +81,7 @@ def test_plot_is_written(tmp_path):
 def test_free_double_beam_cuton_frequencies():
     ds = _study("+experiment=thesis/fig2_4")
     cuts = ds["cuton_frequency"].values
-    assert np.any(np.abs(cuts - 5576.0) <= 0.005 * 5576.0)  # foot flapping, 5576 Hz from the parameters (docs/validation.md)
+    assert np.any(np.abs(cuts - 5576.0) <= 0.005 * 5576.0)  # foot flapping, 5576 Hz (docs/validation.md)
     assert cuts[0] == 0.0 and cuts[1] == pytest.approx(5106.5, rel=1e-3) and cuts[3] > 32e3
 
 
@@ -195,13 +195,16 @@ def test_lateral_wave_decay_of_fig_3_19():
     torsion = ds["decay_rate_per_wave"].sel(wave=2)
     rise = bending.sel(frequency=slice(1500, 3000)).values
     print(f"lateral bending decay {rise[0]:.2f} -> {rise[-1]:.2f} dB/m over 1.5-3 kHz")
-    assert rise[0] == pytest.approx(0.5, abs=0.2) and rise[-1] == pytest.approx(2.5, abs=0.3)
+    assert rise[0] == pytest.approx(0.564, abs=0.005) and rise[-1] == pytest.approx(2.445, abs=0.005)  # railfw
+    assert rise[0] == pytest.approx(0.5, abs=0.1) and rise[-1] == pytest.approx(2.5, abs=0.1)  # thesis Fig. 3.9
     assert np.all(np.diff(rise) > 0)  # a steady rise
     peak_band = torsion.sel(frequency=slice(1800, 3000))
     i = int(np.argmax(peak_band.values))
     print(f"torsional decay peak {peak_band.values[i]:.2f} dB/m at {float(peak_band.frequency[i]):.0f} Hz")
-    assert peak_band.values[i] == pytest.approx(2.1, abs=0.25)
-    assert float(peak_band.frequency[i]) == pytest.approx(2300.0, rel=0.05)
+    assert peak_band.values[i] == pytest.approx(2.132, abs=0.005)  # railfw (docs/validation.md)
+    assert float(peak_band.frequency[i]) == pytest.approx(2355.0, abs=5.0)  # one 5 Hz step
+    assert peak_band.values[i] == pytest.approx(2.1, abs=0.1)  # thesis Fig. 3.9
+    assert float(peak_band.frequency[i]) == pytest.approx(2300.0, rel=0.03)
 
 
 # --------------------------------------------------------------------------------------------

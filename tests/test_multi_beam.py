@@ -258,8 +258,11 @@ def test_lateral_bending_wave_decay(supported_waves):
     freq, _, ranked = supported_waves
     decay = wave_decay_rate(ranked[:, 0])
     band = (freq >= 1500) & (freq <= 3000)
-    assert decay[freq == 1500][0] == pytest.approx(0.5, abs=0.2)
-    assert decay[freq == 3000][0] == pytest.approx(2.5, abs=0.3)
+    # railfw (docs/validation.md: 0.57 -> 2.44 dB/m), then the thesis reading off Fig. 3.9
+    assert decay[freq == 1500][0] == pytest.approx(0.564, abs=0.005)
+    assert decay[freq == 3000][0] == pytest.approx(2.445, abs=0.005)
+    assert decay[freq == 1500][0] == pytest.approx(0.5, abs=0.1)
+    assert decay[freq == 3000][0] == pytest.approx(2.5, abs=0.1)
     assert np.all(np.diff(decay[band]) > 0)
 
 
@@ -269,8 +272,10 @@ def test_torsional_wave_decay_peak(supported_waves):
     decay = wave_decay_rate(ranked[:, 1])
     band = (freq >= 1800) & (freq <= 3000)
     peak = np.argmax(decay[band])
-    assert decay[band][peak] == pytest.approx(2.1, abs=0.25)
-    assert freq[band][peak] == pytest.approx(2300.0, rel=0.05)
+    # railfw (docs/validation.md: 2.13 dB/m at 2355 Hz; this grid has 10 Hz steps), then the thesis reading
+    assert decay[band][peak] == pytest.approx(2.132, abs=0.005) and freq[band][peak] == pytest.approx(2355.0, abs=10.0)
+    assert decay[band][peak] == pytest.approx(2.1, abs=0.1)
+    assert freq[band][peak] == pytest.approx(2300.0, rel=0.03)
     assert decay[freq == 1500][0] < 1.0 and decay[freq == 3000][0] < 1.5  # a peak, not a rise
 
 
