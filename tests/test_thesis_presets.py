@@ -81,12 +81,13 @@ def test_fig2_9_continuous_peaks_and_foot_response():
     found = peaks(f, ds["receptance"].values, prominence_db=0.5)
     print("fig2_9 peaks", found)
     assert found.size == 3
-    assert found[0] == pytest.approx(80.0, rel=0.06) and found[1] == pytest.approx(520.0, rel=0.06)
-    assert found[2] == pytest.approx(5600.0, rel=0.03)
+    assert found == pytest.approx([76.0, 544.0, 5705.0], abs=2.0)  # railfw (docs/validation.md), one 2 Hz step
+    assert found == pytest.approx([80.0, 520.0, 5600.0], rel=0.06)  # thesis plot readings
     ratio = np.abs(ds["foot_response"].values / ds["receptance"].values)
     i = int(np.argmax(ratio))
     print(f"fig2_9 foot/head {ratio[i]:.2f} at {f[i]:.0f} Hz")
-    assert 7.5 < ratio[i] < 10.0 and f[i] == pytest.approx(5600.0, rel=0.03)
+    assert ratio[i] == pytest.approx(8.62, rel=0.01) and f[i] == pytest.approx(5626.0, abs=2.0)  # railfw
+    assert 7.5 < ratio[i] < 10.0 and f[i] == pytest.approx(5600.0, rel=0.01)  # thesis: up to x10 near 5600 Hz
     assert np.all(ratio[f < 2000] < 1.25)  # foot and head alike below 2 kHz
 
 
@@ -100,22 +101,29 @@ def test_fig2_12_midspan_and_above_sleeper():
     pinned = _extremum(ds, "receptance", 900, 1200, **mid)
     trough = _extremum(ds, "receptance", 2600, 3050, np.argmin, **mid)
     print("fig2_12 mid-span pinned-pinned", pinned, "trough", trough)
-    assert pinned == pytest.approx(1050.0, rel=0.03)
-    assert trough == pytest.approx(2800.0, rel=0.03)
-    assert _extremum(ds, "receptance", 2600, 3050, np.argmin, **above) == pytest.approx(2800.0, rel=0.03)
-    assert _extremum(ds, "receptance", 4300, 4900, **mid) == pytest.approx(4600.0, rel=0.03)
-    assert _extremum(ds, "foot_response", 5550, 6000, **mid) == pytest.approx(5600.0, rel=0.03)
-    for where in (mid, above):
-        assert _extremum(ds, "foot_response", 5550, 6000, np.argmin, **where) == pytest.approx(5700.0, rel=0.03)
+    step = 5.0  # FAST grid; first railfw's value (docs/validation.md) within a step, then the thesis reading
+    assert pinned == pytest.approx(1066.0, abs=step) and pinned == pytest.approx(1050.0, rel=0.02)
+    assert trough == pytest.approx(2841.0, abs=step) and trough == pytest.approx(2800.0, rel=0.02)
+    trough_above = _extremum(ds, "receptance", 2600, 3050, np.argmin, **above)
+    assert trough_above == pytest.approx(2841.0, abs=step) and trough_above == pytest.approx(2800.0, rel=0.02)
+    third = _extremum(ds, "receptance", 4300, 4900, **mid)
+    assert third == pytest.approx(4564.0, abs=step) and third == pytest.approx(4600.0, rel=0.01)
+    flapping = _extremum(ds, "foot_response", 5550, 6000, **mid)
+    assert flapping == pytest.approx(5611.0, abs=step) and flapping == pytest.approx(5600.0, rel=0.01)
+    for where, computed in ((mid, 5824.0), (above, 5728.0)):
+        foot_trough = _extremum(ds, "foot_response", 5550, 6000, np.argmin, **where)
+        assert foot_trough == pytest.approx(computed, abs=step) and foot_trough == pytest.approx(5700.0, rel=0.025)
     # above a sleeper the pinned-pinned frequency is a dip, not a peak
-    assert _extremum(ds, "receptance", 900, 1200, np.argmin, **above) == pytest.approx(1050.0, rel=0.06)
+    dip = _extremum(ds, "receptance", 900, 1200, np.argmin, **above)
+    assert dip == pytest.approx(1102.0, abs=step) and dip == pytest.approx(1050.0, rel=0.06)
     # below ~800 Hz both excitations give the same two peaks (80, 520 Hz)
     f = ds["frequency"].values
     low = f < 700
     for where in (mid, above):
         found = peaks(f[low], ds["receptance"].sel(**where).values[low], prominence_db=0.5)
         assert found.size == 2
-        assert found[0] == pytest.approx(80.0, rel=0.08) and found[1] == pytest.approx(520.0, rel=0.05)
+        assert found == pytest.approx([75.0, 505.0], abs=step)  # railfw (docs/validation.md)
+        assert found == pytest.approx([80.0, 520.0], rel=0.07)  # thesis plot readings
 
 
 def test_fig2_15_decay_rate_over_25_spans():
@@ -125,7 +133,8 @@ def test_fig2_15_decay_rate_over_25_spans():
     decay = ds["decay_rate"].values
     assert np.all(decay[f <= 500] > 3.0)  # high at low frequency
     assert np.all((decay[f >= 2000] > 0.4) & (decay[f >= 2000] < 1.5))  # low at high frequency
-    assert _extremum(ds, "decay_rate", 900, 1200, np.argmin) == pytest.approx(1050.0, rel=0.03)  # pinned-pinned
+    dip = _extremum(ds, "decay_rate", 900, 1200, np.argmin)  # pinned-pinned; 400 log steps of 1 %
+    assert dip == pytest.approx(1052.0, rel=0.011) and dip == pytest.approx(1050.0, rel=0.015)
     # the continuous model without rail damping underestimates the decay at high frequency (Fig. 2.15)
     continuous = railfw.run_study(railfw.compose([
         "n_jobs=1", "+experiment=thesis/fig2_4", "study.support=supported", "study.damped=true",
@@ -145,7 +154,10 @@ def test_fig3_10_continuous_lateral_peaks():
     assert ds.attrs["support"] == "continuous" and ds.attrs["rail_model"] == "multi_beam"
     found = peaks(ds["frequency"].values, ds["receptance"].values, prominence_db=0.1)
     print("fig3_10 peaks", found)
-    assert found == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.1)
+    step = 5.0  # FAST grid
+    assert found == pytest.approx([94.0, 163.0, 389.0, 1481.0, 3660.0], abs=step)  # railfw (docs/validation.md)
+    # thesis plot readings; the supports stiffen the web-bending cut-on, so 1400 Hz sits 5.8 % higher
+    assert found == pytest.approx([100.0, 160.0, 380.0, 1400.0, 3600.0], rel=0.065)
     assert "cross_receptance" in ds and ds["cross_receptance"].sizes["output"] == 4
 
 
@@ -155,12 +167,14 @@ def test_fig3_12_discrete_lateral_pinned_pinned():
     mid = dict(excitation="midspan")
     bending = _extremum(ds, "receptance", 400, 600, **mid)
     print("fig3_12 bending pinned-pinned", bending)
-    assert bending == pytest.approx(500.0, rel=0.05)
-    assert _extremum(ds, "receptance", 400, 600, np.argmin, excitation="sleeper") == pytest.approx(bending, rel=0.05)
+    step = 5.0  # FAST grid; railfw's values from docs/validation.md, thesis values as plot readings
+    assert bending == pytest.approx(484.0, abs=step) and bending == pytest.approx(500.0, rel=0.04)
+    trough = _extremum(ds, "receptance", 400, 600, np.argmin, excitation="sleeper")
+    assert trough == pytest.approx(500.0, abs=step) and trough == pytest.approx(bending, rel=0.04)
     foot = _extremum(ds, "cross_receptance", 750, 1000, output="foot_displacement", **mid)
-    assert 850.0 * 0.95 <= foot <= 900.0 * 1.05  # torsional pinned-pinned (b)
+    assert foot == pytest.approx(846.0, abs=step) and 850.0 * 0.99 <= foot <= 900.0  # torsional pinned-pinned (b)
     web = _extremum(ds, "cross_receptance", 1400, 1900, output="head_rotation", **mid)
-    assert web == pytest.approx(1700.0, rel=0.05)  # web-bending pinned-pinned (c)
+    assert web == pytest.approx(1632.0, abs=step) and web == pytest.approx(1700.0, rel=0.045)  # web (c)
     f = ds["frequency"].values
     low = f < 300  # below ~400 Hz mid-span and above-sleeper responses are almost the same
     ratio = np.abs(ds["receptance"].sel(**mid).values / ds["receptance"].sel(excitation="sleeper").values)
@@ -173,6 +187,7 @@ def test_fig3_13_larger_span_lowers_the_pinned_pinned_frequency():
     pinned_06 = _extremum(short, "receptance", 300, 600, excitation="midspan")
     pinned_07 = _extremum(long, "receptance", 300, 600, excitation="midspan")
     print("pinned-pinned d = 0.6 / 0.7 m:", pinned_06, pinned_07)
+    assert pinned_07 == pytest.approx(374.0, abs=5.0)  # railfw, docs/validation.md
     assert pinned_07 < 0.85 * pinned_06
     assert pinned_07 / pinned_06 > (0.6 / 0.7) ** 2 * 0.95  # about 1/d^2 (Euler beam), a little less
     # the other peaks and troughs of Fig. 3.12/3.13 move down with them (measured at d = 0.6 / 0.7 m:
@@ -186,7 +201,7 @@ def test_fig3_13_larger_span_lowers_the_pinned_pinned_frequency():
         assert np.all(first[1] < first[0])
     # above a sleeper the bending pinned-pinned frequency is still a trough
     dip = _extremum(long, "receptance", 0.85 * pinned_07, 1.15 * pinned_07, np.argmin, excitation="sleeper")
-    assert dip == pytest.approx(pinned_07, rel=0.06)  # measured 391 Hz
+    assert dip == pytest.approx(391.0, abs=5.0) and dip == pytest.approx(pinned_07, rel=0.06)
 
 
 # --------------------------------------------------------------------------------------------
