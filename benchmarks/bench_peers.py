@@ -17,7 +17,9 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
 - railfw periodic far field at N = 80, 201, 2000 (cost independent of N within 20 %, >= 100x rolland);
 - wave against dense solver at N = 201 and 1000 (targets >= 5x and >= 50x);
 - ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x);
-- the command line with 10 frequencies without and with MLflow tracking (<= 1.5 s, <= 3 s).
+- the command line with 10 frequencies without and with MLflow tracking (<= 1.5 s, <= 3 s);
+- for information: the wave solver alone (one call, all frequencies) against the study at N = 201
+  and 1000 (the study's frequency chunking and Dataset assembly).
 
 Making the models identical: railfw's N = 201 at mid-span gives 202 supports (N rounded up to
 even, symmetric about the load), so rolland gets ``num_mount=202`` with the load at 100.5 spans.
@@ -98,6 +100,20 @@ def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, 
     return seconds, answers
 
 
+def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
+    """The wave solver alone, all frequencies in one call (no study chunking, no Dataset)."""
+    import railfw
+    from railfw.solvers import WaveScatteringSolver
+    from railfw.studies.receptance import ReceptanceStudy
+
+    plan = ReceptanceStudy().prepare(railfw.compose(_chapter5(count, "free")))
+    omega = 2 * np.pi * plan.frequency
+    WaveScatteringSolver().solve(omega[:4], plan.problem, plan.positions)
+    start = time.perf_counter()
+    response = WaveScatteringSolver().solve(omega, plan.problem, plan.positions)
+    return time.perf_counter() - start, {"point": response.point[:, 0]}
+
+
 def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1) -> list[str]:
     return [f"track.num_supports={count}", f"solver.far_field={far_field}", f"solver.name={solver}", f"n_jobs={n_jobs}"]
 
@@ -124,6 +140,8 @@ CASES = {
     "dense N=201": lambda: _study(_chapter5(201, "free", "dense")),
     "wave N=1000": lambda: _study(_chapter5(1000, "free", "wave")),
     "dense N=1000": lambda: _study(_chapter5(1000, "free", "dense")),
+    "wave solver only N=201": lambda: _solver_only(201),
+    "wave solver only N=1000": lambda: _solver_only(1000),
     "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"], ["frequency.num=4"]),
     "fig2_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
     "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"]),
@@ -191,12 +209,15 @@ def main() -> int:
             r = results[name]
             print(f"{name:24s} {r['seconds']:9.3f} s   peak {r['peak_mib']:7.0f} MiB", flush=True)
 
-    def ratio(slow: str, fast: str, target: float, what: str, key: str = "point") -> None:
+    def ratio(slow: str, fast: str, target: float | None, what: str, key: str = "point") -> None:
         if slow in results and fast in results:
             value = results[slow]["seconds"] / results[fast]["seconds"]
-            verdict = "ok" if value >= target else "below target"
+            if target is None:
+                verdict = "information"
+            else:
+                verdict = f"target >= {target:g}x, {'ok' if value >= target else 'below target'}"
             answers = _compare(results, slow, fast, key)
-            print(f"  {what:44s} {value:8.1f}x (target >= {target:g}x, {verdict})  {answers}")
+            print(f"  {what:44s} {value:8.1f}x ({verdict})  {answers}")
 
     print("\nratios (time of the first / time of the second) and answers")
     ratio("rolland N=201", "railfw free N=201", 30, "rolland / railfw study, free, N=201")
@@ -211,6 +232,8 @@ def main() -> int:
         ratio(f"dense N={count}", f"wave N={count}", target, f"dense / wave N={count}")
         if f"dense N={count}" in results and f"wave N={count}" in results:
             print(f"  {'':44s} {'':9s} {_compare(results, f'dense N={count}', f'wave N={count}', 'tdr')}")
+    for count in (201, 1000):
+        ratio(f"wave N={count}", f"wave solver only N={count}", None, f"study / solver alone, wave N={count}")
     for fig in ("fig2_12", "fig3_12"):
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", 1.8, f"{fig}: n_jobs=1 / n_jobs=2")
     for name, limit in (("cli untracked", 1.5), ("cli tracked", 3.0)):
