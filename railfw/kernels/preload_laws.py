@@ -80,8 +80,8 @@ class PreloadPad:
     below 20 kN"); above the last it continues with the interpolant's end slope (never falling).
     """
 
-    loads: NDArray = field(default_factory=lambda: TABLE_4_1_LOADS.copy())
-    static_stiffness: NDArray = field(default_factory=lambda: TABLE_4_1_STATIC_STIFFNESS.copy())
+    loads: NDArray = field(default_factory=TABLE_4_1_LOADS.copy)
+    static_stiffness: NDArray = field(default_factory=TABLE_4_1_STATIC_STIFFNESS.copy)
     dynamic_ratio: float = PAD_DYNAMIC_RATIO
 
     def __post_init__(self) -> None:
@@ -174,7 +174,8 @@ def ballast_static(stiffness_class: str | float = "medium") -> HertzBallast:
     """
     if isinstance(stiffness_class, str):
         if stiffness_class not in BALLAST_STATIC_FACTORS:
-            raise ConfigError("ballast.stiffness_class", stiffness_class, f"one of {sorted(BALLAST_STATIC_FACTORS)} or a factor > 0")
+            allowed = f"one of {sorted(BALLAST_STATIC_FACTORS)} or a factor > 0"
+            raise ConfigError("ballast.stiffness_class", stiffness_class, allowed)
         factor = BALLAST_STATIC_FACTORS[stiffness_class]
     else:
         factor = _as_float("ballast.stiffness_class", stiffness_class)

@@ -63,7 +63,7 @@ def _wheels(wheel_positions: ArrayLike, wheel_loads: ArrayLike) -> tuple[NDArray
     order = np.argsort(z, kind="stable")
     z, p = z[order], p[order]
     if np.any(np.diff(z) <= 1e-9):
-        raise ConfigError("vehicle.wheel_positions", wheel_positions, "distinct positions (two wheels cannot stand at one point)")
+        raise ConfigError("vehicle.wheel_positions", wheel_positions, "distinct positions (one wheel per point)")
     return z, p
 
 
@@ -136,16 +136,16 @@ def solve_static_beam(
     foundation: SeriesFoundation,
     spacing: float = SPAN,
     bending_stiffness: float = RAIL_BENDING_STIFFNESS,
-    domain_length: float = 6.0,
+    domain_length: float = 8.0,
     tol: float = 1e-6,
     max_nodes: int = 20000,
 ) -> StaticBeamSolution:
     """Beam on the non-linear foundation under point loads (eq. 4.5-4.6, 7.1-7.3), via ``solve_bvp``.
 
     ``domain_length`` L: distance from the outermost loads to where u = u' = 0 is imposed (the
-    thesis used L = 4 m; L >= 6 m is converged). The problem is scaled by the linear (Winkler)
-    solution with the foundation's tangent modulus at a mid-range load, which is also the initial
-    guess. Raises ModelDomainError if the solver does not converge.
+    thesis used L = 4 m; L >= 6 m balances the load within 0.5 %, the default 8 m within 0.2 %).
+    The problem is scaled by the linear (Winkler) solution with the foundation's tangent modulus at
+    a third of the largest wheel load, which is also the initial guess. Raises ModelDomainError if the solver does not converge.
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
@@ -254,7 +254,9 @@ def tributary_preloads(
     return out
 
 
-def equal_deflection_modulus(load: float, deflection: float, bending_stiffness: float = RAIL_BENDING_STIFFNESS) -> float:
+def equal_deflection_modulus(
+    load: float, deflection: float, bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+) -> float:
     """Modulus k (N/m^2) whose single-load Winkler deflection u(0) = P beta/(2k) equals ``deflection`` (eq. 4.8)."""
     p = _positive("load", load)
     u0 = _positive("deflection", deflection)
@@ -267,20 +269,24 @@ def equivalent_linear_modulus(
     foundation: SeriesFoundation,
     spacing: float = SPAN,
     bending_stiffness: float = RAIL_BENDING_STIFFNESS,
-    fit_half_length: float = 7.0,
+    fit_half_length: float | None = None,
     points: int = 2801,
 ) -> float:
     """Modulus k (N/m^2) minimising integral_{c-L}^{c+L} (k u - F_nl(u)/d)^2 dz, u from eq. 7.4 (eq. 7.6).
 
-    c is the centre of the wheel group, L = ``fit_half_length`` (7 m in the thesis) must reach past
-    the outer wheels. Bounded scalar search in log k over 1e5..1e10 N/m^2.
+    c is the centre of the wheel group; L = ``fit_half_length`` must reach past the outer wheels.
+    By default L = max(7 m, 3.4 m beyond the outer wheels): the thesis's 7 m for its four wheels
+    at +-1.8 and +-3.6 m. Bounded scalar search in log k over 1e5..1e10 N/m^2.
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
-    half = _positive("track.preload.fit_half_length", fit_half_length)
     c = 0.5 * (zw[0] + zw[-1])
+    if fit_half_length is None:
+        fit_half_length = max(7.0, zw[-1] - c + 3.4)
+    half = _positive("track.preload.fit_half_length", fit_half_length)
     if half <= zw[-1] - c:
-        raise ConfigError("track.preload.fit_half_length", fit_half_length, f"more than half the wheel group's extent ({zw[-1] - c:g} m)")
+        expected = f"more than half the wheel group's extent ({zw[-1] - c:g} m)"
+        raise ConfigError("track.preload.fit_half_length", fit_half_length, expected)
     z = np.linspace(c - half, c + half, points)
     w = np.full(points, z[1] - z[0])
     w[[0, -1]] *= 0.5
@@ -323,9 +329,9 @@ def support_preloads(
     foundation: SeriesFoundation,
     spacing: float = SPAN,
     method: Literal["exact", "equivalent_linear"] = "exact",
-    domain_length: float = 6.0,
+    domain_length: float = 8.0,
     bending_stiffness: float = RAIL_BENDING_STIFFNESS,
-    fit_half_length: float = 7.0,
+    fit_half_length: float | None = None,
     grid_step: float = 0.01,
 ) -> SupportPreloads:
     """Pad and ballast preloads at every support under static wheel loads (eq. 4.5-4.10, 7.4-7.6).
@@ -338,6 +344,9 @@ def support_preloads(
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
+    _positive("track.preload.domain_length", domain_length)
+    if method not in ("exact", "equivalent_linear"):
+        raise ConfigError("track.preload.method", method, "'exact' or 'equivalent_linear'")
     zs = np.atleast_1d(np.asarray(support_positions, dtype=float))
     modulus = equivalent_linear_modulus(zw, pw, foundation, d, bending_stiffness, fit_half_length)
     if method == "exact":
@@ -345,16 +354,14 @@ def support_preloads(
         lo, hi = solution.domain
         reaction = solution.reaction
         deflection = solution.deflection
-    elif method == "equivalent_linear":
-        lo, hi = zw[0] - fit_half_length, zw[-1] + fit_half_length
+    else:
+        lo, hi = zw[0] - domain_length, zw[-1] + domain_length
 
         def deflection(z):
             return winkler_deflection(z, zw, pw, modulus, bending_stiffness)
 
         def reaction(z):
             return foundation.load(deflection(z)) / d
-    else:
-        raise ConfigError("track.preload.method", method, "'exact' or 'equivalent_linear'")
     pf = tributary_preloads(reaction, zs, d, breakpoints=zw)
     pad, ballast = initial_preloads(pf, foundation.clip_load, foundation.rail_weight, foundation.sleeper_weight)
     grid = np.arange(lo, hi + 0.5 * grid_step, grid_step)
