@@ -243,12 +243,31 @@ def test_bvp_matches_the_linear_closed_form_for_several_loads():
         np.testing.assert_allclose(beam.derivatives(z + 1e-9)[n], ref, atol=2e-3 * np.abs(ref).max())
 
 
+def test_static_solution_is_mesh_converged():
+    foundation = SeriesFoundation(ballast=ballast_static("soft"))
+    zs = supports("above")
+    default = solve_static_beam([0.0], [125e3], foundation)
+    fine = solve_static_beam([0.0], [125e3], foundation, tol=1e-8)
+    np.testing.assert_allclose(tributary_preloads(default.reaction, zs, breakpoints=[0.0]),
+                               tributary_preloads(fine.reaction, zs, breakpoints=[0.0]), atol=0.01)  # N
+
+
 def test_single_load_is_symmetric_and_zero_outside():
     beam = solve_static_beam([0.3], [75e3], SeriesFoundation(), domain_length=6.0)
     z = np.linspace(0, 5, 51)
     np.testing.assert_allclose(beam.deflection(0.3 + z), beam.deflection(0.3 - z), atol=1e-9)
     assert beam.deflection(0.3) == pytest.approx(1.299e-3, rel=2e-3)  # medium ballast, 75 kN
     assert np.all(beam.deflection([-20.0, 20.0]) == 0) and np.all(beam.reaction([-20.0, 20.0]) == 0)
+
+
+def test_general_positions_translate():
+    """Wheels and supports anywhere: shifting both together changes nothing."""
+    foundation = SeriesFoundation()
+    zs = np.arange(-30, 31) * D
+    a = support_preloads([0.17, 2.3], [75e3, 40e3], zs, foundation)
+    b = support_preloads([0.17 + 3 * D, 2.3 + 3 * D], [75e3, 40e3], zs + 3 * D, foundation)
+    np.testing.assert_allclose(a.pad_preload, b.pad_preload, atol=1e-3)
+    assert a.load_balance == pytest.approx(1.0, abs=0.002)
 
 
 @pytest.mark.parametrize("load", [75e3, 125e3])

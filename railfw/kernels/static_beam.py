@@ -137,7 +137,7 @@ def solve_static_beam(
     spacing: float = SPAN,
     bending_stiffness: float = RAIL_BENDING_STIFFNESS,
     domain_length: float = 8.0,
-    tol: float = 1e-6,
+    tol: float = 1e-5,
     max_nodes: int = 20000,
 ) -> StaticBeamSolution:
     """Beam on the non-linear foundation under point loads (eq. 4.5-4.6, 7.1-7.3), via ``solve_bvp``.
@@ -145,7 +145,9 @@ def solve_static_beam(
     ``domain_length`` L: distance from the outermost loads to where u = u' = 0 is imposed (the
     thesis used L = 4 m; L >= 6 m balances the load within 0.5 %, the default 8 m within 0.2 %).
     The problem is scaled by the linear (Winkler) solution with the foundation's tangent modulus at
-    a third of the largest wheel load, which is also the initial guess. Raises ModelDomainError if the solver does not converge.
+    a third of the largest wheel load, which is also the initial guess. ``tol`` is solve_bvp's
+    relative collocation tolerance on the scaled problem: 1e-5 puts the support loads within 1e-3 N
+    of a 1e-8 solution. Raises ModelDomainError if the solver does not converge.
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
