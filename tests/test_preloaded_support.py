@@ -49,6 +49,16 @@ def test_preloaded_values_feed_the_linear_law_unchanged():
                                   PadSleeperBallast().dynamic_stiffness(OMEGA, values, ports))
 
 
+@pytest.mark.parametrize("wheels", [[0.0], [-3.6, -1.8, 1.8, 3.6]])
+def test_symmetric_loading_gives_exactly_symmetric_values(wheels):
+    """Mirror-image supports get identical values, so the dense solver can still fold the track."""
+    law = PreloadedPadSleeperBallast()
+    z = support_positions(60, 0.6, "midspan")
+    values, _ = law.loaded_values(uniform_values(z.size, **CH5_SUPPORT), z, wheels, [75e3] * len(wheels), 0.6)
+    np.testing.assert_array_equal(values.pad_stiffness, values.pad_stiffness[::-1])
+    np.testing.assert_array_equal(values.ballast_stiffness, values.ballast_stiffness[::-1])
+
+
 def test_preloaded_values_need_one_preload_per_support():
     base = uniform_values(5, **CH5_SUPPORT)
     with pytest.raises(ConfigError, match="track.preload"):

@@ -302,6 +302,21 @@ def equivalent_linear_modulus(
     return float(np.exp(res.x))
 
 
+def _symmetrised(values: NDArray, supports: NDArray, wheels: NDArray, loads: NDArray) -> NDArray:
+    """Average mirror-image supports when the wheels are symmetric about their centre.
+
+    The exact static solution then is symmetric; this removes the round-off asymmetry of the
+    numerical one, so a symmetric loaded track stays exactly symmetric (solvers fold such tracks).
+    """
+    c = 0.5 * (wheels[0] + wheels[-1])
+    if not (np.allclose(wheels - c, -(wheels - c)[::-1], rtol=0, atol=1e-9) and np.array_equal(loads, loads[::-1])):
+        return values
+    keys = np.round((supports - c) / 1e-9).astype(np.int64)
+    lookup = {key: i for i, key in enumerate(keys)}
+    mirror = np.array([lookup.get(-key, i) for i, key in enumerate(keys)])
+    return 0.5 * (values + values[mirror])
+
+
 @dataclass(frozen=True)
 class SupportPreloads:
     """Static state of the loaded track.
@@ -364,7 +379,7 @@ def support_preloads(
 
         def reaction(z):
             return foundation.load(deflection(z)) / d
-    pf = tributary_preloads(reaction, zs, d, breakpoints=zw)
+    pf = _symmetrised(tributary_preloads(reaction, zs, d, breakpoints=zw), zs, zw, pw)
     pad, ballast = initial_preloads(pf, foundation.clip_load, foundation.rail_weight, foundation.sleeper_weight)
     grid = np.arange(lo, hi + 0.5 * grid_step, grid_step)
     return SupportPreloads(
