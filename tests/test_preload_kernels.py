@@ -382,6 +382,10 @@ def test_bad_wheels_and_settings():
         support_preloads([0.0, 1.8], [75e3], zs, foundation)
     with pytest.raises(ConfigError, match="vehicle.wheel_positions"):
         support_preloads([1.8, 1.8], [75e3, 75e3], zs, foundation)
+    with pytest.raises(ConfigError, match="vehicle.wheel_positions"):
+        support_preloads([0.0, 7.8], [75e3, 75e3], zs, foundation)  # supports end at 7.2 m
+    with pytest.raises(ConfigError, match="track.support_positions"):
+        support_preloads([0.0], [75e3], [0.0, 0.0, 0.6], foundation)
     with pytest.raises(ConfigError, match="track.preload.method"):
         support_preloads([0.0], [75e3], zs, foundation, method="newton")
     with pytest.raises(ConfigError, match="track.preload.domain_length"):

@@ -357,7 +357,8 @@ def support_preloads(
     ``domain_length`` beyond the outer wheels). ``"equivalent_linear"``: the deflection of the
     eq. 7.6 equivalent linear foundation, with the reaction from the non-linear law at that
     deflection (it carries only about 96 % of the loads). Either way P_f by eq. 4.9.
-    The dynamic stiffnesses follow from the pad and ballast laws at these preloads.
+    The dynamic stiffnesses follow from the pad and ballast laws at these preloads. Wheels must
+    stand on the modelled track (within d/2 of its outer supports).
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
@@ -365,6 +366,9 @@ def support_preloads(
     if method not in ("exact", "equivalent_linear"):
         raise ConfigError("track.preload.method", method, "'exact' or 'equivalent_linear'")
     zs = np.atleast_1d(np.asarray(support_positions, dtype=float))
+    if zs.size and np.all(np.isfinite(zs)) and (zw[0] < zs.min() - d / 2 or zw[-1] > zs.max() + d / 2):
+        expected = f"positions on the modelled track, {zs.min() - d / 2:g} to {zs.max() + d / 2:g} m"
+        raise ConfigError("vehicle.wheel_positions", list(zw), expected)
     modulus = equivalent_linear_modulus(zw, pw, foundation, d, bending_stiffness, fit_half_length)
     if method == "exact":
         solution = solve_static_beam(zw, pw, foundation, d, bending_stiffness, domain_length)
