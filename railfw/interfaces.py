@@ -93,6 +93,9 @@ class RailModel(ABC):
     dof_names: ClassVar[tuple[str, ...]]
     #: parameter names this model reads from ``rail.*`` besides ``model``
     parameter_names: ClassVar[tuple[str, ...]]
+    #: keys a model accepts and deliberately leaves unused (a physical limit it represents, e.g. the
+    #: shear properties of a shear-rigid beam), so that presets of a richer model still apply
+    ignored_parameter_names: ClassVar[tuple[str, ...]] = ()
     valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, np.inf)
 
     def __init__(self, params: Mapping[str, Any]) -> None:

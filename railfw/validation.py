@@ -136,7 +136,10 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
     }
     rail_keys = _declared(rail_cls, "parameter_names", f"rail model {rail_cls.name!r}")
-    nodes["rail"] = (None if rail_keys is None else ("model", *rail_keys), f"rail model {rail_cls.name!r}")
+    ignored = tuple(getattr(rail_cls, "ignored_parameter_names", ()))  # read and deliberately unused
+    nodes["rail"] = (
+        None if rail_keys is None else ("model", *rail_keys, *ignored), f"rail model {rail_cls.name!r}"
+    )
     law_keys = _declared(law_cls, "parameter_names", f"support law {law_cls.name!r}")
     nodes["track"] = (
         None if law_keys is None else (*TRACK_KEYS, *law_keys),

@@ -65,7 +65,7 @@ def test_continuous_support_uses_per_length_values():
 
 
 def test_wave_and_dense_solvers_give_the_same_study():
-    common = ["n_jobs=1", "frequency.num=80", "study.excitation=sleeper"]
+    common = ["n_jobs=1", "frequency.num=80", "study.excitation=sleeper", "solver.far_field=free"]
     wave = railfw.run_study(railfw.compose([*common, "solver.name=wave"]))
     dense = railfw.run_study(railfw.compose([*common, "solver.name=dense"]))
     assert (wave.attrs["solver"], dense.attrs["solver"]) == ("WaveScatteringSolver", "DiscreteGreenSolver")

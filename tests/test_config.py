@@ -92,7 +92,7 @@ def test_default_is_the_chapter_5_uniform_track():
         ("frequency.stop=10", "frequency.stop"),
         ("study.excitation=quarter", "study.excitation"),
         ("track.support=floating", "track.support"),
-        ("track.num_supports=20", "track.num_supports"),
+        ("track.num_supports=0", "track.num_supports"),
         ("n_jobs=two", "n_jobs"),
     ],
 )

@@ -233,10 +233,10 @@ def test_the_plausibility_page_documents_the_table():
 
 
 def test_too_few_supports_names_decay_spans_as_the_cause(no_computation):
-    message = str(_refused(["study.decay_spans=10000"]))
+    message = str(_refused(["study.decay_spans=10000", "solver.far_field=free"]))
     assert message.startswith("track.num_supports=200:") and "study.decay_spans" in message
     assert "EN 15461" not in message
-    assert "EN 15461" in str(_refused(["track.num_supports=100", "study.decay_spans=5"]))
+    assert "EN 15461" in str(_refused(["track.num_supports=100", "study.decay_spans=5", "solver.far_field=free"]))
 
 
 def test_the_dispersion_study_warns_outside_the_models_range(caplog):

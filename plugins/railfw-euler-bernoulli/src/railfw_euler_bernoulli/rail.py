@@ -169,6 +169,7 @@ class EulerBernoulliRail(RailModel):
     reference: ClassVar[str] = "classical beam Green's function; e.g. Thompson, Railway Noise and Vibration, ch. 3"
     dof_names: ClassVar[tuple[str, ...]] = ("u", "slope")
     parameter_names: ClassVar[tuple[str, ...]] = ("E", "density", "area", "second_moment", "loss_factor")
+    ignored_parameter_names: ClassVar[tuple[str, ...]] = ("G", "shear_coefficient")
     valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, 500.0)
 
     def __init__(self, params: Mapping[str, Any]) -> None:
