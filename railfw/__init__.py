@@ -1,6 +1,6 @@
 """railfw: railway track vibration and rolling noise as a plugin framework.
 
-Public API (SPEC section 10)::
+Public API (README, "Python API")::
 
     cfg = railfw.compose(["+experiment=thesis/ch6_discrete", "study.excitation=sleeper"])
     ds = railfw.run_study(cfg)          # xarray.Dataset, no tracking side effects

@@ -1,6 +1,6 @@
 """Interfaces of the plugin kinds: rail models, support laws, studies.
 
-Conventions (SPEC section 1): SI units; harmonic time dependence exp(+i omega t); hysteretic
+Conventions (docs/theory/conventions.md): SI units; harmonic time dependence exp(+i omega t); hysteretic
 damping as complex stiffness K (1 + i eta); receptance = displacement / force (m/N). Arrays
 carry a leading frequency axis of length F. A model class is constructed from a mapping of its
 parameters (validated, nothing computed in the constructor) and exposes pure array methods.
@@ -79,7 +79,7 @@ class Output:
 
 
 class RailModel(ABC):
-    """A beam-type rail as a waveguide (SPEC section 2).
+    """A beam-type rail as a waveguide (docs/theory/rail_models.md#waveguide-form).
 
     Subclasses set the class variables and implement :meth:`matrices` (or, in closed form,
     :meth:`free_waves`), :meth:`excitation`, :meth:`outputs` and :meth:`support_ports`.
@@ -180,7 +180,7 @@ class RailModel(ABC):
 class SupportValues:
     """Per-support parameters (arrays of length N, SI units per support).
 
-    A continuous foundation uses per-length values: per-support value / spacing (SPEC section 1).
+    A continuous foundation uses per-length values: per-support value / spacing (docs/theory/conventions.md).
     """
 
     pad_stiffness: NDArray
@@ -245,7 +245,7 @@ class Study(ABC):
 
     @abstractmethod
     def run(self, cfg: Any, progress: bool = False) -> Any:
-        """Run the study for configuration ``cfg``; return an xarray Dataset (SPEC section 10)."""
+        """Run the study for configuration ``cfg``; return an xarray Dataset (README, "Results")."""
 
     def summary(self, dataset: Any) -> dict[str, float]:
         """Scalar summary metrics of a result (logged to MLflow); empty by default."""

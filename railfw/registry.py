@@ -1,4 +1,4 @@
-"""Plugin registry over the entry-point groups of SPEC section 10.
+"""Plugin registry over the entry-point groups listed in the README ("Plugins").
 
 Built-in models register through railfw's own ``pyproject.toml`` in the same groups as
 third-party packages, so there is one path for both: a plugin is active because it is installed.

@@ -1,4 +1,4 @@
-"""Public API: compose + run_study return the Dataset of SPEC section 10, identically for any n_jobs."""
+"""Public API: compose + run_study return the result Dataset of the README, identically for any n_jobs."""
 
 from __future__ import annotations
 

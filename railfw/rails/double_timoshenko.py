@@ -1,4 +1,4 @@
-"""Double Timoshenko beam rail for vertical vibration (thesis ch. 2, eq. 2.1-2.8; SPEC section 2.2).
+"""Double Timoshenko beam rail for vertical vibration (thesis ch. 2, eq. 2.1-2.8; docs/theory/rail_models.md#double-timoshenko-beam).
 
 The rail head (with the web) and the rail foot are two Timoshenko beams along the rail, joined by
 a distributed spring k_f (N/m^2) that represents foot flapping (the foot bending as a cantilever
@@ -48,7 +48,7 @@ from railfw.kernels.timoshenko import timoshenko_section
 
 __all__ = ["DoubleTimoshenkoRail", "UIC60_DOUBLE", "double_timoshenko_section"]
 
-#: UIC 60 rail as a double Timoshenko beam (thesis ch. 2.2, SPEC 2.2); the foot-flapping cut-on
+#: UIC 60 rail as a double Timoshenko beam (thesis ch. 2.2, docs/theory/rail_models.md); the foot-flapping cut-on
 #: of these values (k = 0 problem) is 5576 Hz. ``loss_factor`` 0.01 is the rail damping of the
 #: discretely supported track (ch. 2.5.3); the continuous-track wave study of ch. 2.4 uses 0.
 UIC60_DOUBLE: dict[str, float] = {

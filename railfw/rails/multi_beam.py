@@ -1,4 +1,4 @@
-"""Multiple beam rail model for lateral vibration (thesis ch. 3, App. B, App. C; SPEC section 2.3).
+"""Multiple beam rail model for lateral vibration (thesis ch. 3, App. B, App. C; docs/theory/rail_models.md#multiple-beam-lateral).
 
 Head and foot are Timoshenko beams in lateral bending with torsion; the web is a continuum of
 vertical beams bending laterally between them. q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f);
@@ -56,7 +56,7 @@ from railfw.kernels.multi_beam import (
 
 __all__ = ["MultiBeamRail", "UIC60_LATERAL", "UIC60_LATERAL_IW", "UIC60_LATERAL_TUNED"]
 
-#: Multiple beam I (thesis ch. 3.2.4, SPEC 2.3): simplified UIC 60, I_w increased by 10 %.
+#: Multiple beam I (thesis ch. 3.2.4, docs/theory/rail_models.md): simplified UIC 60, I_w increased by 10 %.
 UIC60_LATERAL: dict[str, Any] = {
     "model": "multi_beam",
     "E": 2.1e11,

@@ -1,4 +1,4 @@
-"""Single Timoshenko beam rail for vertical vibration (thesis ch. 4-7, SPEC section 2.1)."""
+"""Single Timoshenko beam rail for vertical vibration (thesis ch. 4-7, docs/theory/rail_models.md#single-timoshenko-beam)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Dispersion study: complex wavenumbers, decay rates and cut-on frequencies of a rail's waves.
 
 Thesis Fig. 2.4, 2.6-2.8 (double Timoshenko beam) and 3.6-3.9, 3.19 (multiple beam): the waves of
-an infinite uniform rail, free or on a continuous foundation, undamped or damped (SPEC section 2).
+an infinite uniform rail, free or on a continuous foundation, undamped or damped (docs/theory/rail_models.md).
 
 Config (besides ``rail``, ``track``, ``frequency``):
 
