@@ -11,6 +11,7 @@ when interrupted (one line; open MLflow runs end KILLED).
 from __future__ import annotations
 
 import logging
+import os
 import re
 import shutil
 import sys
@@ -182,8 +183,8 @@ def main() -> None:
                 raise SystemExit(2) from None
             import hydra
 
-            for noisy in ("alembic", "mlflow"):  # store creation notices; warnings still show
-                logging.getLogger(noisy).setLevel(logging.WARNING)
+            logging.getLogger("alembic").setLevel(logging.WARNING)
+            os.environ.setdefault("MLFLOW_LOGGING_LEVEL", "WARNING")  # no store-creation notices; warnings show
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
             task()
         except KeyboardInterrupt as exc:

@@ -1,8 +1,11 @@
-"""End to end through the command line: runs/, NetCDF, PNG, MLflow (sqlite and server), sweeps."""
+"""End to end through the command line: runs/, NetCDF, PNG, MLflow (sqlite and server), sweeps,
+one-line errors, interrupts, concurrent first use of a fresh store."""
 
 from __future__ import annotations
 
 import os
+import re
+import signal
 import socket
 import subprocess
 import sys
@@ -12,6 +15,8 @@ from pathlib import Path
 import pytest
 
 FAST = ["frequency.num=60", "track.num_supports=160"]
+#: a run that computes for many seconds (to be interrupted)
+LONG = ["frequency.num=4000", "track.num_supports=400"]
 
 
 def _railfw(args, runs_dir: Path, cwd: Path, env_extra=None, check=True):
@@ -38,8 +43,10 @@ def _sqlite(runs_dir: Path) -> str:
 @pytest.mark.slow
 def test_default_run_writes_result_plot_and_mlflow_run(tmp_path, runs_dir):
     _railfw(FAST, runs_dir, tmp_path)
+    from matplotlib.image import imread
+
     results = list(runs_dir.glob("*/*/result.nc"))
-    assert len(results) == 1 and (results[0].parent / "result.png").stat().st_size > 10_000
+    assert len(results) == 1 and imread(results[0].parent / "result.png").shape[:2] == (870, 800)
     [run] = _runs(_sqlite(runs_dir))
     assert run.info.status == "FINISHED"
     assert run.data.params["track.pad.stiffness"] == "68800000.0"
@@ -68,27 +75,151 @@ def test_joblib_sweep_on_fresh_and_existing_store(tmp_path, runs_dir):
 
 
 @pytest.mark.slow
-def test_bad_input_fails_cleanly_and_keeps_earlier_results(tmp_path, runs_dir):
-    _railfw(FAST, runs_dir, tmp_path)
-    proc = _railfw([*FAST, "track.spacing=600"], runs_dir, tmp_path, check=False)
+def test_bad_input_is_refused_before_tracking_and_keeps_earlier_results(tmp_path, runs_dir):
+    bad = [*FAST, "track.spacing=600"]
+    proc = _railfw(bad, runs_dir, tmp_path, check=False)
     assert proc.returncode == 2
-    assert "track.spacing=600" in proc.stderr and "plausible range" in proc.stderr
-    runs = sorted(_runs(_sqlite(runs_dir)), key=lambda r: r.info.start_time)
-    assert [r.info.status for r in runs] == ["FINISHED", "FAILED"]
-    assert "track.spacing" in runs[1].data.tags["railfw.error"]
-    assert len(list(runs_dir.glob("*/*/result.nc"))) == 1
+    assert proc.stderr.splitlines() == [
+        "railfw: error: track.spacing=600.0: outside the plausible range (between 0.2 and 2 m); values are SI units"]
+    assert not runs_dir.exists() or not any(runs_dir.iterdir())  # no store, no run folder with only Hydra files
+    _railfw(FAST, runs_dir, tmp_path)
+    assert _railfw(bad, runs_dir, tmp_path, check=False).returncode == 2
+    assert [r.info.status for r in _runs(_sqlite(runs_dir))] == ["FINISHED"]  # no FAILED run for bad input
+    assert len(list(runs_dir.glob("*/*/result.nc"))) == len(list(runs_dir.glob("*/*/.hydra"))) == 1
+
+
+@pytest.mark.parametrize(("override", "message"), [
+    ("~frequency", "railfw: error: frequency=None: missing"),
+    ("~rail", "railfw: error: rail=None: missing"),
+    ("~track", "railfw: error: track=None: missing"),
+    ("rail.E=${oc.env:RAILFW_TEST_NOPE}", "railfw: error: rail.E: \"Environment variable 'RAILFW_TEST_NOPE' not found"),
+    ("rail.E=${rail.E}", "railfw: error: rail.E: Recursive interpolation detected"),
+    ("+experiment=../../x", "railfw: error: experiment='../../x': refused"),
+])
+def test_config_errors_are_one_line_with_status_2(tmp_path, runs_dir, override, message):
+    proc = _railfw(["frequency.num=30", override], runs_dir, tmp_path, check=False)
+    assert proc.returncode == 2, proc.stderr
+    [line] = proc.stderr.splitlines()
+    assert line.startswith(message), line
+    assert message.split(": ", 2)[-1] not in proc.stdout  # not logged a second time
+    assert not runs_dir.exists() or not any(runs_dir.iterdir())
+
+
+def test_callback_overrides_are_refused_before_hydra_runs(tmp_path, runs_dir):
+    target = tmp_path / "copied"
+    proc = _railfw(["+hydra.callbacks.x._target_=shutil.copyfile", f"+hydra.callbacks.x.src={__file__}",
+                    f"+hydra.callbacks.x.dst={target}"], runs_dir, tmp_path, check=False)
+    assert proc.returncode == 2 and proc.stderr.startswith("railfw: error: hydra.callbacks.x._target_=")
+    assert not target.exists() and not runs_dir.exists()
 
 
 @pytest.mark.slow
 def test_sweep_with_a_failing_job_marks_it_and_exits_non_zero(tmp_path, runs_dir):
     proc = _railfw(["-m", "track.spacing=0.6,600", *FAST], runs_dir, tmp_path, check=False)
-    assert proc.returncode != 0
+    assert proc.returncode == 1
     runs = _runs(_sqlite(runs_dir))
     [parent] = [r for r in runs if r.info.run_name == "sweep"]
-    assert parent.info.status == "FAILED"
+    assert parent.info.status == "FAILED" and "track.spacing=600" in parent.data.tags["railfw.error"]
     status = {r.data.params["track.spacing"]: r.info.status for r in runs if r is not parent}
-    assert status == {"0.6": "FINISHED", "600": "FAILED"}
-    assert "1 sweep job(s) failed" in proc.stderr
+    assert status == {"0.6": "FINISHED"}  # the bad job was refused before it could open a run
+    assert re.search(r"1 sweep job\(s\) failed: [^;]*track\.spacing=600[^;]*: track\.spacing=600\.0", proc.stderr)
+
+
+@pytest.mark.slow
+def test_sweep_failures_are_counted_without_tracking(tmp_path, runs_dir):
+    proc = _railfw(["-m", "tracking.enabled=false", "track.num_supports=160,20", "frequency.num=30", "n_jobs=1"],
+                   runs_dir, tmp_path, check=False)
+    assert proc.returncode == 1
+    [line] = [x for x in proc.stderr.splitlines() if x.startswith("railfw: error:")]
+    assert "1 sweep job(s) failed" in line and "track.num_supports=20: too few supports" in line
+    assert not (runs_dir / "mlflow.db").exists()
+    assert len(list(runs_dir.glob("multirun/*/*/*/result.nc"))) == 1
+
+
+def _start(args, runs_dir: Path, cwd: Path) -> subprocess.Popen:
+    env = {**os.environ, "RAILFW_RUNS_DIR": str(runs_dir)}
+    env.pop("MLFLOW_TRACKING_URI", None)
+    return subprocess.Popen([sys.executable, "-m", "railfw", *args], cwd=cwd, env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def _wait_for(proc: subprocess.Popen, text: str, count: int = 1) -> None:
+    """Read the child's stdout (Hydra's log) until ``text`` has appeared ``count`` times."""
+    seen = 0
+    for line in proc.stdout:
+        seen += text in line
+        if seen >= count:
+            return
+    raise AssertionError(f"{text!r} never appeared; stderr:\n{proc.stderr.read()[-3000:]}")
+
+
+def _loky_workers(parent: int) -> list[int]:
+    from railfw.reaper import marked_processes
+
+    return [pid for pid in marked_processes(parent) if b"loky" in Path(f"/proc/{pid}/cmdline").read_bytes()]
+
+
+@pytest.mark.slow
+def test_ctrl_c_ends_the_run_killed_with_one_line_and_status_130(tmp_path, runs_dir):
+    proc = _start(LONG, runs_dir, tmp_path)
+    _wait_for(proc, "MLflow run")
+    time.sleep(1.5)  # computing on two loky workers now
+    workers = _loky_workers(proc.pid)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert stderr.splitlines() == ["railfw: interrupted"]
+    [run] = _runs(_sqlite(runs_dir))
+    assert run.info.status == "KILLED" and run.data.tags["railfw.error"] == "interrupted"
+    assert workers and not [pid for pid in workers if Path(f"/proc/{pid}").exists()]
+
+
+@pytest.mark.slow
+def test_ctrl_c_in_a_sweep_ends_parent_and_job_killed(tmp_path, runs_dir):
+    proc = _start(["-m", "study.excitation=midspan,sleeper", "n_jobs=1", *LONG], runs_dir, tmp_path)
+    _wait_for(proc, "MLflow run")
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and stderr.splitlines() == ["railfw: interrupted"]
+    runs = _runs(_sqlite(runs_dir))
+    [parent] = [r for r in runs if r.info.run_name == "sweep"]
+    [job] = [r for r in runs if r is not parent]  # the second job never started
+    assert parent.info.status == job.info.status == "KILLED"
+    assert job.data.params["study.excitation"] == "midspan"
+
+
+@pytest.mark.slow
+def test_killed_run_is_marked_at_the_next_start_and_leaves_no_workers(tmp_path, runs_dir):
+    proc = _start(LONG, runs_dir, tmp_path)
+    _wait_for(proc, "MLflow run")
+    time.sleep(1.5)
+    workers = _loky_workers(proc.pid)
+    proc.kill()
+    proc.communicate(timeout=60)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(Path(f"/proc/{pid}").exists() for pid in workers):
+        time.sleep(0.2)
+    assert workers and not [pid for pid in workers if Path(f"/proc/{pid}").exists()]
+    [stale] = _runs(_sqlite(runs_dir))
+    assert stale.info.status == "RUNNING"
+    _railfw([*FAST, "study.tdr=false", "n_jobs=1"], runs_dir, tmp_path)
+    runs = {r.info.run_id: r for r in _runs(_sqlite(runs_dir))}
+    assert runs[stale.info.run_id].info.status == "KILLED"
+    assert f"process {proc.pid} on" in runs[stale.info.run_id].data.tags["railfw.stale"]
+    assert sorted(r.info.status for r in runs.values()) == ["FINISHED", "KILLED"]
+
+
+@pytest.mark.slow
+def test_concurrent_first_runs_share_a_fresh_store(tmp_path):
+    for trial in range(2):
+        runs_dir = tmp_path / f"runs{trial}"
+        procs = [_start(["frequency.num=20", "track.num_supports=160", "study.tdr=false", "n_jobs=1"], runs_dir,
+                        tmp_path) for _ in range(3)]
+        outputs = [p.communicate(timeout=300) for p in procs]
+        assert [p.returncode for p in procs] == [0, 0, 0], [err[-2000:] for _, err in outputs]
+        runs = _runs(_sqlite(runs_dir))
+        assert len(runs) == 3 and all(r.info.status == "FINISHED" for r in runs)
 
 
 def _free_port() -> int:
@@ -131,7 +262,10 @@ def test_tracking_server_by_configuration(tmp_path, runs_dir):
 def test_plugin_listing_shows_every_group():
     out = subprocess.run([sys.executable, "-c", "from railfw.cli import list_plugins_main; list_plugins_main()"],
                          capture_output=True, text=True, check=True).stdout
-    for group in ("railfw.rails", "railfw.supports", "railfw.wheels", "railfw.radiation", "railfw.roughness",
-                  "railfw.studies"):
-        assert group in out
-    assert "timoshenko" in out and "receptance" in out
+    headers = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(railfw\.\w+) \((\d+)\)$", out, re.M)}
+    assert set(headers) == {"railfw.rails", "railfw.supports", "railfw.wheels", "railfw.radiation",
+                            "railfw.roughness", "railfw.studies"}
+    names = set(re.findall(r"^  (\w+) ", out, re.M))  # first column of each plugin row, whole names
+    assert {"timoshenko", "double_timoshenko", "multi_beam", "pad_sleeper_ballast", "receptance", "dispersion",
+            "excitation_comparison"} <= names
+    assert sum(headers.values()) == len(re.findall(r"^  \w+ ", out, re.M))
