@@ -63,7 +63,11 @@ def validate(plain: Mapping[str, Any]) -> None:
     study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
     prepare = getattr(study, "prepare", None)
     if prepare is not None:
-        prepare(plain)
+        logging.disable(logging.WARNING)  # its warnings come once, from the run itself
+        try:
+            prepare(plain)
+        finally:
+            logging.disable(logging.NOTSET)
 
 
 def _discard_run_dir(output_dir: Path) -> None:
