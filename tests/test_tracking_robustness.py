@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import fcntl
 import os
+import shutil
 import socket
 import sqlite3
 import subprocess
 import sys
 import time
-
-import shutil
 
 import pytest
 
