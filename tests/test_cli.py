@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -220,6 +221,21 @@ def test_concurrent_first_runs_share_a_fresh_store(tmp_path):
         assert [p.returncode for p in procs] == [0, 0, 0], [err[-2000:] for _, err in outputs]
         runs = _runs(_sqlite(runs_dir))
         assert len(runs) == 3 and all(r.info.status == "FINISHED" for r in runs)
+
+
+@pytest.mark.slow
+def test_two_joblib_sweeps_at_once_on_a_fresh_store_keep_both_parents(tmp_path, runs_dir):
+    sweep = ["-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "study.excitation=midspan,sleeper",
+             "frequency.num=20", "track.num_supports=160", "study.tdr=false"]
+    procs = [_start(sweep, runs_dir, tmp_path) for _ in range(2)]
+    errors = [p.communicate(timeout=300)[1] for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], errors
+    runs = _runs(_sqlite(runs_dir))
+    parents = {r.info.run_id for r in runs if r.info.run_name == "sweep"}
+    children = [r for r in runs if r.info.run_name != "sweep"]
+    assert len(parents) == 2 and len(children) == 4 and all(r.info.status == "FINISHED" for r in runs)
+    per_parent = Counter(r.data.tags["mlflow.parentRunId"] for r in children)
+    assert per_parent == dict.fromkeys(parents, 2)
 
 
 def _free_port() -> int:
