@@ -172,7 +172,15 @@ def test_ctrl_c_ends_the_run_killed_with_one_line_and_status_130(tmp_path, runs_
     assert stderr.splitlines() == ["railfw: interrupted"]
     [run] = _runs(_sqlite(runs_dir))
     assert run.info.status == "KILLED" and run.data.tags["railfw.error"] == "interrupted"
-    assert workers and not [pid for pid in workers if Path(f"/proc/{pid}").exists()]
+    assert workers and not _survivors(workers)
+
+
+def _survivors(pids: list[int], wait_s: float = 10.0) -> list[int]:
+    """Those of ``pids`` still running after up to ``wait_s`` (the watchdog ends them within ~1 s)."""
+    deadline = time.monotonic() + wait_s
+    while (alive := [pid for pid in pids if Path(f"/proc/{pid}").exists()]) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return alive
 
 
 @pytest.mark.slow
@@ -198,10 +206,7 @@ def test_killed_run_is_marked_at_the_next_start_and_leaves_no_workers(tmp_path, 
     workers = _loky_workers(proc.pid)
     proc.kill()
     proc.communicate(timeout=60)
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline and any(Path(f"/proc/{pid}").exists() for pid in workers):
-        time.sleep(0.2)
-    assert workers and not [pid for pid in workers if Path(f"/proc/{pid}").exists()]
+    assert workers and not _survivors(workers)
     [stale] = _runs(_sqlite(runs_dir))
     assert stale.info.status == "RUNNING"
     _railfw([*FAST, "study.tdr=false", "n_jobs=1"], runs_dir, tmp_path)
