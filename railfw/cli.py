@@ -11,6 +11,7 @@ when interrupted (one line; open MLflow runs end KILLED).
 from __future__ import annotations
 
 import logging
+import os
 import re
 import shutil
 import sys
@@ -62,7 +63,11 @@ def validate(plain: Mapping[str, Any]) -> None:
     study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
     prepare = getattr(study, "prepare", None)
     if prepare is not None:
-        prepare(plain)
+        logging.disable(logging.WARNING)  # its warnings come once, from the run itself
+        try:
+            prepare(plain)
+        finally:
+            logging.disable(logging.NOTSET)
 
 
 def _discard_run_dir(output_dir: Path) -> None:
@@ -182,8 +187,8 @@ def main() -> None:
                 raise SystemExit(2) from None
             import hydra
 
-            for noisy in ("alembic", "mlflow"):  # store creation notices; warnings still show
-                logging.getLogger(noisy).setLevel(logging.WARNING)
+            logging.getLogger("alembic").setLevel(logging.WARNING)
+            os.environ.setdefault("MLFLOW_LOGGING_LEVEL", "WARNING")  # no store-creation notices; warnings show
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
             task()
         except KeyboardInterrupt as exc:
