@@ -437,20 +437,31 @@ def _with_images(
     return z_all, support, real
 
 
+def _distinct_values(values: SupportValues) -> tuple[SupportValues, NDArray[np.intp]]:
+    """The distinct support values (U of them) and each support's index into them."""
+    names = [field.name for field in fields(SupportValues)]
+    columns = np.stack(
+        [np.broadcast_to(np.asarray(getattr(values, name), dtype=float), (values.count,)) for name in names], axis=1
+    )
+    if columns.shape[0] and np.all(columns == columns[:1]):  # uniform track: skip the row sort
+        distinct, index = columns[:1], np.zeros(columns.shape[0], dtype=np.intp)
+    else:
+        distinct, index = np.unique(columns, axis=0, return_inverse=True)
+    unique_values = SupportValues(**{name: np.array(col) for name, col in zip(names, distinct.T, strict=True)})
+    return unique_values, index.reshape(-1).astype(np.intp)
+
+
 def _distinct_stiffness(omega: NDArray, problem: TrackProblem) -> tuple[NDArray, NDArray[np.intp]]:
     """Port dynamic stiffness of the distinct supports, (U + 1, p, p, F) N/m, and each support's index.
 
     Supports are independent (SupportLaw contract), so identical values give identical Z; the
     support law is evaluated once per distinct set of values. Entry U is zero (no support).
     """
-    values, names = problem.values, [field.name for field in fields(SupportValues)]
-    columns = [np.broadcast_to(np.asarray(getattr(values, name), dtype=float), (values.count,)) for name in names]
-    distinct, index = np.unique(np.stack(columns, axis=1), axis=0, return_inverse=True)
-    unique_values = SupportValues(**{name: np.array(col) for name, col in zip(names, distinct.T, strict=True)})
+    unique_values, index = _distinct_values(problem.values)
     stiffness = problem.support_law.dynamic_stiffness(omega, unique_values, problem.rail.support_ports())
     stiffness = np.moveaxis(stiffness, 0, -1)  # (U, p, p, F)
     zero = np.zeros((1, *stiffness.shape[1:]), dtype=complex)
-    return np.ascontiguousarray(np.concatenate([stiffness, zero])), index.reshape(-1).astype(np.intp)
+    return np.ascontiguousarray(np.concatenate([stiffness, zero])), index
 
 
 # --------------------------------------------------------------------------------------------
@@ -660,9 +671,7 @@ _WAVE_MODES_COST = 1.2e-7
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:
     """(n coordinates, p ports, outputs, distinct support rows + 1) of a problem."""
     n = int(problem.port_matrix().shape[0])
-    values = problem.values
-    columns = [np.broadcast_to(np.asarray(getattr(values, f.name), dtype=float), (values.count,)) for f in fields(values)]
-    rows = int(np.unique(np.stack(columns, axis=1), axis=0).shape[0]) + 1 if values.count else 1
+    rows = int(_distinct_values(problem.values)[0].count) + 1 if problem.values.count else 1
     return n, len(problem.rail.support_ports()), len(problem.rail.outputs()), rows
 
 
@@ -768,12 +777,28 @@ def _lattice_ports(
 
 
 def _march(observe: NDArray, cell: NDArray, start: NDArray, count: int) -> NDArray:
-    """observe M^j a for j = 0 .. count - 1: (count, p, F) from observe (p, n, F), M (n, n, F), a (n, F)."""
-    amplitudes, power = start[None], cell[None]
-    while amplitudes.shape[0] < count:
-        amplitudes = np.concatenate([amplitudes, _mv(power, amplitudes)])
-        power = _mm(power, power)
-    return _mv(observe[None], amplitudes[:count])
+    """observe M^j a for j = 0 .. count - 1: (count, p, F) from observe (p, n, F), M (n, n, F), a (n, F).
+
+    Doubling: the block of amplitudes j = L .. 2L - 1 is M^L times the block 0 .. L - 1, written
+    in place; O(log count) stacked operations, O(count n^2 F) work.
+    """
+    size = start.shape[0]
+    amplitudes = np.empty((count, *start.shape), dtype=complex)
+    amplitudes[0] = start
+    filled, power = 1, cell
+    while filled < count:
+        step = min(filled, count - filled)
+        block = amplitudes[filled : filled + step]
+        np.multiply(power[:, 0], amplitudes[:step, None, 0], out=block)
+        for k in range(1, size):
+            block += power[:, k] * amplitudes[:step, None, k]
+        filled += step
+        if filled < count:
+            power = _mm(power, power)
+    out = observe[:, 0] * amplitudes[:, None, 0]
+    for k in range(1, size):
+        out += observe[:, k] * amplitudes[:, None, k]
+    return out
 
 
 def _excitation(waves: RailWaves, rho: NDArray) -> tuple[NDArray, NDArray]:
