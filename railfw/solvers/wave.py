@@ -675,6 +675,13 @@ def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:
     return n, len(problem.rail.support_ports()), len(problem.rail.outputs()), rows
 
 
+#: relative size below which decayed wave amplitudes are set to zero (far below round-off, far above
+#: the subnormal range, whose arithmetic is ~100 times slower): a 5000 dB decay
+_NEGLIGIBLE = 1e-250
+#: back-substitution steps between two such flushes
+_FLUSH_EVERY = 8
+
+
 def _field(
     waves: RailWaves,
     sweep: _SweepWaves,
@@ -724,7 +731,10 @@ def _field(
     leaving = np.stack(at_force[::-1])  # backward amplitudes leaving the excitation: (left-, right-going)
     port_steps = np.empty((count, 2, ports, shape[-1]), dtype=complex)
     stores = ((left, right), (right, left))  # per side: (backward, forward)
+    floor = _NEGLIGIBLE * np.abs(leaving).max(axis=(0, 1))  # (F,)
     for i in range(count - 1, -1, -1):
+        if i % _FLUSH_EVERY == 0:  # amplitudes decayed below floor are zero: no subnormal arithmetic
+            leaving = np.where(np.abs(leaving) < floor, 0.0, leaving)
         incident = factors[1 - sides, gaps[i]] * leaving
         displacement = _mv(displacements[i], incident)
         leaving = incident + _mv(backward_gain[rows[i], sides], displacement)
@@ -795,6 +805,8 @@ def _march(observe: NDArray, cell: NDArray, start: NDArray, count: int) -> NDArr
         filled += step
         if filled < count:
             power = _mm(power, power)
+            # where M^2L has decayed below _NEGLIGIBLE the rest is exactly zero: no subnormal arithmetic
+            power = np.where(np.abs(power).max(axis=(0, 1)) < _NEGLIGIBLE, 0.0, power)
     out = observe[:, 0] * amplitudes[:, None, 0]
     for k in range(1, size):
         out += observe[:, k] * amplitudes[:, None, k]
