@@ -52,7 +52,8 @@ def main() -> None:
         print(json.dumps(_case(int(args.case[0]), args.case[1], args.repeat, args.jobs)))
         return
     print(f"default study, 1451 frequencies, n_jobs={args.jobs}, best of {args.repeat}; one subprocess per case")
-    print(f"{'N':>7} {'far field':<9} {'time s':>8} {'vs N=' + str(args.sizes[0]):>9} {'maxrss MiB':>11} {'traced MiB':>11}")
+    ratio = f"vs N={args.sizes[0]}"
+    print(f"{'N':>7} {'far field':<9} {'time s':>8} {ratio:>9} {'maxrss MiB':>11} {'traced MiB':>11}")
     first: dict[str, float] = {}
     for far_field in ("free", "periodic"):
         for size in args.sizes:

@@ -4,6 +4,11 @@ Run ``python3 benchmarks/bench_solvers.py [--repeat R]``. Every solver gets the 
 1451 frequencies (50 ... 1500 Hz, step 1 Hz), the point receptance and the transfer receptance
 at 41 positions (0 ... 20 m), N supports at 0.6 m with the excitation at mid-span. Times are the
 best of R runs, with BLAS/LAPACK limited to one thread (threadpoolctl), in seconds.
+
+Also: wave against dense at N = 201 and N = 1000 (the dense solver on every 16th frequency in
+chunks of its memory budget, scaled to 1451: its cost is linear in the frequency count), and the
+uniform periodic fast path at N = 80, 201, 2000 (its cost should not depend on N but for filling
+the (F, N, p) port displacements).
 """
 
 from __future__ import annotations
@@ -37,6 +42,19 @@ def chapter5_track(count: int) -> TrackProblem:
     values = SupportValues(full(68.8e6), full(0.25), full(150.0), full(151e6), full(0.6), full(0.0))
     positions = (np.arange(count) - count / 2 + 0.5) * SPACING
     return TrackProblem(TimoshenkoRail(RAIL), PadSleeperBallast(), values, positions, "discrete", SPACING)
+
+
+def dense_full_axis(track: TrackProblem, every: int = 16) -> float:
+    """Dense solver time for all 1451 frequencies, s, from every ``every``-th one in budget-sized chunks."""
+    from railfw.sweep import frequency_chunks
+
+    solver = DiscreteGreenSolver()
+    omega = OMEGA[::every]
+    chunks = frequency_chunks(omega.size, solver.bytes_per_frequency(track, POSITIONS.size))
+    start = timeit.default_timer()
+    for chunk in chunks:
+        solver.solve(omega[chunk], track, POSITIONS)
+    return (timeit.default_timer() - start) * OMEGA.size / omega.size
 
 
 def best_time(run: Callable[[], object], repeat: int) -> float:
@@ -76,6 +94,23 @@ def main() -> None:
         wave = WaveScatteringSolver().solve(OMEGA, track80, POSITIONS)
     error = np.max(np.abs(wave.point - dense.point) / np.abs(dense.point))
     print(f"  wave vs dense point receptance, N=80: max relative difference {error:.1e}")
+
+    print("wave against dense (solver call, all 1451 frequencies, same process)")
+    with threadpool_limits(1):
+        for count in (201, 1000):
+            problem = chapter5_track(count)
+            wave_time = best_time(lambda p=problem: WaveScatteringSolver().solve(OMEGA, p, POSITIONS), args.repeat)
+            dense_time = min(dense_full_axis(problem) for _ in range(2 if count < 1000 else 1))
+            ratio = dense_time / wave_time
+            print(f"  N={count:<5d} wave {wave_time:7.3f} s  dense {dense_time:8.2f} s  ratio {ratio:6.1f}x")
+        print("uniform periodic fast path (solver call), cost against N")
+        for count in (80, 201, 2000):
+            problem = chapter5_track(count)
+            fast = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic").solve(OMEGA, p, POSITIONS),
+                             args.repeat)
+            full = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic", uniform_fast_path=False)
+                             .solve(OMEGA, p, POSITIONS), args.repeat)
+            print(f"  N={count:<5d} fast path {fast:7.3f} s   full periodic sweep {full:7.3f} s")
 
 
 if __name__ == "__main__":

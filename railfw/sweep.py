@@ -75,17 +75,16 @@ def _inside_worker() -> bool:
     return _CURRENT_DEPTH > 0
 
 
-_BLAS: Any = None
+_BLAS: dict[str, Any] = {}
 
 
 def _blas() -> Any:
     """This process's threadpoolctl controller, created (BLAS libraries probed) on first use."""
-    global _BLAS
-    if _BLAS is None:
+    if "controller" not in _BLAS:
         from threadpoolctl import ThreadpoolController
 
-        _BLAS = ThreadpoolController()
-    return _BLAS
+        _BLAS["controller"] = ThreadpoolController()
+    return _BLAS["controller"]
 
 
 def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:

@@ -65,7 +65,7 @@ def test_blas_libraries_are_probed_once_per_process(monkeypatch):
             super().__init__()
 
     monkeypatch.setattr(threadpoolctl, "ThreadpoolController", Counting)
-    monkeypatch.setattr(sweep, "_BLAS", None)
+    monkeypatch.setattr(sweep, "_BLAS", {})
     values = np.arange(40.0)
     for _ in range(3):
         map_chunks(_square, values, frequency_chunks(values.size, 1.0, parts=4))

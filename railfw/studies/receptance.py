@@ -92,7 +92,8 @@ def solve_track(
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
         estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
-    label = f"{problem.rail.name} on {problem.positions.size if problem.support == 'discrete' else 'continuous'} supports"
+    supports = problem.positions.size if problem.support == "discrete" else "continuous"
+    label = f"{problem.rail.name} on {supports} supports"
     if estimate > LONG_RUN_WARNING:
         log.warning(
             "%s, %d frequencies in %d chunks, %s on %d process(es): estimated run time %.0f s", label,
