@@ -7,7 +7,10 @@ Prints, for the thesis's chapter 5 uniform track (80 supports, 1451 frequencies 
 - the whole in-process study (``railfw.run_study``: validation, solve, transfer receptances,
   decay rate, Dataset), single process,
 - ``numpy.linalg.solve`` alone on the same stacked (1451, 80, 80) complex systems,
-all with one BLAS thread (threadpoolctl), the best of ``--repeat`` runs.
+all with one BLAS thread (threadpoolctl), the best of ``--repeat`` runs; then whole studies
+(``railfw.run_study``, best of ``--repeat`` after a warm-up run, so joblib workers are warm):
+the default study (N = 200) with the wave solver (free, periodic far field) and the dense one,
+and the thesis Fig. 2.12 / 3.12 excitation comparisons with n_jobs = 1 and 2.
 """
 
 from __future__ import annotations
@@ -82,9 +85,24 @@ def main() -> None:
             f"{'whole study, dense folded solver (ch5, 80 supports, 1 process)':<62} {t * 1e3:8.1f} ms  "
             f"({t / bare:.2f} x bare solve)"
         )
-        default = railfw.compose(["n_jobs=1"])
-        t = best_of(args.repeat, lambda: railfw.run_study(default))
-        print(f"{'default study (200 supports, EN 15461 TDR, 1 process)':<62} {t * 1e3:8.1f} ms")
+    print("whole studies, best of", args.repeat, "after a warm-up")
+    studies = {
+        "default study, wave, free far field, n_jobs=1": ["n_jobs=1"],
+        "default study, wave, periodic far field, n_jobs=1": ["n_jobs=1", "solver.far_field=periodic"],
+        "default study, dense, n_jobs=1": ["n_jobs=1", "solver.name=dense"],
+    }
+    for figure in ("fig2_12", "fig3_12"):
+        for jobs in (1, 2):
+            studies[f"thesis/{figure}, n_jobs={jobs}"] = [f"+experiment=thesis/{figure}", f"n_jobs={jobs}"]
+    times = {}
+    for label, overrides in studies.items():
+        cfg = railfw.compose(overrides)
+        railfw.run_study(cfg)
+        times[label] = best_of(args.repeat, lambda c=cfg: railfw.run_study(c))
+        print(f"{label:<62} {times[label] * 1e3:8.1f} ms", flush=True)
+    for figure in ("fig2_12", "fig3_12"):
+        ratio = times[f"thesis/{figure}, n_jobs=1"] / times[f"thesis/{figure}, n_jobs=2"]
+        print(f"thesis/{figure}: n_jobs=2 speed-up over n_jobs=1: {ratio:.2f}x")
 
 
 if __name__ == "__main__":

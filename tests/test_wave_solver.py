@@ -328,3 +328,20 @@ def test_uniform_periodic_fast_path_is_disabled_by_any_perturbation():
     perturbed = solver.solve(OMEGA, track(z, ballast_stiffness=ballast), positions)
     reference = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False).solve(OMEGA, track(z), positions)
     assert_same_response(perturbed, reference, tolerance=1e-9)
+
+
+def test_free_waves_are_reused_across_layouts_of_the_same_rail(monkeypatch):
+    import railfw.solvers.wave as wave
+
+    calls = []
+    original = wave.rail_waves
+    monkeypatch.setattr(wave, "rail_waves", lambda *args: calls.append(1) or original(*args))
+    monkeypatch.setattr(wave, "_WAVES_CACHE", {})
+    solver = WaveScatteringSolver()
+    first = solver.solve(OMEGA, track(midspan(20)), np.zeros(1))
+    solver.solve(OMEGA, track(above_sleeper(21)), np.zeros(1))
+    again = solver.solve(OMEGA, track(midspan(20)), np.zeros(1))
+    assert len(calls) == 1
+    np.testing.assert_array_equal(again.point, first.point)
+    solver.solve(OMEGA[:5], track(midspan(20)), np.zeros(1))  # other frequencies: computed anew
+    assert len(calls) == 2

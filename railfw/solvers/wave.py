@@ -62,6 +62,7 @@ products vectorise over frequency; the public interface uses (F, ...) as elsewhe
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import dataclass, fields
 from typing import Literal
 
@@ -206,6 +207,37 @@ def rail_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArray, 
         output_right=last(outputs.T @ modes.shapes_right),
         output_left=last(outputs.T @ modes.shapes_left),
     )
+
+
+#: free-rail waves of recent solves in this process, newest last: key -> RailWaves (see _cached_waves)
+_WAVES_CACHE: dict[bytes, RailWaves] = {}
+#: at most this many bytes of cached waves per process
+_WAVES_CACHE_BYTES = 128 * 2**20
+
+
+def _cached_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArray, outputs: NDArray) -> RailWaves:
+    """:func:`rail_waves`, remembered per process for the same rail and arrays.
+
+    The free rail's waves do not depend on the supports or the excitation position, so studies
+    that solve one rail for several layouts (``excitation_comparison``: mid-span, above a
+    sleeper) pay the eigen-decompositions once per frequency chunk. The key is the pickled rail
+    and the exact input arrays; rails that cannot be pickled are not cached.
+    """
+    try:
+        key = pickle.dumps((rail, omega, ports, force, outputs), protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, TypeError, AttributeError):  # an unpicklable plugin rail: no caching
+        return rail_waves(rail, omega, ports, force, outputs)
+    waves = _WAVES_CACHE.pop(key, None)
+    if waves is None:
+        waves = rail_waves(rail, omega, ports, force, outputs)
+    _WAVES_CACHE[key] = waves
+    while len(_WAVES_CACHE) > 1 and sum(_nbytes(w) for w in _WAVES_CACHE.values()) > _WAVES_CACHE_BYTES:
+        _WAVES_CACHE.pop(next(iter(_WAVES_CACHE)))
+    return waves
+
+
+def _nbytes(waves: RailWaves) -> int:
+    return sum(np.asarray(getattr(waves, f.name)).nbytes for f in fields(waves))
 
 
 @dataclass(frozen=True)
@@ -589,7 +621,7 @@ class WaveScatteringSolver(TrackSolver):
         positions = np.atleast_1d(np.asarray(positions, dtype=float))
         rail = problem.rail
         force = np.asarray(rail.excitation(), dtype=float)
-        waves = rail_waves(rail, omega, problem.port_matrix(), force, problem.output_matrix())
+        waves = _cached_waves(rail, omega, problem.port_matrix(), force, problem.output_matrix())
         stiffness, index = _distinct_stiffness(omega, problem)
         z = np.atleast_1d(np.asarray(problem.positions, dtype=float))
         cover = (min(0.0, float(positions.min(initial=0.0))), max(0.0, float(positions.max(initial=0.0))))
