@@ -28,9 +28,23 @@ from railfw.track import build_track
 OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.tdr=false", "n_jobs=1"]
 
 
+def clear_caches(jobs: int = 2) -> None:
+    """Clear the wave solver's cache of free-rail waves here and in every (warm) joblib worker."""
+    from joblib import Parallel, delayed
+
+    from railfw.solvers.wave import clear_wave_cache
+
+    clear_wave_cache()
+    for _ in range(10):  # tiny tasks until every worker has run one
+        if len(set(Parallel(n_jobs=jobs)(delayed(clear_wave_cache)() for _ in range(8 * jobs)))) == jobs:
+            return
+
+
 def best_of(repeat: int, func) -> float:
+    """Best wall time of ``repeat`` calls, s, each cold (wave caches cleared, workers kept warm)."""
     times = []
     for _ in range(repeat):
+        clear_caches()
         start = time.perf_counter()
         func()
         times.append(time.perf_counter() - start)

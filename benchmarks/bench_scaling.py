@@ -25,15 +25,18 @@ def _case(size: int, far_field: str, repeat: int, jobs: int) -> dict[str, float]
     import tracemalloc
 
     import railfw
+    from railfw.solvers.wave import clear_wave_cache
 
     cfg = railfw.compose([f"track.num_supports={size}", f"solver.far_field={far_field}", f"n_jobs={jobs}"])
     railfw.run_study(cfg)  # warm-up (imports, workers)
     times = []
     for _ in range(repeat):
+        clear_wave_cache()
         start = time.perf_counter()
         railfw.run_study(cfg)
         times.append(time.perf_counter() - start)
     maxrss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10  # KiB -> MiB (Linux)
+    clear_wave_cache()
     tracemalloc.start()
     railfw.run_study(cfg)
     _, peak = tracemalloc.get_traced_memory()

@@ -58,8 +58,10 @@ def dense_full_axis(track: TrackProblem, every: int = 16) -> float:
 
 
 def best_time(run: Callable[[], object], repeat: int) -> float:
-    """Best wall time of ``repeat`` calls, s."""
-    return min(timeit.repeat(run, number=1, repeat=repeat))
+    """Best wall time of ``repeat`` calls, s (cold: the wave solver's cache of free-rail waves cleared)."""
+    from railfw.solvers.wave import clear_wave_cache
+
+    return min(timeit.repeat(run, setup=clear_wave_cache, number=1, repeat=repeat))
 
 
 def main() -> None:

@@ -62,6 +62,7 @@ products vectorise over frequency; the public interface uses (F, ...) as elsewhe
 
 from __future__ import annotations
 
+import os
 import pickle
 from dataclasses import dataclass, fields
 from typing import Literal
@@ -74,7 +75,7 @@ from railfw.interfaces import RailModel, SupportValues
 from railfw.kernels.waveguide import waveguide_modes
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
-__all__ = ["WaveScatteringSolver", "RailWaves", "rail_waves"]
+__all__ = ["WaveScatteringSolver", "RailWaves", "rail_waves", "clear_wave_cache"]
 
 FarField = Literal["free", "periodic"]
 
@@ -234,6 +235,12 @@ def _cached_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArra
     while len(_WAVES_CACHE) > 1 and sum(_nbytes(w) for w in _WAVES_CACHE.values()) > _WAVES_CACHE_BYTES:
         _WAVES_CACHE.pop(next(iter(_WAVES_CACHE)))
     return waves
+
+
+def clear_wave_cache() -> int:
+    """Forget the remembered free-rail waves of this process (benchmarks time cold solves); returns the pid."""
+    _WAVES_CACHE.clear()
+    return os.getpid()
 
 
 def _nbytes(waves: RailWaves) -> int:
