@@ -62,6 +62,8 @@ products vectorise over frequency; the public interface uses (F, ...) as elsewhe
 
 from __future__ import annotations
 
+import os
+import pickle
 from dataclasses import dataclass, fields
 from typing import Literal
 
@@ -72,7 +74,7 @@ from railfw.errors import ModelDomainError
 from railfw.interfaces import RailModel, SupportValues
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
-__all__ = ["WaveScatteringSolver", "RailWaves", "rail_waves"]
+__all__ = ["WaveScatteringSolver", "RailWaves", "rail_waves", "clear_wave_cache"]
 
 FarField = Literal["free", "periodic"]
 
@@ -204,6 +206,43 @@ def rail_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArray, 
         output_right=last(outputs.T @ modes.shapes_right),
         output_left=last(outputs.T @ modes.shapes_left),
     )
+
+
+#: free-rail waves of recent solves in this process, newest last: key -> RailWaves (see _cached_waves)
+_WAVES_CACHE: dict[bytes, RailWaves] = {}
+#: at most this many bytes of cached waves per process
+_WAVES_CACHE_BYTES = 128 * 2**20
+
+
+def _cached_waves(rail: RailModel, omega: NDArray, ports: NDArray, force: NDArray, outputs: NDArray) -> RailWaves:
+    """:func:`rail_waves`, remembered per process for the same rail and arrays.
+
+    The free rail's waves do not depend on the supports or the excitation position, so studies
+    that solve one rail for several layouts (``excitation_comparison``: mid-span, above a
+    sleeper) pay the eigen-decompositions once per frequency chunk. The key is the pickled rail
+    and the exact input arrays; rails that cannot be pickled are not cached.
+    """
+    try:
+        key = pickle.dumps((rail, omega, ports, force, outputs), protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, TypeError, AttributeError):  # an unpicklable plugin rail: no caching
+        return rail_waves(rail, omega, ports, force, outputs)
+    waves = _WAVES_CACHE.pop(key, None)
+    if waves is None:
+        waves = rail_waves(rail, omega, ports, force, outputs)
+    _WAVES_CACHE[key] = waves
+    while len(_WAVES_CACHE) > 1 and sum(_nbytes(w) for w in _WAVES_CACHE.values()) > _WAVES_CACHE_BYTES:
+        _WAVES_CACHE.pop(next(iter(_WAVES_CACHE)))
+    return waves
+
+
+def clear_wave_cache() -> int:
+    """Forget the remembered free-rail waves of this process (benchmarks time cold solves); returns the pid."""
+    _WAVES_CACHE.clear()
+    return os.getpid()
+
+
+def _nbytes(waves: RailWaves) -> int:
+    return sum(np.asarray(getattr(waves, f.name)).nbytes for f in fields(waves))
 
 
 @dataclass(frozen=True)
@@ -435,20 +474,31 @@ def _with_images(
     return z_all, support, real
 
 
+def _distinct_values(values: SupportValues) -> tuple[SupportValues, NDArray[np.intp]]:
+    """The distinct support values (U of them) and each support's index into them."""
+    names = [field.name for field in fields(SupportValues)]
+    columns = np.stack(
+        [np.broadcast_to(np.asarray(getattr(values, name), dtype=float), (values.count,)) for name in names], axis=1
+    )
+    if columns.shape[0] and np.all(columns == columns[:1]):  # uniform track: skip the row sort
+        distinct, index = columns[:1], np.zeros(columns.shape[0], dtype=np.intp)
+    else:
+        distinct, index = np.unique(columns, axis=0, return_inverse=True)
+    unique_values = SupportValues(**{name: np.array(col) for name, col in zip(names, distinct.T, strict=True)})
+    return unique_values, index.reshape(-1).astype(np.intp)
+
+
 def _distinct_stiffness(omega: NDArray, problem: TrackProblem) -> tuple[NDArray, NDArray[np.intp]]:
     """Port dynamic stiffness of the distinct supports, (U + 1, p, p, F) N/m, and each support's index.
 
     Supports are independent (SupportLaw contract), so identical values give identical Z; the
     support law is evaluated once per distinct set of values. Entry U is zero (no support).
     """
-    values, names = problem.values, [field.name for field in fields(SupportValues)]
-    columns = [np.broadcast_to(np.asarray(getattr(values, name), dtype=float), (values.count,)) for name in names]
-    distinct, index = np.unique(np.stack(columns, axis=1), axis=0, return_inverse=True)
-    unique_values = SupportValues(**{name: np.array(col) for name, col in zip(names, distinct.T, strict=True)})
+    unique_values, index = _distinct_values(problem.values)
     stiffness = problem.support_law.dynamic_stiffness(omega, unique_values, problem.rail.support_ports())
     stiffness = np.moveaxis(stiffness, 0, -1)  # (U, p, p, F)
     zero = np.zeros((1, *stiffness.shape[1:]), dtype=complex)
-    return np.ascontiguousarray(np.concatenate([stiffness, zero])), index.reshape(-1).astype(np.intp)
+    return np.ascontiguousarray(np.concatenate([stiffness, zero])), index
 
 
 # --------------------------------------------------------------------------------------------
@@ -576,7 +626,7 @@ class WaveScatteringSolver(TrackSolver):
         positions = np.atleast_1d(np.asarray(positions, dtype=float))
         rail = problem.rail
         force = np.asarray(rail.excitation(), dtype=float)
-        waves = rail_waves(rail, omega, problem.port_matrix(), force, problem.output_matrix())
+        waves = _cached_waves(rail, omega, problem.port_matrix(), force, problem.output_matrix())
         stiffness, index = _distinct_stiffness(omega, problem)
         z = np.atleast_1d(np.asarray(problem.positions, dtype=float))
         cover = (min(0.0, float(positions.min(initial=0.0))), max(0.0, float(positions.max(initial=0.0))))
@@ -658,10 +708,15 @@ _WAVE_MODES_COST = 1.2e-7
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:
     """(n coordinates, p ports, outputs, distinct support rows + 1) of a problem."""
     n = int(problem.port_matrix().shape[0])
-    values = problem.values
-    columns = [np.broadcast_to(np.asarray(getattr(values, f.name), dtype=float), (values.count,)) for f in fields(values)]
-    rows = int(np.unique(np.stack(columns, axis=1), axis=0).shape[0]) + 1 if values.count else 1
+    rows = int(_distinct_values(problem.values)[0].count) + 1 if problem.values.count else 1
     return n, len(problem.rail.support_ports()), len(problem.rail.outputs()), rows
+
+
+#: relative size below which decayed wave amplitudes are set to zero (far below round-off, far above
+#: the subnormal range, whose arithmetic is ~100 times slower): a 5000 dB decay
+_NEGLIGIBLE = 1e-250
+#: back-substitution steps between two such flushes
+_FLUSH_EVERY = 8
 
 
 def _field(
@@ -713,7 +768,10 @@ def _field(
     leaving = np.stack(at_force[::-1])  # backward amplitudes leaving the excitation: (left-, right-going)
     port_steps = np.empty((count, 2, ports, shape[-1]), dtype=complex)
     stores = ((left, right), (right, left))  # per side: (backward, forward)
+    floor = _NEGLIGIBLE * np.abs(leaving).max(axis=(0, 1))  # (F,)
     for i in range(count - 1, -1, -1):
+        if i % _FLUSH_EVERY == 0:  # amplitudes decayed below floor are zero: no subnormal arithmetic
+            leaving = np.where(np.abs(leaving) < floor, 0.0, leaving)
         incident = factors[1 - sides, gaps[i]] * leaving
         displacement = _mv(displacements[i], incident)
         leaving = incident + _mv(backward_gain[rows[i], sides], displacement)
@@ -766,12 +824,30 @@ def _lattice_ports(
 
 
 def _march(observe: NDArray, cell: NDArray, start: NDArray, count: int) -> NDArray:
-    """observe M^j a for j = 0 .. count - 1: (count, p, F) from observe (p, n, F), M (n, n, F), a (n, F)."""
-    amplitudes, power = start[None], cell[None]
-    while amplitudes.shape[0] < count:
-        amplitudes = np.concatenate([amplitudes, _mv(power, amplitudes)])
-        power = _mm(power, power)
-    return _mv(observe[None], amplitudes[:count])
+    """observe M^j a for j = 0 .. count - 1: (count, p, F) from observe (p, n, F), M (n, n, F), a (n, F).
+
+    Doubling: the block of amplitudes j = L .. 2L - 1 is M^L times the block 0 .. L - 1, written
+    in place; O(log count) stacked operations, O(count n^2 F) work.
+    """
+    size = start.shape[0]
+    amplitudes = np.empty((count, *start.shape), dtype=complex)
+    amplitudes[0] = start
+    filled, power = 1, cell
+    while filled < count:
+        step = min(filled, count - filled)
+        block = amplitudes[filled : filled + step]
+        np.multiply(power[:, 0], amplitudes[:step, None, 0], out=block)
+        for k in range(1, size):
+            block += power[:, k] * amplitudes[:step, None, k]
+        filled += step
+        if filled < count:
+            power = _mm(power, power)
+            # where M^2L has decayed below _NEGLIGIBLE the rest is exactly zero: no subnormal arithmetic
+            power = np.where(np.abs(power).max(axis=(0, 1)) < _NEGLIGIBLE, 0.0, power)
+    out = observe[:, 0] * amplitudes[:, None, 0]
+    for k in range(1, size):
+        out += observe[:, k] * amplitudes[:, None, k]
+    return out
 
 
 def _excitation(waves: RailWaves, rho: NDArray) -> tuple[NDArray, NDArray]:
