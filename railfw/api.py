@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -43,6 +44,7 @@ def resolved_config(cfg: Any) -> dict[str, Any]:
         except OmegaConfBaseException as exc:
             key = str(getattr(exc, "full_key", None) or "config")
             reason = str(getattr(exc, "msg", None) or exc).strip().splitlines()[0]
+            reason = re.sub(r"^\w+ raised while resolving interpolation: ", "", reason)
             raise ConfigError(key, _raw_value(cfg, key), f"cannot be resolved: {reason}") from None
     if not isinstance(plain, dict):
         raise ConfigError("config", plain, "must be a mapping of config nodes")

@@ -19,6 +19,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from railfw import validation
 from railfw.api import CONFIG_DIR, resolved_config, run_study
 from railfw.errors import ConfigError, RailfwError
 
@@ -60,6 +61,7 @@ def validate(plain: Mapping[str, Any]) -> None:
     for node in REQUIRED_NODES:
         if not isinstance(plain.get(node), Mapping):
             raise ConfigError(node, plain.get(node), "missing: every study needs this config node (do not delete it)")
+    validation.validate(plain)  # unknown keys, n_jobs, seed, progress, tracking.enabled
     study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
     prepare = getattr(study, "prepare", None)
     if prepare is not None:
@@ -86,7 +88,7 @@ def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> N
     from railfw.registry import load
     from railfw.results import save_result
 
-    ds = run_study(plain, progress=_progress(plain.get("progress")))
+    ds = run_study(plain, progress=_progress(validation.progress_setting(plain)))
     artifacts = [save_result(ds, output_dir / "result.nc")]
     log.info("result: %s", artifacts[0])
     artifacts.append(plot_result(ds, output_dir / "result.png"))
@@ -136,7 +138,7 @@ def _execute(cfg: Any) -> None:
     except RailfwError as exc:
         return fail(exc, validating=True)
     try:
-        if plain.get("tracking", {}).get("enabled", True):
+        if validation.tracking_enabled(plain):
             from railfw.tracking import tracked_run
 
             tags = {"railfw.output_dir": str(output_dir), "railfw.overrides": run_name}

@@ -93,8 +93,10 @@ def test_bad_input_is_refused_before_tracking_and_keeps_earlier_results(tmp_path
     ("~frequency", "railfw: error: frequency=None: missing"),
     ("~rail", "railfw: error: rail=None: missing"),
     ("~track", "railfw: error: track=None: missing"),
-    ("rail.E=${oc.env:RAILFW_TEST_NOPE}", "railfw: error: rail.E: \"Environment variable 'RAILFW_TEST_NOPE' not found"),
-    ("rail.E=${rail.E}", "railfw: error: rail.E: Recursive interpolation detected"),
+    ("rail.E=${oc.env:RAILFW_TEST_NOPE}",
+     "railfw: error: rail.E='${oc.env:RAILFW_TEST_NOPE}': cannot be resolved: "
+     "\"Environment variable 'RAILFW_TEST_NOPE' not found"),
+    ("rail.E=${rail.E}", "railfw: error: rail.E='${rail.E}': cannot be resolved: Recursive interpolation detected"),
     ("+experiment=../../x", "railfw: error: experiment='../../x': refused"),
 ])
 def test_config_errors_are_one_line_with_status_2(tmp_path, runs_dir, override, message):
@@ -128,7 +130,8 @@ def test_sweep_with_a_failing_job_marks_it_and_exits_non_zero(tmp_path, runs_dir
 
 @pytest.mark.slow
 def test_sweep_failures_are_counted_without_tracking(tmp_path, runs_dir):
-    proc = _railfw(["-m", "tracking.enabled=false", "track.num_supports=160,20", "frequency.num=30", "n_jobs=1"],
+    proc = _railfw(["-m", "tracking.enabled=false", "track.num_supports=160,20", "frequency.num=30", "n_jobs=1",
+                    "solver.far_field=free"],
                    runs_dir, tmp_path, check=False)
     assert proc.returncode == 1
     [line] = [x for x in proc.stderr.splitlines() if x.startswith("railfw: error:")]
