@@ -112,7 +112,10 @@ def main() -> None:
                              args.repeat)
             full = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic", uniform_fast_path=False)
                              .solve(OMEGA, p, POSITIONS), args.repeat)
-            print(f"  N={count:<5d} fast path {fast:7.3f} s   full periodic sweep {full:7.3f} s")
+            inner = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic", outer_ports=False)
+                              .solve(OMEGA, p, POSITIONS), args.repeat)
+            print(f"  N={count:<5d} fast path {fast:7.3f} s   without outer ports {inner:7.3f} s   "
+                  f"full periodic sweep {full:7.3f} s")
 
 
 if __name__ == "__main__":

@@ -314,6 +314,12 @@ def test_uniform_periodic_fast_path_equals_the_full_periodic_sweep(layout, count
     fast = WaveScatteringSolver(far_field="periodic").solve(OMEGA, problem, positions)
     full = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False).solve(OMEGA, problem, positions)
     assert_same_response(fast, full, tolerance=1e-10)
+    inner = WaveScatteringSolver(far_field="periodic", outer_ports=False).solve(OMEGA, problem, positions)
+    computed = ~np.isnan(inner.port_displacement[0, :, 0])
+    nearest = np.argmin(np.abs(problem.positions))
+    assert computed[nearest] and computed.sum() >= 2
+    np.testing.assert_array_equal(inner.port_displacement[:, computed], fast.port_displacement[:, computed])
+    np.testing.assert_array_equal(inner.point, fast.point)
 
 
 def test_uniform_periodic_fast_path_is_disabled_by_any_perturbation():

@@ -56,6 +56,26 @@ the fixed point of the one-cell recursion, found by doubling the cell's scatteri
 product with itself: 2, 4, 8, ... cells) until the transmission through the chain has died out,
 which damping guarantees.
 
+Uniform periodic track
+----------------------
+With a periodic far field and identical, uniformly spaced supports the track is one infinite
+periodic track whatever N. The chain then holds only the lattice points from the one at or left
+of the leftmost evaluation point (or the excitation) to the one at or right of the rightmost,
+plus one far-field image per end; the periodic far field is the rest. The port displacements of
+the supports beyond the chain follow by marching one periodic cell outwards,
+a_j = M a_j-1 with M = (I + g_b Z Y) E_b (every such support sees the far-field reflection
+outside it), applied by doubling. Cost is independent of N but for filling the (F, N, p) port
+displacements; equal to the full periodic sweep to round-off (tests).
+
+Cost
+----
+The Python loop runs once per support pair (both halves stacked), each step a few stacked
+small-matrix operations over all frequencies of the chunk: g_b Z and g_f Z are tabulated once
+per distinct support (uniform tracks: one). Wave amplitudes that have decayed below 1e-250 of
+their value at the excitation are set to zero, which keeps long tracks out of subnormal
+arithmetic (about 100 times slower). The free rail's waves are remembered per process for the
+same rail and frequencies (several layouts of one rail decompose each frequency once).
+
 Arrays inside this module keep the frequency axis last, (..., F), so that the many tiny matrix
 products vectorise over frequency; the public interface uses (F, ...) as elsewhere in railfw.
 """
@@ -603,6 +623,10 @@ class WaveScatteringSolver(TrackSolver):
         the other supports follow by marching the periodic cell outwards; cost independent of N
         (but for filling the (F, N, p) port displacements). False: sweep every support (the same
         result to round-off).
+    outer_ports : fast path only: march the port displacements of the supports beyond the
+        chain (default; O(N F) work, the size of the output). False: those entries are NaN, and
+        only the chain's supports (those within the span of the evaluation points and the
+        excitation, e.g. the one nearest the excitation) are computed, at a cost independent of N.
 
     The rail must provide waveguide matrices (:meth:`~railfw.interfaces.RailModel.matrices`);
     other rails raise :class:`~railfw.errors.ModelDomainError` (use DiscreteGreenSolver). With a
@@ -615,6 +639,7 @@ class WaveScatteringSolver(TrackSolver):
         tolerance: float = 1e-14,
         max_doublings: int = 64,
         uniform_fast_path: bool = True,
+        outer_ports: bool = True,
     ) -> None:
         if far_field not in ("free", "periodic"):
             raise ValueError(f"far_field={far_field!r}: expected 'free' or 'periodic'")
@@ -622,6 +647,7 @@ class WaveScatteringSolver(TrackSolver):
         self.tolerance = tolerance
         self.max_doublings = max_doublings
         self.uniform_fast_path = uniform_fast_path
+        self.outer_ports = outer_ports
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -653,7 +679,7 @@ class WaveScatteringSolver(TrackSolver):
             port_displacement[chain.support[chain.real]] = port[chain.real]
         else:
             row = (gains[0][0, [0, 1]], gains[1][0, [0, 1]])
-            port_displacement = _lattice_ports(waves, sweep, row, rho, leaving, port, lattice)
+            port_displacement = _lattice_ports(waves, sweep, row, rho, leaving, port, lattice, self.outer_ports)
         return TrackResponse(point_values[:, 0], transfer_values[..., 0], np.moveaxis(port_displacement, -1, 0))
 
     def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
@@ -671,7 +697,7 @@ class WaveScatteringSolver(TrackSolver):
         n, p, _, rows = _sizes(problem)
         per_support = _WAVE_STEP_OVERHEAD * (n + 1) + num_frequencies * _WAVE_STEP_COST * (n * n * (n + p) + 5)
         chain = self._chain_size(problem, rows, np.asarray(positions, dtype=float))
-        marching = num_frequencies * _WAVE_STEP_COST * problem.positions.size * p
+        marching = num_frequencies * _WAVE_MARCH_COST * problem.positions.size * n * (n + p)  # all port outputs
         return chain * per_support + marching + num_frequencies * _WAVE_MODES_COST * (2 * n) ** 3
 
     def _chain_size(self, problem: TrackProblem, rows: int, positions: NDArray | None = None) -> int:
@@ -705,6 +731,7 @@ class WaveScatteringSolver(TrackSolver):
 _WAVE_STEP_OVERHEAD = 1.0e-5
 _WAVE_STEP_COST = 8.0e-9
 _WAVE_MODES_COST = 1.2e-7
+_WAVE_MARCH_COST = 1.0e-8
 
 
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:
@@ -798,6 +825,7 @@ def _lattice_ports(
     leaving: NDArray,
     port: NDArray,
     lattice: _Lattice,
+    outer: bool = True,
 ) -> NDArray:
     """Port displacements (N, p, F), m/N, of every support of a uniform periodic track.
 
@@ -807,6 +835,7 @@ def _lattice_ports(
     a_j = M a_j-1 with M = (I + g_b Z Y) E_b and y_j = Y E_b a_j-1 (Y of :func:`_cross` at
     ``rho``, E_b the backward propagation over one spacing); ``leaving`` (2, n, F) is a_0 at the
     chain's outermost supports and the powers of M are applied by doubling (O(log N) products).
+    ``outer=False``: the supports beyond the chain are left NaN.
     """
     chain_size = port.shape[0]
     response, _ = _cross(sweep, gains, rho)  # (2, p, n, F)
@@ -814,8 +843,12 @@ def _lattice_ports(
     backward = factors[[1, 0]]  # side 0: left-going, side 1: right-going
     cell = (_identity(waves.size) + _mm(gains[0], response)) * backward[:, None]
     observe = response * backward[:, None]
-    out = np.empty((lattice.offset.size, *port.shape[1:]), dtype=complex)
     inside = (lattice.offset >= -1) & (lattice.offset <= chain_size - 2)
+    if not outer:
+        out = np.full((lattice.offset.size, *port.shape[1:]), np.nan, dtype=complex)
+        out[inside] = port[lattice.offset[inside] + 1]
+        return out
+    out = np.empty((lattice.offset.size, *port.shape[1:]), dtype=complex)
     out[inside] = port[lattice.offset[inside] + 1]
     for side, beyond in ((0, -1 - lattice.offset), (1, lattice.offset - (chain_size - 2))):
         outside = beyond >= 1
