@@ -102,3 +102,30 @@ def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field):
     two = solve_track(problem, frequency, positions, n_jobs=2, solver=solver)
     for name in ("point", "transfer", "port_displacement"):
         np.testing.assert_array_equal(getattr(one, name), getattr(two, name))
+
+
+def test_solve_track_warns_about_long_runs_and_chunks_them_for_progress(monkeypatch, caplog):
+    import railfw.studies.receptance as receptance
+    from railfw.interfaces import SupportValues
+    from railfw.rails.timoshenko import TimoshenkoRail
+    from railfw.solvers import TrackProblem, WaveScatteringSolver
+    from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
+
+    rail = TimoshenkoRail({"E": 2.1e11, "G": 0.77e11, "density": 8000.0, "area": 7.69e-3,
+                           "second_moment": 30.55e-6, "shear_coefficient": 0.4, "loss_factor": 0.01})
+    full = lambda value: np.full(10, value, dtype=float)  # noqa: E731
+    values = SupportValues(full(68.8e6), full(0.25), full(150.0), full(151e6), full(0.6), full(0.0))
+    problem = TrackProblem(rail, PadSleeperBallast(), values, (np.arange(10) - 4.5) * 0.6, "discrete", 0.6)
+    solver = WaveScatteringSolver()
+    seen = []
+    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, *a, **k: seen.append(chunks) or
+                        [func(values[c]) for c in chunks])
+    frequency = np.linspace(50.0, 500.0, 40)
+    receptance.solve_track(problem, frequency, np.zeros(1), solver=solver)
+    assert len(seen[-1]) == 1  # short serial run: one chunk
+    monkeypatch.setattr(receptance, "LONG_RUN_WARNING", 0.0)
+    monkeypatch.setattr(receptance, "PROGRESS_CHUNKS_AFTER", 0.0)
+    with caplog.at_level(logging.WARNING, logger="railfw.studies.receptance"):
+        receptance.solve_track(problem, frequency, np.zeros(1), solver=solver)
+    assert len(seen[-1]) == 10
+    assert any("estimated run time" in r.getMessage() for r in caplog.records)
