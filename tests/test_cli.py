@@ -17,7 +17,7 @@ import pytest
 
 FAST = ["frequency.num=60", "track.num_supports=160"]
 #: a run that computes for many seconds (to be interrupted)
-LONG = ["frequency.num=4000", "track.num_supports=400"]
+LONG = ["frequency.num=40000", "track.num_supports=2000", "solver.far_field=free", "study.tdr=false"]
 
 
 def _railfw(args, runs_dir: Path, cwd: Path, env_extra=None, check=True):
