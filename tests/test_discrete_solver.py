@@ -90,32 +90,38 @@ def _dense_study(caplog, overrides):
     import railfw
 
     caplog.clear()
-    with caplog.at_level(logging.WARNING, logger="railfw.solvers.discrete"):
+    with caplog.at_level(logging.INFO, logger="railfw.studies.receptance"):
         ds = railfw.run_study(railfw.compose([*overrides, "solver.name=dense", "n_jobs=1"]))
-    return ds, [r.getMessage() for r in caplog.records if r.name == "railfw.solvers.discrete"]
+    records = [r for r in caplog.records if r.name == "railfw.studies.receptance" and "round-off" in r.getMessage()]
+    return ds, [r.getMessage() for r in records if r.levelno >= logging.WARNING], [r.getMessage() for r in records]
 
 
 def test_roundoff_warning_on_the_chapter6_dense_track(caplog):
     """Chapter 6 discrete track, dense: the 15 m transfer (decay rate) near 300 Hz is below the floor."""
-    _, messages = _dense_study(caplog, ["+experiment=thesis/ch6_discrete", "frequency.start=250",
-                                        "frequency.stop=400", "frequency.num=16"])
-    assert messages
-    text = " ".join(messages)
-    assert "15 m" in text and "solver.name=wave" in text
+    ds, warnings, _ = _dense_study(caplog, ["+experiment=thesis/ch6_discrete", "frequency.start=250",
+                                            "frequency.stop=400", "frequency.num=16"])
+    assert len(warnings) == 1  # once per run, not per frequency chunk
+    assert "15 m" in warnings[0] and "solver.name=wave" in warnings[0]
+    flags = ds["transfer_roundoff_limited"].sel(position=15.0, method="nearest")
+    assert flags.values.any()
 
 
 def test_no_roundoff_warning_on_the_chapter5_defaults(caplog):
-    """Chapter 5 track (defaults), dense: the decay-rate position (15 m) is resolved everywhere.
+    """Chapter 5 track (defaults), dense: the decay-rate position (15 m) is resolved everywhere: no warning.
 
-    With the EN 15461 positions the far ones (>= 21.6 m) are lost below ~250 Hz (measured up to
-    140 dB off at 39.6 m, 50 Hz) and named; the 15 m position never is.
+    The far EN 15461 positions (>= 21.6 m) are lost below ~250 Hz (measured up to 140 dB off at
+    39.6 m, 50 Hz): flagged in the result and named at INFO level, since the TDR does not depend on them.
     """
     low = ["solver.far_field=free", "frequency.stop=400", "frequency.num=36"]
-    _, messages = _dense_study(caplog, [*low, "study.tdr=false"])
-    assert messages == []
-    _, messages = _dense_study(caplog, low)
-    text = " ".join(messages)
+    ds, warnings, notes = _dense_study(caplog, [*low, "study.tdr=false"])
+    assert warnings == [] and notes == [] and "transfer_roundoff_limited" not in ds
+    ds, warnings, notes = _dense_study(caplog, low)
+    assert warnings == []
+    text = " ".join(notes)
     assert "39.6 m" in text and " 15 m" not in text and "(50-" in text
+    flags = ds["transfer_roundoff_limited"]
+    assert flags.sel(position=39.6, method="nearest").values.any()
+    assert not flags.sel(position=15.0, method="nearest").values.any()
 
 
 def test_roundoff_flag_matches_the_wave_solver():

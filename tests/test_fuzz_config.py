@@ -25,8 +25,8 @@ from railfw.errors import RailfwError
 EXAMPLES = int(os.environ.get("RAILFW_FUZZ_EXAMPLES", "60"))
 #: a railfw error message starts with the full dotted key and ``=``
 KEY_MESSAGE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*=")
-#: data variables (on dim ``band``) where NaN flags a band without a frequency point; nothing else may be NaN
-NAN_FLAGGED: frozenset[str] = frozenset({"tdr"})
+#: data variables that may carry NaN as a flag: none (bands without a frequency point are dropped)
+NAN_FLAGGED: frozenset[str] = frozenset()
 
 PRESETS = {
     "ch5_timoshenko": "ch5_ballasted",

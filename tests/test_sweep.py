@@ -83,7 +83,10 @@ def test_progress_is_logged_without_a_terminal(monkeypatch, caplog):
 
 
 @pytest.mark.parametrize("far_field", ["free", "periodic"])
-def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field):
+def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field, monkeypatch):
+    import railfw.studies.receptance as receptance
+
+    monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)  # really use two workers on this small track
     from railfw.interfaces import SupportValues
     from railfw.rails.timoshenko import TimoshenkoRail
     from railfw.solvers import TrackProblem, WaveScatteringSolver
@@ -129,3 +132,17 @@ def test_solve_track_warns_about_long_runs_and_chunks_them_for_progress(monkeypa
         receptance.solve_track(problem, frequency, np.zeros(1), solver=solver)
     assert len(seen[-1]) == 10
     assert any("estimated run time" in r.getMessage() for r in caplog.records)
+
+
+def test_short_runs_stay_in_this_process(monkeypatch):
+    """A run estimated below SERIAL_BELOW seconds never starts worker processes."""
+    import railfw.studies.receptance as receptance
+    from conftest import make_problem
+
+    from railfw.studies.receptance import solve_track
+
+    calls = []
+    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
+                        [func(values[c]) for c in chunks])
+    solve_track(make_problem(count=40), np.linspace(50.0, 500.0, 20), np.array([0.0, 1.2]), n_jobs=2)
+    assert calls == [1]

@@ -74,6 +74,13 @@ class TrackSolver(ABC):
         unknowns = _unknowns(problem)
         return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
 
+    def roundoff_limited(self, problem: TrackProblem, point: NDArray, transfer: NDArray) -> NDArray | None:
+        """Transfer receptances (F, P) this solver cannot resolve (its round-off floor), or None if it has none.
+
+        ``point`` (F,) and ``transfer`` (F, P) in m/N, as returned by :meth:`solve`.
+        """
+        return None
+
     def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
         """Estimated run time of one :meth:`solve` call on ``num_frequencies`` on one core, s (warnings, chunking).
 

@@ -16,15 +16,13 @@ The transfer receptance is a sum of O(1) terms (eq. 2.42) of the size of the poi
 its absolute error is about eps N p |alpha(0)| (measured 1.4-2.4 eps N p on the chapter 2, 3, 5
 and 6 tracks, N = 200, p = 1 and 2). Far transfer receptances below that floor (strong decay, e.g. 15 m at
 250-400 Hz on the chapter 6 track) are lost. :func:`roundoff_limited` flags every value whose
-estimated error exceeds 1 % (0.1 dB) and the solver logs a warning naming the positions and
-frequencies; the wave scattering solver has no such floor.
+estimated error exceeds 1 % (0.1 dB); the receptance study records the flags and warns where a
+reported result depends on them. The wave scattering solver has no such floor.
 """
 
 from __future__ import annotations
 
 from typing import Literal
-
-import logging
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,8 +31,6 @@ from railfw.interfaces import GreenFunction
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
 __all__ = ["DiscreteGreenSolver", "mirror_index", "roundoff_limited"]
-
-log = logging.getLogger(__name__)
 
 #: positions closer than this (m) count as equal when looking for repeated separations
 _POSITION_RESOLUTION = 1e-9
@@ -52,23 +48,6 @@ def roundoff_limited(point: NDArray, transfer: NDArray, unknowns: int) -> NDArra
     """
     floor = ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE
     return np.abs(transfer) < floor * np.abs(np.asarray(point))[:, None]
-
-
-def _warn_roundoff(omega: NDArray, positions: NDArray, lost: NDArray[np.bool_], unknowns: int) -> None:
-    if not lost.any():
-        return
-    frequency = np.asarray(omega, dtype=float) / (2 * np.pi)
-    where = ", ".join(
-        f"{positions[j]:g} m ({frequency[lost[:, j]].min():.4g}-{frequency[lost[:, j]].max():.4g} Hz)"
-        for j in np.flatnonzero(lost.any(axis=0))
-    )
-    log.warning(
-        "dense solver: transfer receptances at %s are below its round-off floor (|transfer| / |point| < %.1g, "
-        "precision ~%.0g |point|): likely off by more than 0.1 dB, and so are decay rates using them; "
-        "use solver.name=wave",
-        where, ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE,
-        ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns,
-    )
 
 
 def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
@@ -138,9 +117,12 @@ class DiscreteGreenSolver(TrackSolver):
         point = self._observe(green, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
         at = np.atleast_1d(np.asarray(positions, float))
         transfer = self._observe(green, at, z, outputs[:, :1], b, force, support_force)[..., 0]
-        unknowns = z.size * b.shape[1]
-        _warn_roundoff(omega, at, roundoff_limited(point[:, 0], transfer, unknowns), unknowns)
         return TrackResponse(point, transfer, port_disp)
+
+    def roundoff_limited(self, problem: TrackProblem, point: NDArray, transfer: NDArray) -> NDArray[np.bool_]:
+        """Transfer receptances below the dense sum's round-off floor (module docstring), (F, P)."""
+        unknowns = np.size(problem.positions) * len(problem.rail.support_ports())
+        return roundoff_limited(point, transfer, unknowns)
 
     def _mirror(self, problem, green, b, force, outputs) -> NDArray[np.intp] | None:
         if self.symmetry == "off":

@@ -25,7 +25,7 @@ from railfw import validation
 from railfw.analysis import level_db, peaks
 from railfw.errors import ConfigError
 from railfw.frequency import frequency_axis, warn_outside_validity
-from railfw.interfaces import Study
+from railfw.interfaces import Study, SupportValues
 from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.results import data_array
@@ -48,6 +48,8 @@ _COVERAGE_CAUSES = {
 }
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
+#: estimated serial run time (s) below which solve_track runs in this process (worker start-up ~0.5-1 s)
+SERIAL_BELOW = 0.5
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
@@ -95,6 +97,8 @@ def solve_track(
     solver = solver or solver_for(problem)
     jobs = effective_jobs(n_jobs)
     per_chunk = _bytes_per_frequency(problem, positions.size, solver)
+    if jobs > 1 and _estimated_seconds(solver, problem, positions, [slice(0, frequency.size)]) < SERIAL_BELOW:
+        jobs = 1  # starting worker processes would cost more than it saves
     chunks = frequency_chunks(frequency.size, per_chunk, jobs)
     estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
     if estimate > PROGRESS_CHUNKS_AFTER:
@@ -145,6 +149,45 @@ class ReceptancePlan:
     far_field: str
 
 
+def _lost_ranges(frequency: NDArray, positions: NDArray, lost: NDArray) -> str:
+    """'15 m (250-400 Hz), ...' for every position with a lost value."""
+    return ", ".join(
+        f"{positions[j]:g} m ({frequency[lost[:, j]].min():.4g}-{frequency[lost[:, j]].max():.4g} Hz)"
+        for j in np.flatnonzero(lost.any(axis=0))
+    )
+
+
+def _flag_roundoff(ds: xr.Dataset, plan: ReceptancePlan, lost: NDArray) -> None:
+    """Record transfer receptances below the solver's round-off floor; warn where a reported result uses them.
+
+    ``lost`` (F, P). The decay-rate position and ``study.positions`` are reported on their own: a
+    WARNING. The EN 15461 positions enter the TDR only through a sum dominated by the near ones
+    (a lost far term changes it by far less than 0.01 dB): an INFO line and the flag variable.
+    """
+    ds["transfer_roundoff_limited"] = data_array(
+        lost.T.astype(np.uint8), ("position", "frequency"), "1",
+        "1 where the transfer receptance is below the solver's round-off floor (likely off by > 0.1 dB)",
+    )
+    positions, frequency = plan.positions, plan.frequency
+    reported = np.ones(positions.size, dtype=bool)
+    if plan.tdr_positions.size:
+        reported &= ~np.isin(np.round(positions, 9), np.round(plan.tdr_positions, 9))
+    reported |= np.isclose(positions, plan.decay_distance)
+    headline, others = lost & reported, lost & ~reported
+    if headline.any():
+        log.warning(
+            "%s: transfer receptances at %s are below its round-off floor: likely off by more than 0.1 dB, and "
+            "so are decay rates using them (flagged in transfer_roundoff_limited); use solver.name=wave",
+            type(plan.solver).__name__, _lost_ranges(frequency, positions, headline),
+        )
+    if others.any():
+        log.info(
+            "%s: far EN 15461 transfer receptances at %s are below its round-off floor (flagged in "
+            "transfer_roundoff_limited); the TDR is dominated by the near positions and unaffected",
+            type(plan.solver).__name__, _lost_ranges(frequency, positions, others),
+        )
+
+
 class ReceptanceStudy(Study):
     """Point receptance, transfer receptances and decay rates of a rail on its supports."""
 
@@ -187,6 +230,9 @@ class ReceptanceStudy(Study):
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
         )
+        lost = plan.solver.roundoff_limited(problem, response.point[:, 0], response.transfer)
+        if lost is not None and lost.any():
+            _flag_roundoff(ds, plan, lost)
         low, high = problem.rail.valid_frequency_range
         ds.attrs.update(
             rail_valid_frequency_range=f"{low:g}-{high:g} Hz",
@@ -276,11 +322,12 @@ class ReceptanceStudy(Study):
         ports = problem.rail.support_ports()
         values = problem.values if problem.support == "discrete" else problem.values.mean()
         nearest = int(np.argmin(np.abs(problem.positions))) if problem.support == "discrete" else 0
-        ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, values, ports)  # (F, N, p)
+        index = nearest if values.count > 1 else 0
+        one = SupportValues(*(np.atleast_1d(np.asarray(v)[index]) for v in values.__dict__.values()))
+        ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, one, ports)  # (F, 1, p)
         if not np.any(ratio):
             return
-        index = nearest if ratio.shape[1] > 1 else 0
-        sleeper = np.einsum("fp,fp->f", ratio[:, index], response.port_displacement[:, nearest])
+        sleeper = np.einsum("fp,fp->f", ratio[:, 0], response.port_displacement[:, nearest])
         where = (
             "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
         )
