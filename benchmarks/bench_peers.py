@@ -88,7 +88,7 @@ def _rolland(count: int) -> tuple[float, dict[str, np.ndarray]]:
 def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, dict[str, np.ndarray]]:
     import railfw
 
-    railfw.run_study(railfw.compose([*overrides, *(warm or ["frequency.num=4"]), "progress=false"]))
+    railfw.run_study(railfw.compose([*overrides, *(warm or ["frequency.num=4", "study.tdr=false"]), "progress=false"]))
     cfg = railfw.compose([*overrides, "progress=false"])
     start = time.perf_counter()
     ds = railfw.run_study(cfg)
@@ -103,10 +103,11 @@ def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, 
 def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     """The wave solver alone, all frequencies in one call (no study chunking, no Dataset)."""
     import railfw
+    from railfw.api import resolved_config
     from railfw.solvers import WaveScatteringSolver
     from railfw.studies.receptance import ReceptanceStudy
 
-    plan = ReceptanceStudy().prepare(railfw.compose(_chapter5(count, "free")))
+    plan = ReceptanceStudy().prepare(resolved_config(railfw.compose(_chapter5(count, "free"))))
     omega = 2 * np.pi * plan.frequency
     WaveScatteringSolver().solve(omega[:4], plan.problem, plan.positions)
     start = time.perf_counter()

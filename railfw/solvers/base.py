@@ -94,8 +94,8 @@ class TrackSolver(ABC):
 
 
 #: cost constants of the default :meth:`TrackSolver.estimated_seconds` (s per matrix entry / per (N p)^3)
-_DENSE_ENTRY_COST = 9.0e-8
-_DENSE_LU_COST = 2.0e-10
+_DENSE_ENTRY_COST = 1.0e-8
+_DENSE_LU_COST = 7.5e-11
 
 
 def _unknowns(problem: TrackProblem) -> int:

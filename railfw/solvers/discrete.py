@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw.interfaces import GreenFunction
-from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
+from railfw.solvers.base import _DENSE_LU_COST, TrackProblem, TrackResponse, TrackSolver
 
 __all__ = ["DiscreteGreenSolver", "mirror_index", "roundoff_limited"]
 
@@ -118,6 +118,16 @@ class DiscreteGreenSolver(TrackSolver):
         at = np.atleast_1d(np.asarray(positions, float))
         transfer = self._observe(green, at, z, outputs[:, :1], b, force, support_force)[..., 0]
         return TrackResponse(point, transfer, port_disp)
+
+    def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
+        """The dense cost model of :class:`TrackSolver`, with the LU cost / 8 for a foldable layout."""
+        full = super().estimated_seconds(problem, positions, num_frequencies)
+        mirror = mirror_index(np.asarray(problem.positions, dtype=float)) if self.symmetry == "auto" else None
+        if mirror is None or not _values_symmetric(problem, mirror):
+            return full
+        unknowns = np.size(problem.positions) * len(problem.rail.support_ports())
+        lu = num_frequencies * _DENSE_LU_COST * unknowns**3
+        return full - lu + lu / 8
 
     def roundoff_limited(self, problem: TrackProblem, point: NDArray, transfer: NDArray) -> NDArray[np.bool_]:
         """Transfer receptances below the dense sum's round-off floor (module docstring), (F, P)."""
