@@ -626,8 +626,9 @@ class WaveScatteringSolver(TrackSolver):
         only the chain's supports (those within the span of the evaluation points and the
         excitation, e.g. the one nearest the excitation) are computed, at a cost independent of N.
 
-    The rail must provide waveguide matrices (:meth:`~railfw.interfaces.RailModel.matrices`);
-    other rails raise :class:`~railfw.errors.ModelDomainError` (use DiscreteGreenSolver). With a
+    The rail must provide its free waves (:meth:`~railfw.interfaces.RailModel.free_waves`: from
+    waveguide matrices, or in closed form); a rail with only its own Green's function raises
+    :class:`~railfw.errors.ModelDomainError` (use DiscreteGreenSolver). With a
     periodic far field, ``port_displacement`` covers the problem's supports only.
     """
 

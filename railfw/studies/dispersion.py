@@ -121,7 +121,7 @@ def _check_waveguide(rail: RailModel) -> None:
         _refuse_rail_model(rail.name, str(exc))
 
 
-_NO_MATRICES = "it provides only a closed-form Green's function, no waveguide matrices (M, D, G, K_R)"
+_NO_MATRICES = "it provides no waveguide matrices (M, D, G, K_R), only closed-form waves or a Green's function"
 
 
 def _waves(rail: RailModel, problem: TrackProblem | None, omega: NDArray) -> tuple[NDArray, NDArray, NDArray]:

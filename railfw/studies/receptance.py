@@ -29,7 +29,15 @@ from railfw.interfaces import Study, SupportValues
 from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.results import data_array
-from railfw.solvers import FAR_FIELDS, SOLVER_NAMES, TrackProblem, TrackResponse, TrackSolver, solver_for
+from railfw.solvers import (
+    FAR_FIELDS,
+    SOLVER_NAMES,
+    TrackProblem,
+    TrackResponse,
+    TrackSolver,
+    WaveScatteringSolver,
+    solver_for,
+)
 from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
@@ -73,7 +81,7 @@ def solver_options(cfg: Mapping[str, Any]) -> dict[str, str]:
     node = cfg.get("solver") or {}
     return {
         "name": p.choice({"name": "auto", **node}, "name", SOLVER_NAMES, "solver"),
-        "far_field": p.choice({"far_field": "free", **node}, "far_field", FAR_FIELDS, "solver"),
+        "far_field": p.choice({"far_field": "periodic", **node}, "far_field", FAR_FIELDS, "solver"),
         "symmetry": p.choice({"symmetry": "auto", **node}, "symmetry", ("auto", "off"), "solver"),
     }
 
@@ -217,6 +225,8 @@ class ReceptanceStudy(Study):
             self._check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
                                            "study.positions": requested})
         chosen = solver_for(problem, **solver)  # rejects impossible solver choices
+        if isinstance(chosen, WaveScatteringSolver):
+            chosen.outer_ports = False  # the study reads the support nearest the excitation only: cost independent of N
         warn_outside_validity(problem.rail, frequency)
         far_field = solver["far_field"] if problem.support == "discrete" else "none"
         return ReceptancePlan(
@@ -356,10 +366,11 @@ class ReceptanceStudy(Study):
         coarse = int(np.count_nonzero(keep & (counts < MIN_BAND_POINTS)))
         dropped = int(np.count_nonzero(~keep))
         if dropped or coarse:
+            parts = [f"{dropped} of {centre.size} bands hold no frequency (dropped)"] if dropped else []
+            parts += [f"{coarse} hold fewer than {MIN_BAND_POINTS} (see tdr_points)"] if coarse else []
             log.warning(
-                "tdr: frequency grid too coarse for one-third-octave bands: %d of %d bands hold no frequency "
-                "(dropped), %d of the rest fewer than %d (see tdr_points); raise frequency.num (now %d)",
-                dropped, centre.size, coarse, MIN_BAND_POINTS, frequency.size,
+                "tdr: frequency grid too coarse for one-third-octave bands: %s; raise frequency.num (now %d)",
+                ", ".join(parts), frequency.size,
             )
         centre, lower, upper, counts = centre[keep], lower[keep], upper[keep], counts[keep]
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
