@@ -62,8 +62,14 @@ SERIAL_BELOW = 0.5
 PROGRESS_CHUNKS_AFTER = 10.0
 
 
-def _solve_chunk(solver: TrackSolver, problem: TrackProblem, positions: NDArray, frequency: NDArray) -> TrackResponse:
-    return solver.solve(2 * np.pi * frequency, problem, positions)
+def _solve_chunk(
+    solver: TrackSolver, problem: TrackProblem, positions: NDArray, supports: NDArray | None, frequency: NDArray
+) -> TrackResponse:
+    response = solver.solve(2 * np.pi * frequency, problem, positions)
+    if supports is None:
+        return response
+    # only the port displacements asked for travel back from a worker process
+    return TrackResponse(response.point, response.transfer, response.port_displacement[:, supports])
 
 
 def _bytes_per_frequency(problem: TrackProblem, num_positions: int, solver: TrackSolver | None = None) -> float:
@@ -93,10 +99,12 @@ def solve_track(
     n_jobs: int = 1,
     solver: TrackSolver | None = None,
     progress: bool = False,
+    supports: NDArray | None = None,
 ) -> TrackResponse:
     """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
 
-    ``solver``: default :func:`railfw.solvers.solver_for` of the problem. Chunks follow the
+    ``supports``: indices of the supports whose port displacements are returned (default: all),
+    so that ``port_displacement`` is (F, len(supports), p). ``solver``: default :func:`railfw.solvers.solver_for` of the problem. Chunks follow the
     solver's own memory estimate (:func:`railfw.sweep.frequency_chunks`): one per worker for
     short runs, about ten per worker when the estimated run time exceeds
     :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated above :data:`LONG_RUN_WARNING` s
@@ -112,15 +120,15 @@ def solve_track(
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
         estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
-    supports = problem.positions.size if problem.support == "discrete" else "continuous"
-    label = f"{problem.rail.name} on {supports} supports"
+    count = problem.positions.size if problem.support == "discrete" else "continuous"
+    label = f"{problem.rail.name} on {count} supports"
     if estimate > LONG_RUN_WARNING:
         log.warning(
             "%s, %d frequencies in %d chunks, %s on %d process(es): estimated run time %.0f s", label,
             frequency.size, len(chunks), type(solver).__name__, jobs, estimate,
         )
     parts = map_chunks(
-        functools.partial(_solve_chunk, solver, problem, positions), frequency, chunks, jobs, progress,
+        functools.partial(_solve_chunk, solver, problem, positions, supports), frequency, chunks, jobs, progress,
         description=label,
     )
     if len(parts) == 1:
@@ -155,6 +163,11 @@ class ReceptancePlan:
     n_jobs: int
     solver: TrackSolver
     far_field: str
+
+
+def _nearest_support(problem: TrackProblem) -> int:
+    """Index of the support nearest the excitation (0 for a continuous foundation)."""
+    return int(np.argmin(np.abs(problem.positions))) if problem.support == "discrete" else 0
 
 
 def _lost_ranges(frequency: NDArray, positions: NDArray, lost: NDArray) -> str:
@@ -236,7 +249,8 @@ class ReceptanceStudy(Study):
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
         """Solve a prepared plan and build its Dataset."""
         problem = plan.problem
-        response = solve_track(problem, plan.frequency, plan.positions, plan.n_jobs, plan.solver, progress)
+        nearest = np.array([_nearest_support(problem)])
+        response = solve_track(problem, plan.frequency, plan.positions, plan.n_jobs, plan.solver, progress, nearest)
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
         )
@@ -331,13 +345,13 @@ class ReceptanceStudy(Study):
     def _add_sleeper(ds: xr.Dataset, problem: TrackProblem, frequency: NDArray, response: TrackResponse) -> None:
         ports = problem.rail.support_ports()
         values = problem.values if problem.support == "discrete" else problem.values.mean()
-        nearest = int(np.argmin(np.abs(problem.positions))) if problem.support == "discrete" else 0
+        nearest = _nearest_support(problem)
         index = nearest if values.count > 1 else 0
         one = SupportValues(*(np.atleast_1d(np.asarray(v)[index]) for v in values.__dict__.values()))
         ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, one, ports)  # (F, 1, p)
         if not np.any(ratio):
             return
-        sleeper = np.einsum("fp,fp->f", ratio[:, 0], response.port_displacement[:, nearest])
+        sleeper = np.einsum("fp,fp->f", ratio[:, 0], response.port_displacement[:, 0])  # solved for `nearest` only
         where = (
             "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
         )
