@@ -4,13 +4,31 @@ Public API (README, "Python API")::
 
     cfg = railfw.compose(["+experiment=thesis/ch6_discrete", "study.excitation=sleeper"])
     ds = railfw.run_study(cfg)          # xarray.Dataset, no tracking side effects
+
+The names are imported on first use, so that importing a submodule (e.g. in a worker process
+that only solves a track) does not pull in xarray, Hydra or matplotlib.
 """
 
 from __future__ import annotations
 
-from railfw.api import CONFIG_DIR, compose, run_study
-from railfw.results import open_result
+from typing import Any
 
 __version__ = "0.1.0"
 
 __all__ = ["compose", "run_study", "open_result", "CONFIG_DIR", "__version__"]
+
+_LAZY = {"compose": "railfw.api", "run_study": "railfw.api", "CONFIG_DIR": "railfw.api", "open_result": "railfw.results"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'railfw' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_LAZY])

@@ -38,6 +38,7 @@ from railfw.solvers import (
     WaveScatteringSolver,
     solver_for,
 )
+from railfw.solvers.chunks import solve_chunk
 from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
@@ -56,20 +57,12 @@ _COVERAGE_CAUSES = {
 }
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
-#: estimated serial run time (s) below which solve_track runs in this process (worker start-up ~0.5-1 s)
-SERIAL_BELOW = 0.5
+#: estimated serial run time (s) below which solve_track runs in this process: a cold pool of two
+#: workers costs ~0.5-1 s to start, and a worker misses the free-wave cache that a serial
+#: excitation comparison shares, so parallel chunks pay only on longer runs (docs/performance.md)
+SERIAL_BELOW = 3.0
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
-
-
-def _solve_chunk(
-    solver: TrackSolver, problem: TrackProblem, positions: NDArray, supports: NDArray | None, frequency: NDArray
-) -> TrackResponse:
-    response = solver.solve(2 * np.pi * frequency, problem, positions)
-    if supports is None:
-        return response
-    # only the port displacements asked for travel back from a worker process
-    return TrackResponse(response.point, response.transfer, response.port_displacement[:, supports])
 
 
 def _bytes_per_frequency(problem: TrackProblem, num_positions: int, solver: TrackSolver | None = None) -> float:
@@ -128,7 +121,7 @@ def solve_track(
             frequency.size, len(chunks), type(solver).__name__, jobs, estimate,
         )
     parts = map_chunks(
-        functools.partial(_solve_chunk, solver, problem, positions, supports), frequency, chunks, jobs, progress,
+        functools.partial(solve_chunk, solver, problem, positions, supports), frequency, chunks, jobs, progress,
         description=label,
     )
     if len(parts) == 1:
