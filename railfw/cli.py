@@ -98,8 +98,11 @@ def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> N
     metrics = load("studies", str(plain["study"]["name"]))().summary(ds)
     if recorder is not None:
         recorder.log(metrics, artifacts)
-    for key in sorted(metrics)[:8]:
+    shown = list(metrics)[:8]  # the study's order: headline figures first, then bands by frequency
+    for key in shown:
         log.info("  %s = %.6g", key, metrics[key])
+    if len(metrics) > len(shown):
+        log.info("  ... and %d more metrics (MLflow, or the study's summary of result.nc)", len(metrics) - len(shown))
 
 
 def _run_name(hydra_cfg: Any) -> str:
@@ -177,6 +180,7 @@ def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
     from railfw import reaper
     from railfw.overrides import screen_overrides
+    from railfw.precheck import check_composition
     from railfw.signals import interrupts_raise
 
     reaper.start()
@@ -184,6 +188,7 @@ def main() -> None:
         try:
             try:
                 screen_overrides(sys.argv[1:])
+                check_composition(sys.argv[1:])  # Hydra's own composition errors: one line, before any sweep run
             except RailfwError as exc:
                 print(f"railfw: error: {exc}", file=sys.stderr)
                 raise SystemExit(2) from None
@@ -207,12 +212,13 @@ def list_plugins_main(argv: list[str] | None = None) -> int:
     """``railfw-plugins``: every registered plugin per entry-point group, with its source."""
     from railfw.registry import GROUPS, describe
 
-    for kind, group in GROUPS.items():
-        rows = describe(kind)
+    listing = {group: describe(kind) for kind, group in GROUPS.items()}
+    width = max([22, *(len(name) + 1 for rows in listing.values() for name, _, _ in rows)])
+    for group, rows in listing.items():
         print(f"{group} ({len(rows)})")
         for name, source, text in rows:
-            print(f"  {name:<22} {text}")
-            print(f"  {'':<22} [{source}]")
+            print(f"  {name:<{width}} {text}")
+            print(f"  {'':<{width}} [{source}]")
     return 0
 
 

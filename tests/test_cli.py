@@ -98,6 +98,11 @@ def test_bad_input_is_refused_before_tracking_and_keeps_earlier_results(tmp_path
      "\"Environment variable 'RAILFW_TEST_NOPE' not found"),
     ("rail.E=${rail.E}", "railfw: error: rail.E='${rail.E}': cannot be resolved: Recursive interpolation detected"),
     ("+experiment=../../x", "railfw: error: experiment='../../x': refused"),
+    # Hydra's own composition errors (raised inside hydra.main) are checked before it runs
+    ("track.pad.stifness=1e8", "railfw: error: track.pad.stifness='100000000.0': unknown key; "
+                               "did you mean track.pad.stiffness?"),
+    ("rail=nonexistent", "railfw: error: rail='nonexistent': no such config option; available: ch4_timoshenko"),
+    ("+experiment=thesis/nope", "railfw: error: experiment='thesis/nope': no such config option"),
 ])
 def test_config_errors_are_one_line_with_status_2(tmp_path, runs_dir, override, message):
     proc = _railfw(["frequency.num=30", override], runs_dir, tmp_path, check=False)
@@ -293,3 +298,12 @@ def test_plugin_listing_shows_every_group():
     assert {"timoshenko", "double_timoshenko", "multi_beam", "pad_sleeper_ballast", "receptance", "dispersion",
             "excitation_comparison"} <= names
     assert sum(headers.values()) == len(re.findall(r"^  \w+ ", out, re.M))
+
+
+def test_sweep_with_a_bad_key_opens_no_sweep_run(tmp_path, runs_dir):
+    """A typo in a sweep is refused before Hydra starts it: no parent run is left RUNNING."""
+    proc = _railfw(["-m", "track.pad.stifness=1e8,2e8", "frequency.num=10"], runs_dir, tmp_path, check=False)
+    assert proc.returncode == 2
+    [line] = proc.stderr.splitlines()
+    assert line.startswith("railfw: error: track.pad.stifness=") and "did you mean track.pad.stiffness?" in line
+    assert not runs_dir.exists() or not any(runs_dir.rglob("mlflow.db"))

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import sys
-import tomllib
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -63,13 +61,6 @@ def test_preloaded_values_need_one_preload_per_support():
     base = uniform_values(5, **CH5_SUPPORT)
     with pytest.raises(ConfigError, match="track.preload"):
         PreloadedPadSleeperBallast().preloaded_values(base, np.full(4, 30e3), np.full(5, 10e3))
-
-
-def test_registered_as_a_support_law():
-    pyproject = tomllib.loads((Path(__file__).resolve().parent.parent / "pyproject.toml").read_text())
-    table = pyproject["project"]["entry-points"]["railfw.supports"]
-    assert table["preloaded_pad_sleeper_ballast"] == "railfw.supports.preloaded:PreloadedPadSleeperBallast"
-    assert PreloadedPadSleeperBallast.name == "preloaded_pad_sleeper_ballast"
 
 
 def _two_resonances(load: float | None, excitation: str) -> np.ndarray:

@@ -1,0 +1,102 @@
+"""Composition check of the command line before Hydra runs: one line and exit 2 for bad overrides.
+
+Hydra reports its own composition errors (a key that no preset has, an unknown group option, an
+unparsable override) in several lines with exit status 1, from inside ``hydra.main``, and a
+sweep's parent run would already be open by then. :func:`check_composition` composes the
+configuration of the first job of the command line with :func:`railfw.compose` and turns those
+errors into :class:`~railfw.errors.ConfigError` naming the key, with the closest valid key.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Sequence
+from typing import Any
+
+from railfw.errors import ConfigError
+
+__all__ = ["check_composition", "first_job_overrides"]
+
+#: command-line flags after which Hydra prints something instead of running (no check needed)
+_INFO_FLAGS = ("--cfg", "-c", "--help", "-h", "--hydra-help", "--info", "-i", "--version", "--shell-completion", "-sc")
+
+
+def first_job_overrides(argv: Sequence[str]) -> list[str] | None:
+    """The config overrides of the first job of ``argv`` (sweeps take their first value).
+
+    None if ``argv`` asks Hydra for help or information. Hydra's own overrides (``hydra/...``,
+    ``hydra.*``) are left out: they do not change the study's configuration.
+    """
+    if any(arg in _INFO_FLAGS or arg.startswith(("--cfg=", "--info=")) for arg in argv):
+        return None
+    words = [a for a in argv if not a.startswith("-")]
+    words = [a for a in words if not a.lstrip("+~").startswith(("hydra/", "hydra."))]
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parsed = OverridesParser.create().parse_overrides(words)
+    batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
+    return list(batches[0][0]) if batches and batches[0] else []
+
+
+def check_composition(argv: Sequence[str]) -> None:
+    """Compose the first job of ``argv``; raise :class:`ConfigError` on any Hydra composition error."""
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    try:
+        overrides = first_job_overrides(argv)
+    except HydraException as exc:
+        raise ConfigError("overrides", " ".join(argv), f"cannot be parsed: {_first_line(exc)}") from None
+    if overrides is None:
+        return
+    from railfw.api import compose
+
+    try:
+        compose(overrides)
+    except (HydraException, OmegaConfBaseException) as exc:
+        raise _explain(exc, overrides) from None
+
+
+def _first_line(exc: BaseException) -> str:
+    return str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+
+
+def _explain(exc: BaseException, overrides: Sequence[str]) -> ConfigError:
+    text = str(exc)
+    unknown = re.match(r"Could not override '([^']+)'", text)
+    if unknown:
+        key = unknown.group(1)
+        value = next((o.split("=", 1)[1] for o in overrides if o.split("=", 1)[0] == key), None)
+        hint = _closest_key(key)
+        return ConfigError(key, value, f"unknown key{hint} (to add a key that no preset has, use +{key}=...)")
+    missing = re.search(r"In '[^']*': Could not find '([^']+)'|Could not find '([^']+)'", text)
+    if missing:
+        option = missing.group(1) or missing.group(2)
+        group, _, choice = option.partition("/")
+        available = re.findall(r"^\t(\S+)$", text, flags=re.M)
+        listing = f"; available: {', '.join(available)}" if available else ""
+        return ConfigError(group or option, choice, f"no such config option{listing}")
+    return ConfigError("overrides", " ".join(overrides), f"cannot be composed: {_first_line(exc)}")
+
+
+def _closest_key(key: str) -> str:
+    """'; did you mean <key>?' from the keys of the default configuration, or ''."""
+    from omegaconf import OmegaConf
+
+    from railfw.api import compose
+
+    def keys(node: Any, prefix: str = "") -> list[str]:
+        found = []
+        for name, value in node.items():
+            full = f"{prefix}{name}"
+            found += keys(value, f"{full}.") if isinstance(value, dict) else [full]
+        return found
+
+    plain = OmegaConf.to_container(compose([]), resolve=False)
+    plain.pop("hydra", None)
+    parent = key.rpartition(".")[0]
+    candidates = [k for k in keys(plain) if k.rpartition(".")[0] == parent] or keys(plain)
+    match = difflib.get_close_matches(key, candidates, n=1, cutoff=0.6)
+    return f"; did you mean {match[0]}?" if match else ""
