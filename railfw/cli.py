@@ -83,15 +83,34 @@ def _discard_run_dir(output_dir: Path) -> None:
         pass  # not empty: other runs of the day
 
 
-def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> None:
+#: the forked plotting process of a single run (None in sweeps and where fork is missing)
+_PLOTTER: Any = None
+
+
+def _plot(ds: Any, result: Path, png: Path) -> Path:
+    """The plot of ``ds`` (saved as ``result``) into ``png``: by the forked worker when there is one."""
+    global _PLOTTER
+    worker, _PLOTTER = _PLOTTER, None
+    if worker is not None:
+        from railfw.plot_worker import PlotError
+
+        try:
+            return worker.plot(result, png)
+        except (OSError, PlotError) as exc:  # the in-process plot below raises any real error
+            log.debug("plot worker failed (%s); plotting in-process", exc)
     from railfw.plotting import plot_result
+
+    return plot_result(ds, png)
+
+
+def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> None:
     from railfw.registry import load
     from railfw.results import save_result
 
     ds = run_study(plain, progress=_progress(validation.progress_setting(plain)))
     artifacts = [save_result(ds, output_dir / "result.nc")]
     log.info("result: %s", artifacts[0])
-    artifacts.append(plot_result(ds, output_dir / "result.png"))
+    artifacts.append(_plot(ds, artifacts[0], output_dir / "result.png"))
     config_file = output_dir / ".hydra" / "config.yaml"
     if config_file.exists():
         artifacts.append(config_file)
@@ -184,6 +203,11 @@ def main() -> None:
     from railfw.signals import interrupts_raise
 
     reaper.start()
+    global _PLOTTER
+    if not {"-m", "--multirun"} & set(sys.argv[1:]):
+        from railfw.plot_worker import PlotWorker
+
+        _PLOTTER = PlotWorker.start()  # loads matplotlib on the other core meanwhile
     with interrupts_raise():
         try:
             try:
@@ -200,6 +224,9 @@ def main() -> None:
             task()
         except KeyboardInterrupt as exc:
             _interrupted(exc)
+        finally:
+            if _PLOTTER is not None:  # never asked to plot (an error, --cfg, ...)
+                _PLOTTER.close()
     from railfw.jobstatus import SWEEP_FAILURES
 
     if SWEEP_FAILURES:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result"]
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "warm_up"]
 
 #: resolution of written plots
 DPI = 100
@@ -103,3 +103,14 @@ def plot_result(ds: xr.Dataset, path: str | Path) -> Path:
     if plotter is not None:
         return plotter(ds, path)
     return plot_receptance(ds, path)
+
+
+def warm_up() -> None:
+    """Draw a throw-away log-log figure (fonts, tick text, PNG encoder loaded once per process)."""
+    import io
+
+    fig, axes = new_figure(1)
+    axes[0].loglog([50.0, 1500.0], [1e-9, 1e-8], label="warm-up")
+    axes[0].set_xlabel("frequency (Hz)")
+    axes[0].legend()
+    fig.savefig(io.BytesIO(), dpi=DPI, format="png")

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 
-__all__ = ["solve_chunk"]
+__all__ = ["solve_chunk", "solve_chunk_many"]
 
 
 def solve_chunk(
@@ -23,3 +23,14 @@ def solve_chunk(
         return response
     # only the port displacements asked for travel back from a worker process
     return TrackResponse(response.point, response.transfer, response.port_displacement[:, supports])
+
+
+def solve_chunk_many(
+    cases: tuple[tuple[TrackSolver, TrackProblem, NDArray, NDArray | None], ...], frequency: NDArray
+) -> tuple[TrackResponse, ...]:
+    """:func:`solve_chunk` for several (solver, problem, positions, supports) on one frequency chunk.
+
+    Tracks of one rail share its free waves within the process (the wave solver's cache), so a
+    chunk that solves them together decomposes each frequency once.
+    """
+    return tuple(solve_chunk(*case, frequency) for case in cases)

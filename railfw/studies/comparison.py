@@ -78,7 +78,12 @@ class ExcitationComparisonStudy(Study):
                               "is not used by the excitation_comparison study; set study.excitations instead")
         single = ReceptanceStudy()
         plans = [single.prepare(self._config(cfg, e)) for e in excitations]  # all validated before computing
-        parts = [single.compute(plan, progress=progress) for plan in plans]
+        same_grid = all(np.array_equal(plan.frequency, plans[0].frequency) and plan.n_jobs == plans[0].n_jobs
+                        for plan in plans)
+        if same_grid:  # one frequency map: each chunk solves every excitation (shared free waves)
+            parts = single.compute_many(plans, progress=progress)
+        else:
+            parts = [single.compute(plan, progress=progress) for plan in plans]
         return self._combine(parts, excitations)
 
     @staticmethod

@@ -38,11 +38,11 @@ from railfw.solvers import (
     WaveScatteringSolver,
     solver_for,
 )
-from railfw.solvers.chunks import solve_chunk
+from railfw.solvers.chunks import solve_chunk_many
 from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
-__all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solver_options"]
+__all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solve_tracks", "solver_options"]
 
 log = logging.getLogger(__name__)
 
@@ -57,10 +57,9 @@ _COVERAGE_CAUSES = {
 }
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
-#: estimated serial run time (s) below which solve_track runs in this process: a cold pool of two
-#: workers costs ~0.5-1 s to start, and a worker misses the free-wave cache that a serial
-#: excitation comparison shares, so parallel chunks pay only on longer runs (docs/performance.md)
-SERIAL_BELOW = 3.0
+#: estimated serial run time (s) below which solve_tracks runs in this process: a cold pool of two
+#: workers costs ~0.4-0.5 s to start, so parallel chunks pay only on longer runs (docs/performance.md)
+SERIAL_BELOW = 1.0
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
@@ -96,39 +95,60 @@ def solve_track(
 ) -> TrackResponse:
     """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
 
-    ``supports``: indices of the supports whose port displacements are returned (default: all),
-    so that ``port_displacement`` is (F, len(supports), p). ``solver``: default :func:`railfw.solvers.solver_for` of the problem. Chunks follow the
-    solver's own memory estimate (:func:`railfw.sweep.frequency_chunks`): one per worker for
-    short runs, about ten per worker when the estimated run time exceeds
-    :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated above :data:`LONG_RUN_WARNING` s
-    log a WARNING first.
+    ``solver``: default :func:`railfw.solvers.solver_for` of the problem. ``supports``: indices of
+    the supports whose port displacements are returned (default: all), so that
+    ``port_displacement`` is (F, len(supports), p). Chunking and warnings: :func:`solve_tracks`.
     """
-    solver = solver or solver_for(problem)
+    [response] = solve_tracks([(problem, positions, solver, supports)], frequency, n_jobs, progress)
+    return response
+
+
+def solve_tracks(
+    cases: list[tuple[TrackProblem, NDArray, TrackSolver | None, NDArray | None]],
+    frequency: NDArray,
+    n_jobs: int = 1,
+    progress: bool = False,
+) -> list[TrackResponse]:
+    """:func:`solve_track` for several (problem, positions, solver, supports) cases in one frequency map.
+
+    Each chunk solves every case, so tracks of one rail share its free waves in every process.
+    Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one per
+    worker for short runs, about ten per worker when the estimated run time exceeds
+    :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated below :data:`SERIAL_BELOW` s stay
+    in this process, runs estimated above :data:`LONG_RUN_WARNING` s log a WARNING first.
+    """
+    resolved = tuple((solver or solver_for(problem), problem, positions, supports)
+                     for problem, positions, solver, supports in cases)
+
+    def seconds(chunks: list[slice]) -> float:
+        return sum(_estimated_seconds(solver, problem, positions, chunks) for solver, problem, positions, _ in resolved)
+
     jobs = effective_jobs(n_jobs)
-    per_chunk = _bytes_per_frequency(problem, positions.size, solver)
-    if jobs > 1 and _estimated_seconds(solver, problem, positions, [slice(0, frequency.size)]) < SERIAL_BELOW:
+    per_chunk = sum(_bytes_per_frequency(problem, positions.size, solver) for solver, problem, positions, _ in resolved)
+    if jobs > 1 and seconds([slice(0, frequency.size)]) < SERIAL_BELOW:
         jobs = 1  # starting worker processes would cost more than it saves
     chunks = frequency_chunks(frequency.size, per_chunk, jobs)
-    estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
+    estimate = seconds(chunks) / jobs
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
-        estimate = _estimated_seconds(solver, problem, positions, chunks) / jobs
+        estimate = seconds(chunks) / jobs
+    problem = resolved[0][1]
     count = problem.positions.size if problem.support == "discrete" else "continuous"
-    label = f"{problem.rail.name} on {count} supports"
+    label = f"{problem.rail.name} on {count} supports" + (f" ({len(resolved)} tracks)" if len(resolved) > 1 else "")
     if estimate > LONG_RUN_WARNING:
         log.warning(
             "%s, %d frequencies in %d chunks, %s on %d process(es): estimated run time %.0f s", label,
-            frequency.size, len(chunks), type(solver).__name__, jobs, estimate,
+            frequency.size, len(chunks), type(resolved[0][0]).__name__, jobs, estimate,
         )
     parts = map_chunks(
-        functools.partial(solve_chunk, solver, problem, positions, supports), frequency, chunks, jobs, progress,
-        description=label,
+        functools.partial(solve_chunk_many, resolved), frequency, chunks, jobs, progress, description=label,
     )
-    if len(parts) == 1:
-        return parts[0]
-    return TrackResponse(
-        *(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement"))
-    )
+    fields = ("point", "transfer", "port_displacement")
+    return [
+        parts[0][k] if len(parts) == 1
+        else TrackResponse(*(np.concatenate([getattr(part[k], f) for part in parts]) for f in fields))
+        for k in range(len(resolved))
+    ]
 
 
 def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
@@ -241,9 +261,18 @@ class ReceptanceStudy(Study):
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
         """Solve a prepared plan and build its Dataset."""
+        [ds] = self.compute_many([plan], progress)
+        return ds
+
+    def compute_many(self, plans: list[ReceptancePlan], progress: bool = False) -> list[xr.Dataset]:
+        """Solve several prepared plans sharing one frequency axis and ``n_jobs`` in one frequency map."""
+        cases = [(plan.problem, plan.positions, plan.solver, np.array([_nearest_support(plan.problem)]))
+                 for plan in plans]
+        responses = solve_tracks(cases, plans[0].frequency, plans[0].n_jobs, progress)
+        return [self._finish(plan, response) for plan, response in zip(plans, responses, strict=True)]
+
+    def _finish(self, plan: ReceptancePlan, response: TrackResponse) -> xr.Dataset:
         problem = plan.problem
-        nearest = np.array([_nearest_support(problem)])
-        response = solve_track(problem, plan.frequency, plan.positions, plan.n_jobs, plan.solver, progress, nearest)
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
         )
