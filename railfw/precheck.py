@@ -32,8 +32,11 @@ def first_job_overrides(argv: Sequence[str]) -> list[str] | None:
         return None
     words = [a for a in argv if not a.startswith("-")]
     words = [a for a in words if not a.lstrip("+~").startswith(("hydra/", "hydra."))]
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-    from hydra.core.override_parser.overrides_parser import OverridesParser
+    try:  # Hydra's own sweep expansion (internal API of Hydra 1.3): skip the check if it moved
+        from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+        from hydra.core.override_parser.overrides_parser import OverridesParser
+    except ImportError:
+        return None
 
     parsed = OverridesParser.create().parse_overrides(words)
     batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
