@@ -195,16 +195,22 @@ def _interrupted(exc: KeyboardInterrupt) -> None:
     raise SystemExit(exit_status(exc))
 
 
+def _refuse(exc: Exception) -> None:
+    print(f"railfw: error: {exc}", file=sys.stderr)
+    raise SystemExit(2) from None
+
+
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
     from railfw import reaper
     from railfw.overrides import screen_overrides
-    from railfw.precheck import check_composition
+    from railfw.precheck import check_composition, composition_error
     from railfw.signals import interrupts_raise
 
     reaper.start()
     global _PLOTTER
-    if not {"-m", "--multirun"} & set(sys.argv[1:]):
+    multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
+    if not multirun:
         from railfw.plot_worker import PlotWorker
 
         _PLOTTER = PlotWorker.start()  # loads matplotlib on the other core meanwhile
@@ -212,16 +218,23 @@ def main() -> None:
         try:
             try:
                 screen_overrides(sys.argv[1:])
-                check_composition(sys.argv[1:])  # Hydra's own composition errors: one line, before any sweep run
+                if multirun:  # a sweep opens its parent run before composing its jobs: check first
+                    check_composition(sys.argv[1:])
             except RailfwError as exc:
-                print(f"railfw: error: {exc}", file=sys.stderr)
-                raise SystemExit(2) from None
+                _refuse(exc)
             import hydra
+            from hydra.errors import HydraException
+            from omegaconf.errors import OmegaConfBaseException
 
             logging.getLogger("alembic").setLevel(logging.WARNING)
             os.environ.setdefault("MLFLOW_LOGGING_LEVEL", "WARNING")  # no store-creation notices; warnings show
+            # a single run's composition errors propagate to here (one line below), not Hydra's report
+            os.environ.setdefault("HYDRA_FULL_ERROR", "1")
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
-            task()
+            try:
+                task()
+            except (HydraException, OmegaConfBaseException) as exc:
+                _refuse(composition_error(exc, sys.argv[1:]))
         except KeyboardInterrupt as exc:
             _interrupted(exc)
         finally:

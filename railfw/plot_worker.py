@@ -88,8 +88,12 @@ def _serve(request: int, reply: int) -> None:  # pragma: no cover - child proces
     status = 0
     try:
         try:
-            from railfw import plotting
+            import h5netcdf  # noqa: F401 - read back by open_result
 
+            from railfw import plotting, registry
+
+            for name in registry.available("studies"):  # plot_result picks the study's plot
+                registry.load("studies", name)
             plotting.warm_up()
         except Exception:  # noqa: BLE001 - the real plot below reports any real problem
             pass

@@ -16,7 +16,7 @@ from typing import Any
 
 from railfw.errors import ConfigError
 
-__all__ = ["check_composition", "first_job_overrides"]
+__all__ = ["check_composition", "composition_error", "first_job_overrides"]
 
 #: command-line flags after which Hydra prints something instead of running (no check needed)
 _INFO_FLAGS = ("--cfg", "-c", "--help", "-h", "--hydra-help", "--info", "-i", "--version", "--shell-completion", "-sc")
@@ -60,6 +60,15 @@ def check_composition(argv: Sequence[str]) -> None:
         compose(overrides)
     except (HydraException, OmegaConfBaseException) as exc:
         raise _explain(exc, overrides) from None
+
+
+def composition_error(exc: BaseException, argv: Sequence[str]) -> ConfigError:
+    """The one-line :class:`ConfigError` for a Hydra composition error raised on the command line ``argv``."""
+    try:
+        overrides = first_job_overrides(argv) or []
+    except Exception:  # noqa: BLE001 - the message then names the whole command line
+        overrides = [a for a in argv if not a.startswith("-")]
+    return _explain(exc, overrides)
 
 
 def _first_line(exc: BaseException) -> str:
