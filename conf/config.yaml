@@ -4,6 +4,7 @@ defaults:
   - rail: ch5_timoshenko
   - track: ch5_ballasted
   - study: receptance
+  - vehicle: none
   - tracking: default
   - _self_
 

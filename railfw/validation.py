@@ -2,7 +2,8 @@
 
 :func:`validate` is what :func:`railfw.run_study` (and so the CLI) calls on the plain, resolved
 config. Every key must be read by something: the fixed top-level keys and the fixed ``solver``,
-``tracking`` and ``paths`` keys below; ``rail.*`` by the rail model (``parameter_names``);
+``tracking``, ``paths`` and ``vehicle`` (:data:`railfw.vehicle.VEHICLE_KEYS`) keys below;
+``rail.*`` by the rail model (``parameter_names``);
 ``track.*`` by the track builder (:data:`railfw.track.TRACK_KEYS`) and the support law
 (``parameter_names``); ``study.*`` by the study (``config_keys``); ``frequency.*``
 (:data:`railfw.frequency.FREQUENCY_KEYS`). A plugin that declares nothing (None) is not checked
@@ -21,6 +22,7 @@ from railfw import registry
 from railfw.errors import ConfigError
 from railfw.frequency import FREQUENCY_KEYS
 from railfw.track import TRACK_KEYS
+from railfw.vehicle import VEHICLE_KEYS
 
 __all__ = [
     "TOP_LEVEL_KEYS", "REQUIRED_NODES", "SOLVER_KEYS", "TRACKING_KEYS", "PATHS_KEYS", "PROGRESS_SETTINGS",
@@ -31,7 +33,8 @@ log = logging.getLogger(__name__)
 
 #: every key allowed at the top level of a configuration
 TOP_LEVEL_KEYS: tuple[str, ...] = (
-    "rail", "track", "study", "frequency", "n_jobs", "seed", "progress", "solver", "paths", "tracking", "hydra",
+    "rail", "track", "study", "frequency", "vehicle", "n_jobs", "seed", "progress", "solver", "paths", "tracking",
+    "hydra",
 )
 #: nodes every study needs
 REQUIRED_NODES: tuple[str, ...] = ("rail", "track", "study", "frequency")
@@ -132,6 +135,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         "solver": (SOLVER_KEYS, "solver"),
         "tracking": (TRACKING_KEYS, "tracking option"),
         "paths": (PATHS_KEYS, "path option"),
+        "vehicle": (VEHICLE_KEYS, "vehicle option"),
         "frequency": (FREQUENCY_KEYS, "frequency option"),
         "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
     }
@@ -154,7 +158,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
     for name, (keys, reader) in nodes.items():
         if keys is not None:
             _check(plain.get(name), name, keys, reader, everything)
-    for name in ("solver", "tracking", "paths"):
+    for name in ("solver", "tracking", "paths", "vehicle"):
         if plain.get(name) is not None and not isinstance(plain[name], Mapping):
             raise ConfigError(name, plain[name], f"must be a config node (keys: {', '.join(nodes[name][0] or ())})")
 
