@@ -27,7 +27,12 @@ EXCITATIONS = ("midspan", "sleeper")
 
 #: ``track.*`` keys read by the track builder itself; the support law declares the rest
 #: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
-TRACK_KEYS: tuple[str, ...] = ("support", "law", "spacing", "num_supports")
+TRACK_KEYS: tuple[str, ...] = (
+    "support", "law", "spacing", "num_supports",
+    # read by railfw.preload (PRELOAD_KEYS) for loaded tracks and the preload study
+    "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
+    "preload.pad_table.loads", "preload.pad_table.static_stiffness",
+)
 
 
 def build_rail(node: Mapping[str, Any]) -> RailModel:

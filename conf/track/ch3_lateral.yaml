@@ -17,3 +17,9 @@ sleeper:
 ballast:
   stiffness: 80e6             # N/m per support, lateral
   loss_factor: 0.6
+preload:                   # static wheel loads (vehicle.*): preload-dependent pads and ballast (docs/theory/preload.md)
+  method: exact            # exact (beam on the non-linear foundation) | equivalent_linear (eq. 7.4-7.6)
+  domain_length: 8.0       # m beyond the outer wheels (converged; the thesis used 4.0)
+  ballast: medium          # static ballast class: soft | medium | stiff
+  pad_dynamic_ratio: 3.6   # dynamic / static pad stiffness
+  pad_table: null          # null: Table 4.1; else {loads: [N...], static_stiffness: [N/m...]}

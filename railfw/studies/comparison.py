@@ -92,6 +92,16 @@ class ExcitationComparisonStudy(Study):
         return {**cfg, "study": {**study, "name": ReceptanceStudy.name, "excitation": excitation}}
 
     def _combine(self, parts: list[xr.Dataset], excitations: list[str]) -> xr.Dataset:
+        per_support = None
+        if all("support" in part.dims for part in parts):  # loaded track: layouts differ in support count
+            names = [str(n) for n, v in parts[0].variables.items() if "support" in v.dims]
+            per_support = xr.concat(
+                [part[names].reset_coords().assign_coords(support=np.arange(part.sizes["support"])) for part in parts],
+                dim="excitation", join="outer", coords="minimal", compat="override", combine_attrs="override",
+            )
+            per_support = per_support.set_coords("support_position")
+            per_support.coords["support"].attrs.update(units="1", long_name="support index (from the left)")
+            parts = [part.drop_vars(names) for part in parts]
         names = [str(n) for n in parts[0].variables]
         attrs = {n: _merge_attrs(parts, excitations, n) for n in names if all(n in part.variables for part in parts)}
         ds = xr.concat(parts, dim="excitation", data_vars="all", coords="minimal", compat="override",
@@ -107,6 +117,8 @@ class ExcitationComparisonStudy(Study):
                                     "number of discrete supports (0: continuous foundation)"),
         )
         ds.attrs = {k: v for k, v in parts[0].attrs.items() if k not in ("excitation", "num_supports")}
+        if per_support is not None:
+            ds = ds.merge(per_support.drop_vars("excitation", errors="ignore"), combine_attrs="override")
         ds.attrs.update(study=self.name, excitation=", ".join(excitations))
         return ds
 

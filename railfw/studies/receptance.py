@@ -6,6 +6,9 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 - ``study.positions``: extra transfer-receptance positions, m from the excitation
 - ``study.decay_spans``: spans n of the thesis decay rate (level drop over n d, divided by n d)
 - ``study.tdr``: also compute the EN 15461-style track decay rate (needs supports beyond 66 bays)
+- ``vehicle.*`` and ``track.preload.*``: with static wheel loads the track is the loaded one (each
+  support's pad and ballast stiffness at its preload, :mod:`railfw.preload`); the Dataset then
+  records the loads (attributes) and the per-support preloads and stiffnesses (dim ``support``)
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from numpy.typing import NDArray
 
 from railfw import params as p
 from railfw import validation
+from railfw import vehicle as vehicle_config
 from railfw.analysis import level_db, peaks
 from railfw.errors import ConfigError
 from railfw.frequency import frequency_axis, warn_outside_validity
@@ -176,6 +180,10 @@ class ReceptancePlan:
     n_jobs: int
     solver: TrackSolver
     far_field: str
+    #: the static state of a loaded track (None: no wheels) and its settings
+    preload: Any = None
+    preload_settings: Any = None
+    wheels: Any = None
 
 
 def _nearest_support(problem: TrackProblem) -> int:
@@ -238,6 +246,13 @@ class ReceptanceStudy(Study):
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
+        wheels = vehicle_config.wheels(cfg)
+        from railfw.preload import loaded_problem, preload_settings
+
+        settings = preload_settings(cfg["track"])  # checked on unloaded runs too
+        state = None
+        if wheels.loaded:
+            problem, state = loaded_problem(problem, wheels, settings)
         frequency = frequency_axis(cfg["frequency"])
         n_jobs = validation.n_jobs(cfg)
         solver = solver_options(cfg)
@@ -256,7 +271,8 @@ class ReceptanceStudy(Study):
         warn_outside_validity(problem.rail, frequency)
         far_field = solver["far_field"] if problem.support == "discrete" else "none"
         return ReceptancePlan(
-            problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field
+            problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field,
+            state, settings, wheels if wheels.loaded else None,
         )
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
@@ -285,7 +301,31 @@ class ReceptanceStudy(Study):
             solver=type(plan.solver).__name__,
             far_field=plan.far_field,
         )
+        if plan.preload is not None:
+            self._add_preload(ds, plan)
         return ds
+
+    @staticmethod
+    def _add_preload(ds: xr.Dataset, plan: ReceptancePlan) -> None:
+        """Loads (attributes) and per-support preloads and dynamic stiffnesses of a loaded track."""
+        state, values = plan.preload, plan.problem.values
+        ds.coords["support_position"] = data_array(
+            plan.problem.positions, ("support",), "m", "support position from the excitation point"
+        )
+        ds["pad_preload"] = data_array(state.pad_preload, ("support",), "N", "static pad preload (eq. 4.10)")
+        ds["ballast_preload"] = data_array(state.ballast_preload, ("support",), "N", "static ballast preload (eq. 4.10)")
+        ds["pad_stiffness"] = data_array(np.broadcast_to(values.pad_stiffness, (values.count,)), ("support",),
+                                         "N/m", "dynamic pad stiffness at the preload")
+        ds["ballast_stiffness"] = data_array(np.broadcast_to(values.ballast_stiffness, (values.count,)),
+                                             ("support",), "N/m", "dynamic ballast stiffness at the preload")
+        ds.attrs.update(
+            wheel_positions=[float(z) for z in plan.wheels.positions],
+            wheel_loads=[float(f) for f in plan.wheels.loads],
+            preload_method=plan.preload_settings.method,
+            preload_domain_length=float(plan.preload_settings.domain_length),
+            preload_ballast=plan.preload_settings.ballast,
+            load_balance=float(state.load_balance),
+        )
 
     @staticmethod
     def _check_coverage(problem: TrackProblem, reaches: Mapping[str, NDArray]) -> None:

@@ -1,0 +1,116 @@
+"""``track.preload.*`` settings and the loaded track (thesis ch. 4, 7.2; docs/theory/preload.md).
+
+Config glue between the ``track``/``vehicle`` nodes and the pure kernels
+(:mod:`railfw.kernels.preload_laws`, :mod:`railfw.kernels.static_beam`) and the support law
+:class:`~railfw.supports.preloaded.PreloadedPadSleeperBallast`:
+
+- ``track.preload.method``: ``exact`` (beam on the non-linear foundation, eq. 4.5-4.6, 7.1-7.3) or
+  ``equivalent_linear`` (eq. 7.4-7.6);
+- ``track.preload.domain_length``: m beyond the outer wheels where u = u' = 0 (8 m converged,
+  the thesis presets 4 m);
+- ``track.preload.ballast``: static ballast class ``soft`` | ``medium`` | ``stiff`` (ch. 4.2.3);
+- ``track.preload.pad_dynamic_ratio``: dynamic / static pad stiffness (3.6);
+- ``track.preload.pad_table.loads`` (N) / ``.static_stiffness`` (N/m): the pad's static
+  load-stiffness table (null: Table 4.1).
+
+With wheels (``vehicle.wheel_loads``) the discrete track's pad and ballast stiffnesses become the
+dynamic stiffnesses at each support's preload (eq. 4.1, 4.10; Table 4.1 x ratio); loss factors
+and sleeper masses are kept, and the solvers are unchanged.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from railfw import params as p
+from railfw.errors import ConfigError
+from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS, PAD_DYNAMIC_RATIO, PreloadPad
+from railfw.kernels.static_beam import SupportPreloads
+from railfw.solvers.base import TrackProblem
+from railfw.supports.preloaded import PreloadedPadSleeperBallast
+from railfw.vehicle import Wheels, check_on_track
+
+__all__ = ["PRELOAD_KEYS", "METHODS", "PreloadSettings", "preload_settings", "loaded_problem", "DEFAULT_DOMAIN_LENGTH"]
+
+log = logging.getLogger(__name__)
+
+#: ``track.preload.*`` keys (declared as track keys in :data:`railfw.track.TRACK_KEYS`)
+PRELOAD_KEYS: tuple[str, ...] = (
+    "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
+    "preload.pad_table.loads", "preload.pad_table.static_stiffness",
+)
+METHODS: tuple[str, ...] = ("exact", "equivalent_linear")
+#: converged domain length, m (support loads balance the wheel load within 0.5 % from 6 m)
+DEFAULT_DOMAIN_LENGTH = 8.0
+
+
+@dataclass(frozen=True)
+class PreloadSettings:
+    """Validated ``track.preload.*``: method, domain length (m), static ballast class, pad law."""
+
+    method: str
+    domain_length: float
+    ballast: str
+    pad: PreloadPad
+
+    def law(self, ballast: str | None = None) -> PreloadedPadSleeperBallast:
+        """The preloaded support law with these settings (``ballast`` overrides the class)."""
+        return PreloadedPadSleeperBallast(pad=self.pad, static_ballast=ballast or self.ballast)
+
+
+def _pad(node: Mapping[str, Any], ratio: float) -> PreloadPad:
+    table = node.get("pad_table")
+    if table is None:
+        return PreloadPad(dynamic_ratio=ratio)
+    if not isinstance(table, Mapping):
+        raise ConfigError("track.preload.pad_table", table, "a node with loads (N) and static_stiffness (N/m)")
+    try:
+        return PreloadPad(table.get("loads"), table.get("static_stiffness"), ratio)
+    except (ConfigError, TypeError, ValueError) as exc:
+        key = getattr(exc, "key", "pad.loads")
+        raise ConfigError(f"track.preload.pad_table.{key.rpartition('.')[2]}", getattr(exc, "value", table),
+                          getattr(exc, "expected", str(exc))) from None
+
+
+def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
+    """``track.preload.*`` validated, defaults filled in (a missing node means all defaults)."""
+    node = track.get("preload")
+    if node is None:
+        node = {}
+    if not isinstance(node, Mapping):
+        raise ConfigError("track.preload", node, "must be a config node (method, domain_length, ballast, ...)")
+    filled = {"method": "exact", "domain_length": DEFAULT_DOMAIN_LENGTH, "ballast": "medium",
+              "pad_dynamic_ratio": PAD_DYNAMIC_RATIO, **{k: v for k, v in node.items() if v is not None}}
+    method = p.choice(filled, "method", METHODS, "track.preload")
+    length = p.positive(filled, "domain_length", "track.preload", low=1.0, high=100.0, unit="m")
+    ballast = p.choice(filled, "ballast", tuple(BALLAST_STATIC_FACTORS), "track.preload")
+    ratio = p.positive(filled, "pad_dynamic_ratio", "track.preload", low=1.0, high=20.0)
+    return PreloadSettings(method, length, ballast, _pad(node, ratio))
+
+
+def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSettings) -> tuple[TrackProblem, SupportPreloads]:
+    """``problem`` with every support's pad and ballast stiffness at its static preload.
+
+    Discrete supports only. The periodic far field continues the outermost supports, so they
+    should be unloaded: a WARNING says when they carry more than 1 % of the largest wheel load.
+    """
+    if problem.support != "discrete":
+        raise ConfigError("track.support", problem.support,
+                          "discrete for a loaded track (vehicle.wheel_loads set); the continuous loaded "
+                          "foundation is not available yet")
+    check_on_track(wheels, problem.positions, problem.spacing)
+    law = settings.law()
+    values, state = law.loaded_values(
+        problem.values, problem.positions, wheels.positions, wheels.loads, problem.spacing,
+        settings.method, settings.domain_length,
+    )
+    outer = np.abs(state.foundation_load[[0, -1]]).max()
+    if outer > 0.01 * wheels.loads.max():
+        log.warning("loaded track: the outer supports carry %.3g N; the periodic far field continues them "
+                    "(raise track.num_supports for an unloaded far track)", outer)
+    return replace(problem, values=values), state

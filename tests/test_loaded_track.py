@@ -1,0 +1,111 @@
+"""Loaded track in the receptance studies: ``vehicle.*`` wheels and ``track.preload.*`` settings.
+
+Physics checks of the loaded ch. 4 track are in tests/test_preloaded_support.py; here the config
+path: per-support values, Dataset variables, the unloaded default unchanged, bad settings.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+from omegaconf import OmegaConf
+
+from railfw import registry, validation
+from railfw.analysis import peaks
+from railfw.api import compose
+from railfw.errors import ConfigError
+from railfw.preload import PRELOAD_KEYS, preload_settings
+from railfw.results import validate_dataset
+from railfw.studies.receptance import ReceptanceStudy
+from railfw.track import TRACK_KEYS
+
+FAST = ["frequency.num=101", "track.num_supports=80", "study.tdr=false", "n_jobs=1"]
+
+
+def _plain(*overrides):
+    return OmegaConf.to_container(compose([*FAST, *overrides]), resolve=True)
+
+
+def _run(*overrides):
+    cfg = _plain(*overrides)
+    return registry.load("studies", cfg["study"]["name"])().run(cfg)
+
+
+def test_preload_keys_are_track_keys():
+    assert set(PRELOAD_KEYS) <= set(TRACK_KEYS)
+    validation.validate_keys(_plain("track.preload.method=equivalent_linear"))
+
+
+def test_without_wheels_the_result_is_unchanged():
+    cfg = _plain()
+    today = {k: v for k, v in cfg.items() if k != "vehicle"}
+    today["track"] = {k: v for k, v in cfg["track"].items() if k != "preload"}
+    study = ReceptanceStudy()
+    xr.testing.assert_identical(study.run(cfg), study.run(today))
+    plan = study.prepare(cfg)
+    assert plan.preload is None and np.all(plan.problem.values.pad_stiffness == 68.8e6)
+
+
+def test_loaded_receptance_records_the_preloads_and_stiffens_the_track():
+    unloaded = _run()
+    ds = _run("vehicle=single_75kN")
+    validate_dataset(ds)
+    assert ds.attrs["wheel_loads"] == [75e3] and ds.attrs["preload_method"] == "exact"
+    assert abs(ds.attrs["load_balance"] - 1) < 0.005  # converged default L = 8 m
+    z = ds["support_position"].values
+    kp, kb = ds["pad_stiffness"].values, ds["ballast_stiffness"].values
+    near = np.argmin(np.abs(z - 0.3))
+    assert kp[near] > 2 * kp[0] and kb[near] > 2 * kb[0]
+    # the outer supports are unloaded: the periodic far field continues the unloaded track
+    np.testing.assert_allclose([kp[0], kp[-1]], 68.8e6, rtol=0.01)
+    np.testing.assert_allclose([kb[0], kb[-1]], 151.0e6, rtol=0.01)
+    np.testing.assert_allclose(ds["pad_preload"].values, ds["pad_preload"].values[::-1])  # symmetric
+    f = ds["frequency"].values
+    first = peaks(f, unloaded["receptance"].values, 1.0)[0], peaks(f, ds["receptance"].values, 1.0)[0]
+    assert 125 < first[0] < 145 and 180 < first[1] < 215  # resonance rises under the load
+
+
+def test_loaded_excitation_comparison_keeps_each_layout():
+    ds = _run("vehicle=wagon", "study=excitation_comparison", "track.preload.method=equivalent_linear")
+    validate_dataset(ds)
+    assert ds["pad_preload"].dims == ("excitation", "support")
+    assert ds["support_position"].dims == ("excitation", "support")
+    counts = [int(n) for n in ds["num_supports"].values]
+    for i, n in enumerate(counts):
+        assert np.isfinite(ds["pad_preload"].values[i, :n]).all()
+    assert np.isnan(ds["pad_preload"].values[0, counts[0]:]).all()  # mid-span: one support fewer
+
+
+@pytest.mark.parametrize(("override", "key"), [
+    ("track.preload.method=linear", "track.preload.method"),
+    ("track.preload.domain_length=0", "track.preload.domain_length"),
+    ("track.preload.ballast=hard", "track.preload.ballast"),
+    ("track.preload.pad_dynamic_ratio=-1", "track.preload.pad_dynamic_ratio"),
+    ("+track.preload.pad_table={loads:[3e4,2e4],static_stiffness:[1e7,2e7]}", "track.preload.pad_table.loads"),
+    ("+track.preload.pad_table={loads:[2e4,3e4],static_stiffness:[1e7]}", "track.preload.pad_table.static_stiffness"),
+    ("vehicle.wheel_positions=[30.0]", "vehicle.wheel_positions"),
+])
+def test_bad_preload_settings_name_the_key(override, key):
+    overrides = ["vehicle=single_75kN", override]
+    if override.startswith("+track.preload.pad_table"):
+        overrides[1] = override[1:]
+    with pytest.raises(ConfigError) as err:
+        ReceptanceStudy().prepare(_plain(*overrides))
+    assert err.value.key == key
+
+
+def test_bad_settings_are_refused_without_wheels_too():
+    with pytest.raises(ConfigError, match="track.preload.method"):
+        ReceptanceStudy().prepare(_plain("track.preload.method=linear"))
+
+
+def test_a_pad_table_from_config():
+    cfg = _plain("track.preload.pad_table={loads:[2e4,8e4],static_stiffness:[19e6,200e6]}")
+    pad = preload_settings(cfg["track"]).pad
+    np.testing.assert_allclose(pad.static_stiffness_at([1e4, 8e4]), [19e6, 200e6])
+
+
+def test_continuous_loaded_track_is_refused():
+    with pytest.raises(ConfigError, match="track.support"):
+        ReceptanceStudy().prepare(_plain("vehicle=single_75kN", "track.support=continuous"))
