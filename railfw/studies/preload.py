@@ -1,0 +1,219 @@
+"""Preload study: static deflection, per-support preloads and preloaded stiffnesses (thesis ch. 4.3-4.4, 7.2).
+
+The static beam on the non-linear pad-ballast foundation under the wheels of ``vehicle.*``
+(:func:`railfw.kernels.static_beam.support_preloads`, eq. 4.5-4.10, 7.4-7.6), the supports'
+preloads by eq. 4.9 and their dynamic pad and ballast stiffnesses (Table 4.1 x ratio, eq. 4.1).
+
+Config: ``vehicle.wheel_positions`` / ``wheel_loads`` (at least one wheel), ``track.spacing``,
+``track.preload.*`` (:mod:`railfw.preload`) and
+
+- ``study.excitations``: support layouts, ``sleeper`` (support n at n d, a support under the
+  excitation point z = 0) and / or ``midspan`` (support n at (n - 1/2) d), as in Fig. 4.8;
+- ``study.ballast_classes``: static ballast classes solved in turn (null: ``track.preload.ballast``).
+
+Supports n = -M ... M cover the whole solved domain (beyond it they are unloaded). Dataset: dims
+``ballast_class``, ``excitation``, ``support`` and ``position`` (m, the wheels' axis); see
+docs/theory/preload.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw import validation
+from railfw import vehicle as vehicle_config
+from railfw.errors import ConfigError
+from railfw.interfaces import Study
+from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS
+from railfw.kernels.static_beam import SupportPreloads, support_preloads
+from railfw.preload import PreloadSettings, preload_settings
+from railfw.results import data_array
+from railfw.track import EXCITATIONS
+
+__all__ = ["PreloadStudy", "PreloadPlan", "layout"]
+
+
+def layout(excitation: str, count: int, spacing: float) -> NDArray:
+    """Positions (m) of supports n = -count ... count: n d above a sleeper, (n - 1/2) d at mid-span."""
+    n = np.arange(-count, count + 1, dtype=float)
+    return (n if excitation == "sleeper" else n - 0.5) * spacing
+
+
+def _names(study: Mapping[str, Any], key: str, allowed: tuple[str, ...], default: list[str]) -> list[str]:
+    raw = study.get(key)
+    if raw is None:
+        return default
+    if isinstance(raw, str) or not isinstance(raw, list | tuple):
+        raise ConfigError(f"study.{key}", raw, f"must be a list of {', '.join(allowed)}")
+    values = [str(v) for v in raw]
+    if not values or len(set(values)) != len(values) or any(v not in allowed for v in values):
+        raise ConfigError(f"study.{key}", list(raw), f"must be a non-empty list of distinct {', '.join(allowed)}")
+    return values
+
+
+@dataclass(frozen=True)
+class PreloadPlan:
+    """A validated preload computation."""
+
+    wheels: vehicle_config.Wheels
+    settings: PreloadSettings
+    spacing: float
+    excitations: list[str]
+    ballast_classes: list[str]
+    count: int
+
+
+class PreloadStudy(Study):
+    """Static deflection and per-support preloads and preloaded stiffnesses under static wheel loads."""
+
+    name: ClassVar[str] = "preload"
+    description: ClassVar[str] = "static preloads and preloaded pad/ballast stiffnesses under wheel loads (ch. 4, 7.2)"
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitations", "ballast_classes")
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        return self.compute(self.prepare(cfg))
+
+    def prepare(self, cfg: Mapping[str, Any]) -> PreloadPlan:
+        """Validate the configuration (keys, wheels, settings); computes nothing."""
+        validation.validate_keys(cfg)
+        study, track = cfg["study"], cfg["track"]
+        wheels = vehicle_config.wheels(cfg)
+        if not wheels.loaded:
+            raise ConfigError("vehicle.wheel_loads", [], "the preload study needs wheels, e.g. vehicle=single_75kN "
+                              "or vehicle.wheel_positions=[0.0] vehicle.wheel_loads=[75e3]")
+        settings = preload_settings(track)
+        spacing = p.positive(track, "spacing", "track")
+        excitations = _names(study, "excitations", EXCITATIONS, ["sleeper"])
+        classes = _names(study, "ballast_classes", tuple(BALLAST_STATIC_FACTORS), [settings.ballast])
+        reach = float(np.max(np.abs(wheels.positions))) + settings.domain_length
+        count = int(np.ceil(reach / spacing)) + 1
+        return PreloadPlan(wheels, settings, spacing, excitations, classes, count)
+
+    def compute(self, plan: PreloadPlan) -> xr.Dataset:
+        """Solve every ballast class and support layout; one Dataset."""
+        states: dict[tuple[str, str], SupportPreloads] = {}
+        stiff: dict[tuple[str, str], tuple[NDArray, NDArray]] = {}
+        for cls in plan.ballast_classes:
+            law = plan.settings.law(cls)
+            for exc in plan.excitations:
+                state = support_preloads(
+                    plan.wheels.positions, plan.wheels.loads, layout(exc, plan.count, plan.spacing), law.foundation,
+                    plan.spacing, plan.settings.method, plan.settings.domain_length,
+                )
+                states[cls, exc] = state
+                stiff[cls, exc] = law.stiffnesses(state.pad_preload, state.ballast_preload)
+        first = states[plan.ballast_classes[0], plan.excitations[0]]
+        grid = first.positions
+        per_class = [states[cls, plan.excitations[0]] for cls in plan.ballast_classes]
+
+        def support_var(values, units: str, long_name: str) -> xr.DataArray:
+            data = [[values(cls, exc) for exc in plan.excitations] for cls in plan.ballast_classes]
+            return data_array(data, ("ballast_class", "excitation", "support"), units, long_name)
+
+        ds = xr.Dataset(coords={
+            "ballast_class": data_array(plan.ballast_classes, ("ballast_class",), "1", "static ballast class"),
+            "excitation": data_array(plan.excitations, ("excitation",), "1",
+                                     "support layout: sleeper (support under z = 0) or midspan"),
+            "position": data_array(grid, ("position",), "m", "position along the rail (axis of the wheels)"),
+            "support": data_array(np.arange(-plan.count, plan.count + 1), ("support",), "1",
+                                  "support number n (Fig. 4.8: z = n d above a sleeper, (n - 1/2) d at mid-span)"),
+            "support_position": data_array([layout(e, plan.count, plan.spacing) for e in plan.excitations],
+                                           ("excitation", "support"), "m", "support position (axis of the wheels)"),
+        })
+        ds["deflection"] = data_array([np.interp(grid, s.positions, s.deflection) for s in per_class],
+                                      ("ballast_class", "position"), "m", "static rail deflection (downwards)")
+        ds["foundation_reaction"] = data_array([np.interp(grid, s.positions, s.reaction) for s in per_class],
+                                               ("ballast_class", "position"), "N/m",
+                                               "non-linear foundation reaction per length (eq. 4.5)")
+        ds["foundation_load"] = support_var(lambda c, e: states[c, e].foundation_load, "N",
+                                            "wheel-induced support load P_f (eq. 4.9)")
+        ds["pad_preload"] = support_var(lambda c, e: states[c, e].pad_preload, "N", "static pad preload (eq. 4.10)")
+        ds["ballast_preload"] = support_var(lambda c, e: states[c, e].ballast_preload, "N",
+                                            "static ballast preload (eq. 4.10)")
+        ds["pad_stiffness"] = support_var(lambda c, e: stiff[c, e][0], "N/m",
+                                          "dynamic pad stiffness at the preload (Table 4.1 x ratio)")
+        ds["ballast_stiffness"] = support_var(lambda c, e: stiff[c, e][1], "N/m",
+                                              "dynamic ballast stiffness at the preload (eq. 4.1)")
+        ds["equivalent_modulus"] = data_array([s.equivalent_modulus for s in per_class], ("ballast_class",),
+                                              "N/m^2", "equivalent linear foundation modulus (eq. 7.6)")
+        ds["load_balance"] = data_array(
+            [[states[c, e].load_balance for e in plan.excitations] for c in plan.ballast_classes],
+            ("ballast_class", "excitation"), "1", "sum of the support loads / applied load",
+        )
+        ds.attrs.update(
+            study=self.name,
+            wheel_positions=[float(z) for z in plan.wheels.positions],
+            wheel_loads=[float(f) for f in plan.wheels.loads],
+            preload_method=plan.settings.method,
+            preload_domain_length=float(plan.settings.domain_length),
+            pad_dynamic_ratio=float(plan.settings.pad.dynamic_ratio),
+            spacing=float(plan.spacing),
+        )
+        return ds
+
+    def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        """Preload metrics per ballast class and layout (prefixed ``<class>_<layout>_`` when there are several).
+
+        ``pad_stiffness_under_wheel`` / ``ballast_stiffness_under_wheel`` / ``pad_preload_under_wheel``:
+        at the support nearest the first wheel (N/m, N); ``load_balance``; ``max_deflection`` (m);
+        ``equivalent_modulus`` (N/m^2).
+        """
+        wheel = float(np.atleast_1d(dataset.attrs["wheel_positions"])[0])
+        classes = [str(c) for c in dataset["ballast_class"].values]
+        layouts = [str(e) for e in dataset["excitation"].values]
+        several = len(classes) * len(layouts) > 1
+        metrics: dict[str, float] = {}
+        for cls in classes:
+            for exc in layouts:
+                part = dataset.sel(ballast_class=cls, excitation=exc)
+                under = int(np.argmin(np.abs(part["support_position"].values - wheel)))
+                prefix = f"{cls}_{exc}_" if several else ""
+                metrics.update({
+                    f"{prefix}pad_stiffness_under_wheel": float(part["pad_stiffness"].values[under]),
+                    f"{prefix}ballast_stiffness_under_wheel": float(part["ballast_stiffness"].values[under]),
+                    f"{prefix}pad_preload_under_wheel": float(part["pad_preload"].values[under]),
+                    f"{prefix}load_balance": float(part["load_balance"]),
+                    f"{prefix}max_deflection": float(part["deflection"].max()),
+                    f"{prefix}equivalent_modulus": float(part["equivalent_modulus"]),
+                })
+        return {k: v for k, v in metrics.items() if np.isfinite(v)}
+
+    @staticmethod
+    def plot(ds: xr.Dataset, path: str | Path) -> Path:
+        """Deflection (mm) and the preloaded pad and ballast stiffnesses (MN/m) per support."""
+        from railfw.plotting import DPI, new_figure
+
+        fig, (ax_u, ax_p, ax_b) = new_figure(3)
+        z = ds["position"].values
+        markers = dict(zip([str(e) for e in ds["excitation"].values], "os", strict=False))
+        for i, cls in enumerate(ds["ballast_class"].values):
+            ax_u.plot(z, 1e3 * ds["deflection"].sel(ballast_class=cls).values, color=f"C{i}", label=f"{cls} ballast")
+            for exc, marker in markers.items():
+                part = ds.sel(ballast_class=cls, excitation=exc)
+                zs = part["support_position"].values
+                for ax, var in ((ax_p, "pad_stiffness"), (ax_b, "ballast_stiffness")):
+                    ax.plot(zs, part[var].values / 1e6, color=f"C{i}", marker=marker, ms=3, lw=0.8,
+                            label=f"{cls}, {exc}")
+        ax_u.invert_yaxis()
+        ax_u.set_ylabel("deflection (mm)")
+        ax_p.set_ylabel("pad stiffness (MN/m)")
+        ax_b.set_ylabel("ballast stiffness (MN/m)")
+        ax_b.set_xlabel("position (m)")
+        for ax in (ax_u, ax_p, ax_b):
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=6.5, ncol=3)
+        for zw in np.atleast_1d(ds.attrs["wheel_positions"]):
+            ax_u.axvline(float(zw), color="0.5", lw=0.6, ls=":")
+        loads = ", ".join(f"{f / 1e3:g}" for f in np.atleast_1d(ds.attrs["wheel_loads"]))
+        fig.suptitle(f"static preload: wheel loads {loads} kN, {ds.attrs['preload_method']}", fontsize=9)
+        path = Path(path)
+        fig.savefig(path, dpi=DPI)
+        return path
