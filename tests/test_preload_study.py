@@ -77,3 +77,55 @@ def test_bad_input_is_refused_before_computing(overrides, key):
     with pytest.raises(ConfigError) as err:
         PreloadStudy().prepare(_plain(*overrides))
     assert err.value.key == key
+
+
+# --- thesis presets: Tables 4.3-4.6 ---------------------------------------------------------------------
+
+from test_preload_kernels import TABLES  # noqa: E402  (the thesis table data, with the Table 4.3 correction)
+
+PRESET_LOADS = {"tab4_3": 75e3, "tab4_4": 125e3, "tab4_5": 75e3, "tab4_6": 125e3}
+ROWS = {"sleeper": ("above", np.arange(6)), "midspan": ("mid", np.arange(1, 7))}
+
+
+@pytest.fixture(scope="module")
+def table_datasets():
+    return {name: PreloadStudy().run(OmegaConf.to_container(compose([f"+experiment=thesis/{name}"]), resolve=True))
+            for name in ("tab4_3", "tab4_4")}  # tab4_5 / tab4_6 compose to the same configs (checked below)
+
+
+def _entries(ds, load, quantities):
+    """(ours, thesis) for every table entry of ``quantities`` (in kN and MN/m)."""
+    ours, thesis = [], []
+    scale = {"pad": ("pad_preload", 1e3), "ballast": ("ballast_preload", 1e3),
+             "pad_dyn": ("pad_stiffness", 1e6), "ballast_dyn": ("ballast_stiffness", 1e6)}
+    for quantity in quantities:
+        var, unit = scale[quantity]
+        for exc, (where, rows) in ROWS.items():
+            for cls in ("soft", "medium", "stiff"):
+                ours.append(ds[var].sel(ballast_class=cls, excitation=exc, support=rows).values / unit)
+                thesis.append(TABLES[load][where][quantity][cls])
+    return np.concatenate(ours), np.concatenate(thesis)
+
+
+def test_table_presets_describe_one_case_each():
+    for name, load in PRESET_LOADS.items():
+        cfg = OmegaConf.to_container(compose([f"+experiment=thesis/{name}"]), resolve=True)
+        assert cfg["study"]["name"] == "preload" and cfg["vehicle"]["wheel_loads"] == [load]
+        assert cfg["track"]["preload"]["domain_length"] == 4.0
+        assert cfg["study"]["ballast_classes"] == ["soft", "medium", "stiff"]
+
+
+@pytest.mark.parametrize(("name", "load"), [("tab4_3", 75e3), ("tab4_4", 125e3)])
+def test_tables_4_3_4_4_pad_preloads_within_1kN(table_datasets, name, load):
+    ours, thesis = _entries(table_datasets[name], load, ["pad", "ballast"])
+    assert ours.size == 72
+    assert np.max(np.abs(ours - thesis)) < 1.0
+
+
+@pytest.mark.parametrize(("name", "load"), [("tab4_5", 75e3), ("tab4_6", 125e3)])
+def test_tables_4_5_4_6_dynamic_stiffness(table_datasets, name, load):
+    ds = table_datasets["tab4_3" if load == 75e3 else "tab4_4"]
+    ours, thesis = _entries(ds, load, ["pad_dyn", "ballast_dyn"])
+    error = np.abs(ours / thesis - 1)
+    assert ours.size == 72
+    assert error.max() < 0.07 and np.median(error) < 0.01
