@@ -11,7 +11,9 @@ Config glue between the ``track``/``vehicle`` nodes and the pure kernels
 - ``track.preload.ballast``: static ballast class ``soft`` | ``medium`` | ``stiff`` (ch. 4.2.3);
 - ``track.preload.pad_dynamic_ratio``: dynamic / static pad stiffness (3.6);
 - ``track.preload.pad_table.loads`` (N) / ``.static_stiffness`` (N/m): the pad's static
-  load-stiffness table (null: Table 4.1).
+  load-stiffness table (null: Table 4.1);
+- ``track.preload.pad_table_file``: the same table from a CSV file (columns preload in N, static
+  stiffness in N/m; one header line allowed; a relative path is taken from the working directory).
 
 With wheels (``vehicle.wheel_loads``) the discrete track's pad and ballast stiffnesses become the
 dynamic stiffnesses at each support's preload (eq. 4.1, 4.10; Table 4.1 x ratio); loss factors
@@ -23,6 +25,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -42,7 +45,7 @@ log = logging.getLogger(__name__)
 #: ``track.preload.*`` keys (declared as track keys in :data:`railfw.track.TRACK_KEYS`)
 PRELOAD_KEYS: tuple[str, ...] = (
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
-    "preload.pad_table.loads", "preload.pad_table.static_stiffness",
+    "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
 )
 METHODS: tuple[str, ...] = ("exact", "equivalent_linear")
 #: converged domain length, m (support loads balance the wheel load within 0.5 % from 6 m)
@@ -63,8 +66,44 @@ class PreloadSettings:
         return PreloadedPadSleeperBallast(pad=self.pad, static_ballast=ballast or self.ballast)
 
 
+def _pad_file(path: Any, ratio: float) -> PreloadPad:
+    key = "track.preload.pad_table_file"
+    if not isinstance(path, str) or not path:
+        raise ConfigError(key, path, "a path to a CSV file (columns preload N, static stiffness N/m)")
+    file = Path(path).expanduser()
+    if not file.is_file():
+        raise ConfigError(key, path, f"no such file ({file.resolve()})")
+    try:
+        lines = [ln for ln in file.read_text().splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+        rows = [[float(x) for x in ln.split(",")] for ln in lines[1:]] if lines and not _numeric(lines[0]) else \
+            [[float(x) for x in ln.split(",")] for ln in lines]
+        table = np.asarray(rows, dtype=float)
+    except ValueError:
+        raise ConfigError(key, path, "numbers in two comma-separated columns (preload N, static stiffness N/m)") from None
+    if table.ndim != 2 or table.shape[1] != 2:
+        raise ConfigError(key, path, "two comma-separated columns: preload in N, static stiffness in N/m")
+    try:
+        return PreloadPad(table[:, 0], table[:, 1], ratio)
+    except ConfigError as exc:
+        column = "preload" if exc.key.endswith("loads") else "static stiffness"
+        raise ConfigError(key, path, f"{column} column: {exc.expected}") from None
+
+
+def _numeric(line: str) -> bool:
+    try:
+        [float(x) for x in line.split(",")]
+    except ValueError:
+        return False
+    return True
+
+
 def _pad(node: Mapping[str, Any], ratio: float) -> PreloadPad:
     table = node.get("pad_table")
+    if node.get("pad_table_file") is not None:
+        if table is not None:
+            raise ConfigError("track.preload.pad_table_file", node["pad_table_file"],
+                              "either pad_table or pad_table_file, not both")
+        return _pad_file(node["pad_table_file"], ratio)
     if table is None:
         return PreloadPad(dynamic_ratio=ratio)
     if not isinstance(table, Mapping):

@@ -109,3 +109,17 @@ def test_a_pad_table_from_config():
 def test_continuous_loaded_track_is_refused():
     with pytest.raises(ConfigError, match="track.support"):
         ReceptanceStudy().prepare(_plain("vehicle=single_75kN", "track.support=continuous"))
+
+
+def test_a_pad_table_from_a_csv_file(tmp_path):
+    good = tmp_path / "pad.csv"
+    good.write_text("preload_N,static_stiffness_N_per_m\n20e3,19e6\n40e3,37e6\n80e3,200e6\n")
+    cfg = _plain(f"track.preload.pad_table_file={good}")
+    pad = preload_settings(cfg["track"]).pad
+    np.testing.assert_allclose(pad.static_stiffness_at([40e3, 80e3]), [37e6, 200e6])
+    bad = tmp_path / "bad.csv"
+    bad.write_text("40e3,37e6\n20e3,19e6\n")
+    for path, match in ((bad, "preload column"), (tmp_path / "missing.csv", "no such file")):
+        with pytest.raises(ConfigError, match=match) as err:
+            preload_settings(_plain(f"track.preload.pad_table_file={path}")["track"])
+        assert err.value.key == "track.preload.pad_table_file"
