@@ -65,7 +65,9 @@ def test_every_experiment_validates(experiment, monkeypatch):
     plain = resolved_config(cfg)
     validation.validate(plain)
     ds = railfw.run_study(plain)
-    assert ds.sizes["frequency"] == 3 and ds.attrs["study"] == plain["study"]["name"]
+    assert ds.attrs["study"] == plain["study"]["name"]
+    if plain["study"]["name"] != "preload":  # the preload study is static (no frequency axis)
+        assert ds.sizes["frequency"] == 3
 
 
 def test_default_is_the_chapter_5_uniform_track():
