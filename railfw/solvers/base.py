@@ -4,14 +4,55 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from railfw.interfaces import RailModel, SupportLaw, SupportValues
 
-__all__ = ["TrackProblem", "TrackResponse", "TrackSolver"]
+__all__ = ["AttachmentLaw", "Attachments", "TrackProblem", "TrackResponse", "TrackSolver"]
+
+
+class AttachmentLaw(Protocol):
+    """Dynamic stiffness of point attachments (e.g. wheels with their contact springs).
+
+    ``dynamic_stiffness(omega)`` with ``omega`` (F,) rad/s returns (F, W, q, q) complex, N/m: the
+    force each attachment takes up per unit rail displacement at its q ports. Must be picklable
+    (solves run in worker processes).
+    """
+
+    def dynamic_stiffness(self, omega: NDArray) -> NDArray: ...
+
+
+@dataclass(frozen=True)
+class Attachments:
+    """Point impedances standing on the rail at arbitrary positions (wheels: thesis ch. 6, 7.3).
+
+    Attachment j at ``positions[j]`` (m from the excitation point, like support positions)
+    pushes on the rail with the force -Z_j y_j, where y_j = ``vectors``^T q(z_j) is the rail
+    displacement at its q ports (``vectors`` (n, q), e.g. the rail's excitation vector: a wheel
+    on the rail head) and Z_j = ``law.dynamic_stiffness(omega)[:, j]`` (q, q), N/m. They enter
+    the solvers in the same superposition as the supports (eq. 6.23-6.35, 7.7-7.11).
+    """
+
+    positions: NDArray
+    vectors: NDArray
+    law: AttachmentLaw
+
+    @property
+    def count(self) -> int:
+        """Number of attachments W."""
+        return int(np.size(self.positions))
+
+    @property
+    def ports(self) -> int:
+        """Ports per attachment q."""
+        return int(np.shape(self.vectors)[1])
+
+    def dynamic_stiffness(self, omega: NDArray) -> NDArray:
+        """(F, W, q, q) complex, N/m."""
+        return np.asarray(self.law.dynamic_stiffness(np.atleast_1d(omega)), dtype=complex)
 
 
 @dataclass(frozen=True)
@@ -21,6 +62,7 @@ class TrackProblem:
     ``positions`` (N,) are the support positions in m relative to the excitation point; every
     support has its own values in ``values`` (per support, SI). For ``support == "continuous"``
     the foundation is uniform with per-length values = mean per-support values / ``spacing``.
+    ``attachments``: point impedances (wheels) on the rail besides the supports, or None.
     """
 
     rail: RailModel
@@ -29,6 +71,7 @@ class TrackProblem:
     positions: NDArray
     support: Literal["discrete", "continuous"]
     spacing: float
+    attachments: Attachments | None = None
 
     def port_matrix(self) -> NDArray:
         """Columns: the rail's support-port vectors, shape (n, p)."""
@@ -47,11 +90,14 @@ class TrackResponse:
     transfer : (F, P) the primary observable at the requested positions, m/N.
     port_displacement : (F, N, p) rail displacement at each support's ports; for a continuous
         foundation (F, 1, p), the rail at its ports at the excitation point.
+    attachment_displacement : (F, W, q) rail displacement at each attachment's ports (m/N), or
+        None without attachments; the attachment's force on the rail is -Z_j y_j.
     """
 
     point: NDArray
     transfer: NDArray
     port_displacement: NDArray
+    attachment_displacement: NDArray | None = None
 
 
 class TrackSolver(ABC):
