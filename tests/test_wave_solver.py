@@ -322,27 +322,40 @@ def test_uniform_periodic_fast_path_equals_the_full_periodic_sweep(layout, count
     np.testing.assert_array_equal(inner.point, fast.point)
 
 
-def test_uniform_periodic_fast_path_is_disabled_by_any_perturbation():
-    """A perturbation of 0 keeps the fast path; a real one falls back to the full sweep (same physics)."""
+def test_uniform_tails_end_at_the_first_perturbation():
+    """A perturbation of 0 keeps the whole track a tail; a real one (values or position) ends the tail there."""
+    from railfw.solvers.wave_chain import ChainInput, build_chain
+
     z = midspan(40)
+    none = np.zeros(0)
+
+    def chain(positions, rows):
+        layout = ChainInput(positions, rows, none, none.astype(np.intp), (0.0, 6.0), SPACING)
+        return build_chain(layout, "periodic", uniform_tails=True)
+
+    uniform = chain(z, np.zeros(40, dtype=np.intp))
+    np.testing.assert_allclose(uniform.z, np.arange(-0.9, 6.95, SPACING))  # one support beyond -0.3 and 6.3
+    rows = np.zeros(40, dtype=np.intp)
+    rows[5] = 1  # other values at -8.7 m: supports 4 .. 31 in the chain, 4 the outermost of the left tail
+    assert chain(z, rows).z[0] == z[4] and chain(z, rows).z.size == 28
+    moved = z + np.where(np.arange(40) == 5, 1e-6, 0.0)
+    assert chain(moved, np.zeros(40, dtype=np.intp)).z[0] == z[4]  # the spacing 4 -> 5 breaks the tail
     ballast = np.full(40, 151e6)
     ballast[3] *= 1.0 + 1e-12
     positions = np.round(np.linspace(-3.0, 6.0, 10), 6)
     solver = WaveScatteringSolver(far_field="periodic")
-    assert solver._lattice(z, np.zeros(40, dtype=np.intp), (0.0, 6.0)) is not None
-    assert solver._lattice(z + np.where(np.arange(40) == 5, 1e-6, 0.0), np.zeros(40, dtype=np.intp), (0.0, 6.0)) is None
     perturbed = solver.solve(OMEGA, track(z, ballast_stiffness=ballast), positions)
     reference = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False).solve(OMEGA, track(z), positions)
     assert_same_response(perturbed, reference, tolerance=1e-9)
 
 
 def test_free_waves_are_reused_across_layouts_of_the_same_rail(monkeypatch):
-    import railfw.solvers.wave as wave
+    import railfw.solvers.wave_base as wave_base
 
     calls = []
-    original = wave.rail_waves
-    monkeypatch.setattr(wave, "rail_waves", lambda *args: calls.append(1) or original(*args))
-    monkeypatch.setattr(wave, "_WAVES_CACHE", {})
+    original = wave_base.free_modes
+    monkeypatch.setattr(wave_base, "free_modes", lambda *args: calls.append(1) or original(*args))
+    monkeypatch.setattr(wave_base, "_WAVES_CACHE", {})
     solver = WaveScatteringSolver()
     first = solver.solve(OMEGA, track(midspan(20)), np.zeros(1))
     solver.solve(OMEGA, track(above_sleeper(21)), np.zeros(1))
