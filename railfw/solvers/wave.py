@@ -352,7 +352,10 @@ class WaveScatteringSolver(TrackSolver):
         """Port displacements (N, p, F), m/N, of every support: the chain's, then the tails' beyond it."""
         p, count, num_f = tables.ports[0], tables.support_rows.size, waves.exponents_right.shape[-1]
         outside = chain.beyond is not None and bool(np.any(chain.beyond))
-        out = np.full((count, p, num_f), np.nan, dtype=complex) if outside else np.empty((count, p, num_f), complex)
+        if outside and not self.outer_ports:
+            out = np.full((count, p, num_f), np.nan, dtype=complex)
+        else:
+            out = np.empty((count, p, num_f), dtype=complex)
         nodes = np.flatnonzero(chain.support >= 0)
         out[chain.support[nodes]] = port[nodes, :p]
         if not outside or not self.outer_ports:
