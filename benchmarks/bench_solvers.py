@@ -8,7 +8,8 @@ best of R runs, with BLAS/LAPACK limited to one thread (threadpoolctl), in secon
 Also: wave against dense at N = 201 and N = 1000 (the dense solver on every 16th frequency in
 chunks of its memory budget, scaled to 1451: its cost is linear in the frequency count), and the
 uniform periodic fast path at N = 80, 201, 2000 (its cost should not depend on N but for filling
-the (F, N, p) port displacements).
+the (F, N, p) port displacements), and the uniform tails of a loaded-like track against the full
+periodic sweep.
 """
 
 from __future__ import annotations
@@ -42,6 +43,18 @@ def chapter5_track(count: int) -> TrackProblem:
     values = SupportValues(full(68.8e6), full(0.25), full(150.0), full(151e6), full(0.6), full(0.0))
     positions = (np.arange(count) - count / 2 + 0.5) * SPACING
     return TrackProblem(TimoshenkoRail(RAIL), PadSleeperBallast(), values, positions, "discrete", SPACING)
+
+
+def loaded_like(track: TrackProblem) -> TrackProblem:
+    """``track`` with the 12 supports nearest the excitation 1.5 to 3 times stiffer (pads and ballast)."""
+    from dataclasses import replace
+
+    centre = np.argsort(np.abs(track.positions))[:12]
+    values = track.values
+    pads, ballast = values.pad_stiffness.copy(), values.ballast_stiffness.copy()
+    pads[centre] *= np.linspace(1.5, 3.0, 12)
+    ballast[centre] *= np.linspace(3.0, 1.5, 12)
+    return replace(track, values=replace(values, pad_stiffness=pads, ballast_stiffness=ballast))
 
 
 def dense_full_axis(track: TrackProblem, every: int = 16) -> float:
@@ -116,6 +129,14 @@ def main() -> None:
                               .solve(OMEGA, p, POSITIONS), args.repeat)
             print(f"  N={count:<5d} fast path {fast:7.3f} s   without outer ports {inner:7.3f} s   "
                   f"full periodic sweep {full:7.3f} s")
+        print("uniform tails (periodic): 12 stiffer supports around the excitation, uniform elsewhere")
+        for count in (201, 2000):
+            problem = loaded_like(chapter5_track(count))
+            tails = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic").solve(OMEGA, p, POSITIONS),
+                              args.repeat)
+            full = best_time(lambda p=problem: WaveScatteringSolver(far_field="periodic", uniform_fast_path=False)
+                             .solve(OMEGA, p, POSITIONS), args.repeat)
+            print(f"  N={count:<5d} uniform tails {tails:7.3f} s   full periodic sweep {full:7.3f} s")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,8 @@ excitation's port displacements). Cases:
   stiffnesses near them, unloaded far away) against the unloaded one, and the loaded track with
   the four wheels also standing on it as passive wheels.
 
-Times are the best of R cold calls (free-rail waves recomputed), in seconds; targets: wheels and
+Times are the best of R cold calls (free-rail waves recomputed; the cases of one comparison
+called in turn), in seconds; targets: wheels and
 loaded track at most 1.5 times the plain track.
 """
 
@@ -55,8 +56,13 @@ def with_wheels(problem: TrackProblem, positions: np.ndarray) -> TrackProblem:
     return replace(problem, attachments=Attachments(positions, vectors, SimpleWheels(positions.size)))
 
 
-def best_time(run, repeat: int) -> float:
-    return min(timeit.repeat(run, setup=clear_wave_cache, number=1, repeat=repeat))
+def best_times(runs, repeat: int) -> list[float]:
+    """Best cold wall time (s) of each of ``runs``, called in turn ``repeat`` times (interleaved: fair on a busy machine)."""
+    times = [[] for _ in runs]
+    for _ in range(repeat):
+        for run, out in zip(runs, times, strict=True):
+            out.extend(timeit.repeat(run, setup=clear_wave_cache, number=1, repeat=1))
+    return [min(t) for t in times]
 
 
 def main() -> None:
@@ -77,19 +83,20 @@ def main() -> None:
 
     with threadpool_limits(1):
         for far_field in ("periodic", "free"):
-            base = best_time(solve(plain.problem, far_field), args.repeat)
-            wheels = best_time(solve(with_wheels(plain.problem, TRAIN), far_field), args.repeat)
+            base, wheels = best_times([solve(plain.problem, far_field),
+                                       solve(with_wheels(plain.problem, TRAIN), far_field)], args.repeat)
             print(f"  eight wheels, {far_field:8s} far field: without {base:6.3f} s  with {wheels:6.3f} s  "
                   f"ratio {wheels / base:4.2f} (target <= 1.5)")
-        base = best_time(solve(plain.problem, "periodic"), args.repeat)
-        preloaded = best_time(solve(loaded.problem, "periodic"), args.repeat)
-        both = best_time(solve(with_wheels(loaded.problem, loaded.wheels.positions), "periodic"), args.repeat)
-        full = best_time(lambda: WaveScatteringSolver(far_field="periodic", uniform_fast_path=False, outer_ports=False)
-                         .solve(omega, loaded.problem, plain.positions), args.repeat)
+        full_sweep = WaveScatteringSolver(far_field="periodic", uniform_fast_path=False, outer_ports=False)
+        base, preloaded, both, full = best_times([
+            solve(plain.problem, "periodic"),
+            solve(loaded.problem, "periodic"),
+            solve(with_wheels(loaded.problem, loaded.wheels.positions), "periodic"),
+            lambda: full_sweep.solve(omega, loaded.problem, plain.positions),
+        ], args.repeat)
         print(f"  loaded track (vehicle=wagon), periodic: unloaded {base:6.3f} s  loaded {preloaded:6.3f} s  "
               f"ratio {preloaded / base:4.2f} (target <= 1.5); without the uniform tails {full:6.3f} s")
         print(f"  loaded track with its four wheels on it:  {both:6.3f} s  ratio {both / base:4.2f}")
-
 
 if __name__ == "__main__":
     main()

@@ -22,7 +22,9 @@ def solve_chunk(
     if supports is None:
         return response
     # only the port displacements asked for travel back from a worker process
-    return TrackResponse(response.point, response.transfer, response.port_displacement[:, supports])
+    return TrackResponse(
+        response.point, response.transfer, response.port_displacement[:, supports], response.attachment_displacement
+    )
 
 
 def solve_chunk_many(
