@@ -161,6 +161,24 @@ def test_wheel_without_stiffness_changes_nothing(far_field, where):
     assert relative_error(zero.attachment_displacement[..., 0], transfer) <= 1e-12
 
 
+def test_wheel_at_mid_span_cancels_the_pinned_pinned_peak():
+    """Chapter-6 discrete track, excitation and wheel at mid-span 1.8 m apart (thesis ch. 6.4)."""
+    frequency = np.arange(700.0, 1400.0, 2.0)
+    omega = 2 * np.pi * frequency
+    solver = WaveScatteringSolver(far_field="periodic")
+    bare = np.abs(solver.solve(omega, wheel_track(midspan(200)), np.zeros(0)).point[:, 0])
+    result = solver.solve(omega, wheel_track(midspan(200), [1.8]), np.zeros(0))
+    wheel = np.abs(result.point[:, 0])
+    pinned = int(np.argmax(bare))
+    assert 1040 < frequency[pinned] < 1080  # the pinned-pinned peak of the bare track (1058 Hz)
+    band = (frequency > 960) & (frequency < 1120)
+    inner = band[1:-1] & (wheel[1:-1] > wheel[:-2]) & (wheel[1:-1] > wheel[2:])
+    assert not inner.any() and wheel[pinned] < 0.4 * bare[pinned]  # no peak left: 1.37e-9 against 4.5e-9 m/N
+    force = np.abs(wheel_impedance(omega) * result.attachment_displacement[:, 0, 0])  # |P / F|
+    above = (frequency > 1090) & (frequency < 1160)
+    assert force[pinned] < 1 and np.all(force[above] > 1.1) and force.max() > 1.8  # max 1.99 at 1134 Hz
+
+
 # --------------------------------------------------------------------------------------------
 # W wheels against the superposition of wheel-free solves
 # --------------------------------------------------------------------------------------------
