@@ -57,7 +57,7 @@ def with_wheels(problem: TrackProblem, positions: np.ndarray) -> TrackProblem:
 
 
 def best_times(runs, repeat: int) -> list[float]:
-    """Best cold wall time (s) of each of ``runs``, called in turn ``repeat`` times (interleaved: fair on a busy machine)."""
+    """Best cold wall time (s) of each of ``runs``, called in turn ``repeat`` times (fair on a busy machine)."""
     times = [[] for _ in runs]
     for _ in range(repeat):
         for run, out in zip(runs, times, strict=True):

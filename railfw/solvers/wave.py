@@ -75,8 +75,8 @@ Cost
 ----
 The Python loop runs once per node pair (both halves stacked), each step a few stacked
 small-matrix operations over all frequencies of the chunk: g_b Z and g_f Z are tabulated once
-per distinct support (uniform tracks: one) and per attachment. Wave amplitudes that have decayed below 1e-250 of
-their value at the excitation are set to zero, which keeps long tracks out of subnormal
+per distinct support (uniform tracks: one) and per attachment. Wave amplitudes that have decayed
+below 1e-250 of their value at the excitation are set to zero, which keeps long tracks out of subnormal
 arithmetic (about 100 times slower). The free rail's waves are remembered per process for the
 same rail and frequencies (several layouts of one rail, with or without wheels, decompose each
 frequency once).
@@ -236,8 +236,12 @@ def _node_tables(omega: NDArray, problem: TrackProblem, modes: WaveguideModes, w
                            np.zeros(0, dtype=np.intp), (p, q))
     vectors = np.asarray(attachments.vectors, dtype=float)
     n, q, w = waves.size, attachments.ports, attachments.count
+    if not np.all(np.isfinite(np.asarray(attachments.positions, dtype=float))):
+        raise ValueError(f"attachment positions must be finite (m), got {attachments.positions}")
     if vectors.shape != (n, q):
-        raise ValueError(f"attachment vectors have shape {vectors.shape}; the rail has {n} coordinates: expected ({n}, q)")
+        raise ValueError(
+            f"attachment vectors have shape {vectors.shape}; the rail has {n} coordinates: expected ({n}, q)"
+        )
     impedance = attachments.dynamic_stiffness(omega)
     if impedance.shape != (omega.size, w, q, q):
         raise ValueError(f"attachment dynamic stiffness has shape {impedance.shape}, expected {(omega.size, w, q, q)}")

@@ -131,7 +131,7 @@ def free_modes(rail: RailModel, omega: NDArray) -> WaveguideModes:
 
 
 def project_waves(modes: WaveguideModes, ports: NDArray, force: NDArray, outputs: NDArray) -> RailWaves:
-    """Free-rail waves projected on port vectors ``ports`` (n, p), force ``force`` (n,), observables ``outputs`` (n, o)."""
+    """Free-rail waves projected on ``ports`` (n, p), the excitation ``force`` (n,) and ``outputs`` (n, o)."""
 
     def last(array: NDArray) -> NDArray:
         return np.ascontiguousarray(np.moveaxis(array, 0, -1))
