@@ -1,4 +1,14 @@
-"""Continuously supported rail: Green's function of the supported waveguide (eq. 2.20-2.34, 3.20)."""
+"""Continuously supported rail: Green's function of the supported waveguide (eq. 2.20-2.34, 3.20).
+
+Point attachments (passive wheels, :class:`~railfw.solvers.base.Attachments`) stand on the
+supported rail: with g the Green's function of the rail on its foundation, the attachment
+displacements w_j = C^T q(x_j) solve (eq. 6.23-6.26)
+
+    w_j + sum_l C^T g(x_j - x_l) C Z_l w_l = C^T g(x_j) f,
+
+a W q system per frequency, stacked over frequency; every response then superposes the
+attachments' forces -Z_l w_l (eq. 6.27-6.29).
+"""
 
 from __future__ import annotations
 
@@ -6,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
+from railfw.solvers.discrete import attachment_set, observe, solve_superposition
 
 __all__ = ["ContinuousSolver", "foundation_stiffness"]
 
@@ -17,24 +28,47 @@ def foundation_stiffness(omega: NDArray, problem: TrackProblem) -> NDArray:
 
 
 class ContinuousSolver(TrackSolver):
-    """Point and transfer responses of a rail on a continuous foundation (eq. 2.20-2.34)."""
+    """Point and transfer responses of a rail on a continuous foundation (eq. 2.20-2.34), with attachments."""
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         green = problem.rail.green_function(omega, foundation_stiffness(omega, problem))
         force = problem.rail.excitation()[:, None]
         outputs = problem.output_matrix()
-        point = green(np.zeros(1), outputs, force)[:, 0, :, 0]
-        transfer = green(np.asarray(positions, float), outputs[:, :1], force)[:, :, 0, 0]
-        at_ports = green(np.zeros(1), problem.port_matrix(), force)[:, :, :, 0]  # (F, 1, p) at z = 0
-        return TrackResponse(point, transfer, at_ports)
+        at = np.atleast_1d(np.asarray(positions, float))
+        attached = attachment_set(omega, problem)
+        if attached is None:
+            point = green(np.zeros(1), outputs, force)[:, 0, :, 0]
+            transfer = green(at, outputs[:, :1], force)[:, :, 0, 0]
+            at_ports = green(np.zeros(1), problem.port_matrix(), force)[:, :, :, 0]  # (F, 1, p) at z = 0
+            empty = None if problem.attachments is None else np.zeros(
+                (np.size(omega), 0, problem.attachments.ports), dtype=complex
+            )
+            return TrackResponse(point, transfer, at_ports, empty)
+        sets = [attached]
+        (displacement,) = solve_superposition(green, sets, force)
+        forces = [np.einsum("fnpq,fnq->fnp", attached.stiffness, displacement)]
+        point = observe(green, np.zeros(1), outputs, force, sets, forces)[:, 0]
+        transfer = observe(green, at, outputs[:, :1], force, sets, forces)[..., 0]
+        at_ports = observe(green, np.zeros(1), problem.port_matrix(), force, sets, forces)  # (F, 1, p)
+        return TrackResponse(point, transfer, at_ports, displacement)
 
     def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
-        """Working memory per frequency, bytes: the waveguide's eigen-decomposition and P projections."""
+        """Working memory per frequency, bytes: the eigen-decomposition, P projections, the W q system."""
         n = int(problem.port_matrix().shape[0])
         outputs = len(problem.rail.outputs())
-        return 16.0 * (40 * n * n + 4 * (num_positions + 1) * n * (outputs + 1))
+        extra = _attachment_unknowns(problem)
+        return 16.0 * (40 * n * n + 4 * (num_positions + 1) * n * (outputs + 1)
+                       + 4 * extra**2 + 2 * (num_positions + 2) * extra * (outputs + 1))
 
     def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
-        """Estimated run time, s: one eigen-decomposition of size 2n and P projections per frequency."""
+        """Estimated run time, s: one eigen-decomposition of size 2n and the projections per frequency."""
         n = int(problem.port_matrix().shape[0])
-        return num_frequencies * (1.2e-7 * (2 * n) ** 3 + 1.0e-7 * (np.size(positions) + 1) * n)
+        extra = _attachment_unknowns(problem)
+        projections = (np.size(positions) + 1) * (1 + extra) + extra**2
+        return num_frequencies * (1.2e-7 * (2 * n) ** 3 + 1.0e-7 * projections * n)
+
+
+def _attachment_unknowns(problem: TrackProblem) -> int:
+    """W q, the attachments' unknowns (0 without)."""
+    att = problem.attachments
+    return 0 if att is None else att.count * att.ports

@@ -1,14 +1,24 @@
-"""Discretely supported rail by Green's function superposition (thesis ch. 2.5, 3.5, 4.5, 5.3).
+"""Discretely supported rail by Green's function superposition (thesis ch. 2.5, 3.5, 4.5, 5.3, 6.4, 7.3).
 
 Each support n at z_n is replaced by the unknown port forces -Z_n y_n, with y_n = B^T q(z_n) the
-rail displacement at the support's ports (eq. 2.36, 4.15). At the supports (eq. 2.43, 4.16, 5.2)
+rail displacement at the support's ports (eq. 2.36, 4.15). Point attachments (passive wheels,
+:class:`~railfw.solvers.base.Attachments`) at x_j are unknowns of the same kind with their own
+port vectors C: force -Z_j w_j, w_j = C^T q(x_j) (eq. 6.30-6.34, 7.7). With s, t running over
+all supports and attachments (V_s = B or C)
 
-    y_m + sum_n B^T g(z_m - z_n) B Z_n y_n = B^T g(z_m - z_F) f,
+    y_s + sum_t V_s^T g(z_s - z_t) V_t Z_t y_t = V_s^T g(z_s - z_F) f,
 
-one dense complex system of size N p per frequency, solved stacked over frequency. Any support
-positions work (random spacing). When the layout, the support values and the projected Green's
-functions are all symmetric about the excitation point the system is folded to its half
-(y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the dense solve.
+one dense complex system of size N p + W q per frequency, in blocks (supports x supports,
+supports x attachments, ...), solved stacked over frequency. Any positions work (random
+spacing). Without attachments the system is exactly the support system of eq. 2.43 / 4.16 (no
+extra cost). When the layout, the support values, the attachments (positions and dynamic
+stiffness) and the projected Green's functions are all symmetric about the excitation point the
+system is folded to its half (y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the
+dense solve; otherwise the full system is solved.
+
+An attachment on top of a support (or two at one point) is not singular: the unknowns at that
+point are tied by y_s - y_t = (V_s - V_t)^T q and the system's determinant equals that of the
+merged point impedance V_s Z_s V_s^T + V_t Z_t V_t^T (docs/theory/solvers.md#attachments-wheels).
 
 Round-off floor
 ---------------
@@ -22,15 +32,20 @@ reported result depends on them. The wave scattering solver has no such floor.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from railfw.errors import ModelDomainError
 from railfw.interfaces import GreenFunction
-from railfw.solvers.base import _DENSE_LU_COST, TrackProblem, TrackResponse, TrackSolver
+from railfw.solvers.base import _DENSE_ENTRY_COST, _DENSE_LU_COST, TrackProblem, TrackResponse, TrackSolver
 
-__all__ = ["DiscreteGreenSolver", "mirror_index", "roundoff_limited"]
+__all__ = [
+    "DiscreteGreenSolver", "PointSet", "attachment_set", "mirror_index", "observe", "roundoff_limited",
+    "solve_superposition", "unknown_count",
+]
 
 #: positions closer than this (m) count as equal when looking for repeated separations
 _POSITION_RESOLUTION = 1e-9
@@ -86,8 +101,167 @@ def _green_even(green: GreenFunction, probe: float, outputs: NDArray, inputs: ND
     return bool(np.max(np.abs(pair[:, 0] - pair[:, 1])) <= 1e-9 * scale)
 
 
+@dataclass(frozen=True)
+class PointSet:
+    """Point connections of one kind in the superposition (the supports, or the attachments).
+
+    ``positions`` (K,) m from the excitation point; ``vectors`` (n, p) port vectors (columns);
+    ``stiffness`` (F, K, p, p) complex dynamic stiffness, N/m: the point pushes on the rail with
+    -Z_k y_k, y_k = vectors^T q(z_k).
+    """
+
+    positions: NDArray
+    vectors: NDArray
+    stiffness: NDArray
+
+
+def unknown_count(problem: TrackProblem) -> int:
+    """Unknowns of the dense system: N p (supports) + W q (attachments)."""
+    count = np.size(problem.positions) * len(problem.rail.support_ports())
+    if problem.attachments is not None:
+        count += problem.attachments.count * problem.attachments.ports
+    return int(count)
+
+
+def attachment_set(omega: NDArray, problem: TrackProblem) -> PointSet | None:
+    """The problem's attachments as a :class:`PointSet` (their stiffness at ``omega``), or None if it has none.
+
+    Raises ModelDomainError if their vectors or dynamic stiffness do not fit the rail.
+    """
+    att = problem.attachments
+    if att is None or att.count == 0:
+        return None
+    positions = np.asarray(att.positions, dtype=float).reshape(-1)
+    vectors = np.asarray(att.vectors, dtype=float)
+    dof = np.size(problem.rail.excitation())
+    if vectors.ndim != 2 or vectors.shape[0] != dof:
+        raise ModelDomainError(
+            f"attachment vectors have shape {vectors.shape}; rail model {problem.rail.name!r} needs ({dof}, q)"
+        )
+    if not np.all(np.isfinite(positions)):
+        raise ModelDomainError(f"attachment positions must be finite (m), got {positions.tolist()}")
+    stiffness = att.dynamic_stiffness(omega)
+    expected = (np.size(omega), positions.size, vectors.shape[1], vectors.shape[1])
+    if stiffness.shape != expected:
+        raise ModelDomainError(
+            f"attachment dynamic stiffness has shape {stiffness.shape}; expected (F, W, q, q) = {expected}"
+        )
+    return PointSet(positions, vectors, stiffness)
+
+
+def _scaled(coupling: NDArray, stiffness: NDArray, out: NDArray | None = None) -> NDArray:
+    """(V_a^T g V_b) Z_b as a matrix: coupling (F, Ka, Kb, pa, pb), stiffness (F, Kb, pb, pb) -> (F, Ka pa, Kb pb).
+
+    ``out``: a (F, Ka pa, Kb pb) view (a block of the whole system) to write into.
+    """
+    num_f, rows, cols, pa, pb = coupling.shape
+    if pa == pb == 1:
+        return np.multiply(coupling[..., 0, 0], stiffness[:, None, :, 0, 0], out=out)
+    if out is None:
+        return np.einsum("fmnac,fncb->fmanb", coupling, stiffness).reshape(num_f, rows * pa, cols * pb)
+    np.einsum("fmnac,fncb->fmanb", coupling, stiffness, out=out.reshape(num_f, rows, pa, cols, pb))
+    return out
+
+
+class _System:
+    """The dense system of several point sets, assembled block by block in place, solved stacked over frequency."""
+
+    def __init__(self, num_f: int, shapes: list[tuple[int, int]]) -> None:
+        self.shapes = shapes
+        self.offsets = np.concatenate([[0], np.cumsum([k * p for k, p in shapes])]).astype(int)
+        self.matrix: NDArray | None = None
+        if len(shapes) > 1:
+            self.matrix = np.empty((num_f, self.offsets[-1], self.offsets[-1]), dtype=complex)
+
+    def set_block(self, a: int, b: int, coupling: NDArray, stiffness: NDArray) -> None:
+        """Block (a, b): (V_a^T g V_b) Z_b."""
+        if len(self.shapes) == 1:
+            self.matrix = _scaled(coupling, stiffness)
+            return
+        rows = slice(self.offsets[a], self.offsets[a + 1])
+        cols = slice(self.offsets[b], self.offsets[b + 1])
+        _scaled(coupling, stiffness, out=self.matrix[:, rows, cols])
+
+    def solve(self, rhs: list[NDArray]) -> list[NDArray]:
+        """Solve (I + blocks) y = rhs; y split into (F, K, p) per set."""
+        system = self.matrix
+        vector = np.concatenate([r.reshape(r.shape[0], -1) for r in rhs], axis=1)
+        size = system.shape[-1]
+        system[:, np.arange(size), np.arange(size)] += 1.0
+        solution = np.linalg.solve(system, vector[..., None])[..., 0]
+        return [
+            solution[:, start:stop].reshape(-1, count, ports)
+            for (count, ports), start, stop in zip(self.shapes, self.offsets[:-1], self.offsets[1:])
+        ]
+
+
+def solve_superposition(green: GreenFunction, sets: list[PointSet], force: NDArray) -> list[NDArray]:
+    """Port displacements (F, K, p) of every point set on the rail with Green's function ``green``.
+
+    Solves y_s + sum_t V_s^T g(z_s - z_t) V_t Z_t y_t = V_s^T g(z_s) f (module docstring) for a unit
+    generalised force ``force`` (n, 1) at z = 0.
+    """
+    system = _System(sets[0].stiffness.shape[0], [(s.positions.size, s.vectors.shape[1]) for s in sets])
+    for i, a in enumerate(sets):
+        for j, b in enumerate(sets):
+            coupling = _green_at(green, a.positions[:, None] - b.positions[None, :], a.vectors, b.vectors)
+            system.set_block(i, j, coupling, b.stiffness)
+    return system.solve([_green_at(green, a.positions, a.vectors, force)[..., 0] for a in sets])
+
+
+def _solve_folded(green: GreenFunction, sets: list[PointSet], force: NDArray, mirrors: list[NDArray]) -> list[NDArray]:
+    """:func:`solve_superposition` for a layout symmetric about z = 0: unknowns z >= 0 only (y_-n = y_n)."""
+    halves = []
+    for s, mirror in zip(sets, mirrors):
+        half = np.flatnonzero(s.positions >= -_POSITION_RESOLUTION / 2)
+        halves.append((half, mirror[half]))
+    system = _System(sets[0].stiffness.shape[0], [(h.size, s.vectors.shape[1]) for s, (h, _) in zip(sets, halves)])
+    for i, (a, (ha, _)) in enumerate(zip(sets, halves)):
+        za = a.positions[ha]
+        for j, (b, (hb, pb)) in enumerate(zip(sets, halves)):
+            coupling = _green_at(green, za[:, None] - b.positions[hb][None, :], a.vectors, b.vectors)
+            folded = _green_at(green, za[:, None] - b.positions[pb][None, :], a.vectors, b.vectors)
+            distinct = pb != hb  # a point at z = 0 has no separate mirror image
+            system.set_block(i, j, coupling + folded * distinct[None, None, :, None, None], b.stiffness[:, hb])
+    rhs = [_green_at(green, a.positions[ha], a.vectors, force)[..., 0] for a, (ha, _) in zip(sets, halves)]
+    result = []
+    for a, (ha, pa), yh in zip(sets, halves, system.solve(rhs)):
+        full = np.empty((yh.shape[0], a.positions.size, yh.shape[2]), dtype=complex)
+        full[:, ha] = yh
+        full[:, pa] = yh
+        result.append(full)
+    return result
+
+
+def observe(
+    green: GreenFunction, at: NDArray, outputs: NDArray, force: NDArray, sets: list[PointSet], forces: list[NDArray]
+) -> NDArray:
+    """Outputs (F, P, o) at ``at``: C^T g(x) f - sum_t C^T g(x - z_t) V_t Z_t y_t (eq. 2.42, 4.15, 6.35).
+
+    ``forces``: Z_t y_t (F, K, p) per point set, the force each point takes up from the rail.
+    """
+    result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
+    for s, taken in zip(sets, forces):
+        from_points = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, K, o, p)
+        result = result - np.einsum("fxnop,fnp->fxo", from_points, taken)
+    return result
+
+
+def _taken(s: PointSet, y: NDArray) -> NDArray:
+    """Z y (F, K, p): the force each point takes up from the rail."""
+    return np.einsum("fnpq,fnq->fnp", s.stiffness, y)
+
+
+def _attachments_symmetric(s: PointSet) -> NDArray[np.intp] | None:
+    """Mirror index of the attachments if their positions and dynamic stiffness are symmetric, else None."""
+    mirror = mirror_index(s.positions)
+    if mirror is None or not np.array_equal(s.stiffness, s.stiffness[:, mirror]):
+        return None
+    return mirror
+
+
 class DiscreteGreenSolver(TrackSolver):
-    """Green's function superposition for arbitrary support positions (dense stacked solve).
+    """Green's function superposition for arbitrary support and attachment positions (dense stacked solve).
 
     Parameters
     ----------
@@ -101,90 +275,77 @@ class DiscreteGreenSolver(TrackSolver):
         rail = problem.rail
         green = rail.green_function(omega)
         ports = rail.support_ports()
-        b = problem.port_matrix()  # (n, p)
         force = rail.excitation()[:, None]  # (n, 1)
         outputs = problem.output_matrix()  # (n, o)
         z = np.asarray(problem.positions, dtype=float)
         stiffness = problem.support_law.dynamic_stiffness(omega, problem.values, ports)  # (F, N, p, p)
+        sets = [PointSet(z, problem.port_matrix(), stiffness)]
+        attached = attachment_set(omega, problem)
+        if attached is not None:
+            sets.append(attached)
 
-        mirror = self._mirror(problem, green, b, force, outputs)
-        if mirror is None:
-            port_disp = self._solve_full(green, z, b, force, stiffness)
+        mirrors = self._mirrors(problem, green, sets, force, outputs)
+        if mirrors is None:
+            displacements = solve_superposition(green, sets, force)
         else:
-            port_disp = self._solve_folded(green, z, b, force, stiffness, mirror)
+            displacements = _solve_folded(green, sets, force, mirrors)
 
-        support_force = np.einsum("fnpq,fnq->fnp", stiffness, port_disp)  # Z_n y_n, (F, N, p)
-        point = self._observe(green, np.zeros(1), z, outputs, b, force, support_force)[:, 0]
+        forces = [_taken(s, y) for s, y in zip(sets, displacements)]
+        point = observe(green, np.zeros(1), outputs, force, sets, forces)[:, 0]
         at = np.atleast_1d(np.asarray(positions, float))
-        transfer = self._observe(green, at, z, outputs[:, :1], b, force, support_force)[..., 0]
-        return TrackResponse(point, transfer, port_disp)
+        transfer = observe(green, at, outputs[:, :1], force, sets, forces)[..., 0]
+        return TrackResponse(point, transfer, displacements[0], _attachment_displacement(omega, problem, displacements))
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+        """Working memory per frequency, bytes: a few (N p + W q)^2 systems and the observation matrices."""
+        unknowns = unknown_count(problem)
+        return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))
 
     def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
-        """The dense cost model of :class:`TrackSolver`, with the LU cost / 8 for a foldable layout."""
-        full = super().estimated_seconds(problem, positions, num_frequencies)
-        mirror = mirror_index(np.asarray(problem.positions, dtype=float)) if self.symmetry == "auto" else None
-        if mirror is None or not _values_symmetric(problem, mirror):
-            return full
-        unknowns = np.size(problem.positions) * len(problem.rail.support_ports())
+        """Green's function entries O(K^2) and one LU of size K = N p + W q per frequency; LU / 8 if foldable."""
+        unknowns = unknown_count(problem)
+        outputs = len(problem.rail.outputs())
+        entries = unknowns * (unknowns + np.size(positions) * outputs)
         lu = num_frequencies * _DENSE_LU_COST * unknowns**3
-        return full - lu + lu / 8
+        full = num_frequencies * _DENSE_ENTRY_COST * entries + lu
+        return full - lu + lu / 8 if self._foldable_layout(problem) else full
 
     def roundoff_limited(self, problem: TrackProblem, point: NDArray, transfer: NDArray) -> NDArray[np.bool_]:
         """Transfer receptances below the dense sum's round-off floor (module docstring), (F, P)."""
-        unknowns = np.size(problem.positions) * len(problem.rail.support_ports())
-        return roundoff_limited(point, transfer, unknowns)
+        return roundoff_limited(point, transfer, unknown_count(problem))
 
-    def _mirror(self, problem, green, b, force, outputs) -> NDArray[np.intp] | None:
-        if self.symmetry == "off":
-            return None
+    def _foldable_layout(self, problem: TrackProblem) -> bool:
+        """Whether supports and attachments are symmetric about z = 0 (the Green's function test aside)."""
+        if self.symmetry != "auto":
+            return False
         mirror = mirror_index(np.asarray(problem.positions, dtype=float))
         if mirror is None or not _values_symmetric(problem, mirror):
+            return False
+        attached = attachment_set(2 * np.pi * np.array([100.0, 1000.0]), problem)  # probe frequencies
+        return attached is None or _attachments_symmetric(attached) is not None
+
+    def _mirrors(self, problem, green, sets, force, outputs) -> list[NDArray[np.intp]] | None:
+        if self.symmetry == "off":
             return None
+        mirror = mirror_index(sets[0].positions)
+        if mirror is None or not _values_symmetric(problem, mirror):
+            return None
+        mirrors = [mirror]
+        for extra in sets[1:]:
+            extra_mirror = _attachments_symmetric(extra)
+            if extra_mirror is None:
+                return None
+            mirrors.append(extra_mirror)
         probe = float(problem.spacing) * 0.731  # any separation not a multiple of the spacing
-        even = _green_even(green, probe, b, b) and _green_even(green, probe, b, force) and _green_even(
-            green, probe, outputs, b
-        )
-        return mirror if even else None
-
-    @staticmethod
-    def _solve_full(green, z, b, force, stiffness) -> NDArray:
-        num_f, num_s, num_p = stiffness.shape[:3]
-        coupling = _green_at(green, z[:, None] - z[None, :], b, b)  # (F, N, N, p, p)
-        rhs = _green_at(green, z, b, force)[..., 0]  # (F, N, p)
-        return _solve_system(coupling, stiffness, rhs)
-
-    @staticmethod
-    def _solve_folded(green, z, b, force, stiffness, mirror) -> NDArray:
-        half = np.flatnonzero(z >= -_POSITION_RESOLUTION / 2)
-        partner = mirror[half]
-        zh = z[half]
-        coupling = _green_at(green, zh[:, None] - zh[None, :], b, b)
-        folded = _green_at(green, zh[:, None] - z[partner][None, :], b, b)
-        distinct = partner != half  # the support at z = 0 has no separate mirror image
-        coupling = coupling + folded * distinct[None, None, :, None, None]
-        rhs = _green_at(green, zh, b, force)[..., 0]
-        y_half = _solve_system(coupling, stiffness[:, half], rhs)
-        full = np.empty((stiffness.shape[0], z.size, stiffness.shape[2]), dtype=complex)
-        full[:, half] = y_half
-        full[:, partner] = y_half
-        return full
-
-    @staticmethod
-    def _observe(green, at, z, outputs, b, force, support_force) -> NDArray:
-        """Outputs at positions ``at``: C^T g(x) f - sum_n C^T g(x - z_n) B Z_n y_n (eq. 2.42, 4.15)."""
-        direct = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
-        from_supports = _green_at(green, at[:, None] - z[None, :], outputs, b)  # (F, P, N, o, p)
-        return direct - np.einsum("fxnop,fnp->fxo", from_supports, support_force)
+        pairs = [(a.vectors, b.vectors) for a in sets for b in sets]
+        pairs += [pair for a in sets for pair in ((a.vectors, force), (outputs, a.vectors))]
+        return mirrors if all(_green_even(green, probe, out, inp) for out, inp in pairs) else None
 
 
-def _solve_system(coupling: NDArray, stiffness: NDArray, rhs: NDArray) -> NDArray:
-    """Solve (I + H Z) y = h stacked over frequency; H (F, N, N, p, p), Z (F, N, p, p), h (F, N, p)."""
-    num_f, num_s, _, num_p, _ = coupling.shape
-    if num_p == 1:
-        system = coupling[..., 0, 0] * stiffness[:, None, :, 0, 0]
-    else:
-        system = np.einsum("fmnac,fncb->fmanb", coupling, stiffness).reshape(num_f, num_s * num_p, num_s * num_p)
-    size = num_s * num_p
-    system[:, np.arange(size), np.arange(size)] += 1.0
-    solution = np.linalg.solve(system, rhs.reshape(num_f, size)[..., None])[..., 0]
-    return solution.reshape(num_f, num_s, num_p)
+def _attachment_displacement(omega: NDArray, problem: TrackProblem, displacements: list[NDArray]) -> NDArray | None:
+    """(F, W, q) rail displacement at the attachments, (F, 0, q) for an empty set, None without attachments."""
+    if problem.attachments is None:
+        return None
+    if len(displacements) > 1:
+        return displacements[1]
+    return np.zeros((np.size(omega), 0, problem.attachments.ports), dtype=complex)

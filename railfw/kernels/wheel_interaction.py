@@ -1,0 +1,114 @@
+"""Passive wheels on the rail in closed form, from the receptances of the bare track (thesis ch. 6).
+
+A passive wheel at z = a takes up the force -Z_w u(a) from the rail (Z_w = 1/(alpha_W + alpha_C),
+wheel and contact spring in series, eq. 6.25), so it pushes on the rail with the interaction
+force P = -Z_w u(a), counted positive in the direction of the external force F at z = 0
+(eq. 6.3). Everything here is expressed by receptances of the *bare* track (no wheels):
+alpha(x, s), the rail displacement at x per unit force at s (m/N), complex arrays over
+frequency (F,) or (F, ...). The wheel enters through its dynamic stiffness Z_w (N/m, complex,
+(F,)); the forms are written with Z_w in the numerator (P/F = -Z_w alpha / (1 + Z_w alpha_P)),
+equal to the thesis's -alpha / (alpha_W + alpha_C + alpha_P) but finite where Z_w = 0.
+
+See docs/theory/wheels.md#passive-wheels-on-the-track-closed-forms.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "wheel_dynamic_stiffness",
+    "one_wheel_force",
+    "one_wheel_receptance",
+    "two_wheel_force",
+    "two_wheel_receptance",
+    "wheel_forces",
+    "receptance_with_wheels",
+]
+
+
+def wheel_dynamic_stiffness(wheel_receptance: ArrayLike, contact_receptance: ArrayLike) -> NDArray[np.complex128]:
+    """Z_w = 1 / (alpha_W + alpha_C), N/m (eq. 6.25): wheel and contact spring in series."""
+    return 1.0 / (np.asarray(wheel_receptance, dtype=complex) + np.asarray(contact_receptance, dtype=complex))
+
+
+def one_wheel_force(transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, z_w: ArrayLike) -> NDArray[np.complex128]:
+    """Interaction force P/F of one passive wheel (eq. 6.4, 6.10), dimensionless, positive along F.
+
+    ``transfer_to_wheel``: alpha_F^RT(a), the bare rail at the wheel per unit force at z = 0;
+    ``wheel_point``: alpha_P^R, the bare point receptance at the wheel (m/N); ``z_w``: Z_w (N/m).
+    P/F = -alpha_F^RT(a) / (alpha_W + alpha_C + alpha_P^R).
+    """
+    z = np.asarray(z_w, dtype=complex)
+    return -z * np.asarray(transfer_to_wheel) / (1.0 + z * np.asarray(wheel_point))
+
+
+def one_wheel_receptance(
+    direct: ArrayLike, transfer_to_wheel: ArrayLike, from_wheel: ArrayLike, wheel_point: ArrayLike, z_w: ArrayLike
+) -> NDArray[np.complex128]:
+    """Rail receptance at x with one passive wheel at a (eq. 6.5-6.7, 6.11-6.12), m/N.
+
+    ``direct``: alpha(x, 0) of the bare track; ``from_wheel``: alpha(x, a), the bare rail at x
+    per unit force at the wheel; ``transfer_to_wheel``, ``wheel_point``, ``z_w`` as in
+    :func:`one_wheel_force`. alpha_w(x) = alpha(x, 0) + (P/F) alpha(x, a); at x = 0, with
+    reciprocity alpha(0, a) = alpha(a, 0), this is eq. 6.7: alpha^R - alpha^RT(a)^2 / (alpha_W + alpha_C + alpha^R).
+    """
+    force = one_wheel_force(transfer_to_wheel, wheel_point, z_w)
+    return np.asarray(direct) + force * np.asarray(from_wheel)
+
+
+def two_wheel_force(
+    transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, between_wheels: ArrayLike, z_w: ArrayLike
+) -> NDArray[np.complex128]:
+    """Force P/F on each of two equal wheels at z = -a and +a (eq. 6.19), dimensionless.
+
+    ``transfer_to_wheel``: alpha^RT(a); ``wheel_point``: alpha^R at a wheel; ``between_wheels``:
+    alpha^RT(2a), the bare rail at one wheel per unit force at the other. Valid where the bare
+    track is symmetric about z = 0 (continuous track; discrete with the force and both wheels at
+    mid-span or above sleepers): P/F = -alpha^RT(a) / (alpha_W + alpha_C + alpha^R + alpha^RT(2a)).
+    """
+    z = np.asarray(z_w, dtype=complex)
+    return -z * np.asarray(transfer_to_wheel) / (1.0 + z * (np.asarray(wheel_point) + np.asarray(between_wheels)))
+
+
+def two_wheel_receptance(
+    direct: ArrayLike, from_left: ArrayLike, from_right: ArrayLike, transfer_to_wheel: ArrayLike,
+    wheel_point: ArrayLike, between_wheels: ArrayLike, z_w: ArrayLike,
+) -> NDArray[np.complex128]:
+    """Rail receptance at x with two wheels at -a and +a (eq. 6.20-6.21), m/N.
+
+    ``direct``: alpha(x, 0); ``from_left``, ``from_right``: alpha(x, -a), alpha(x, a) of the bare
+    track (alpha^RT(x + a), alpha^RT(x - a) on a uniform track); the rest as in
+    :func:`two_wheel_force`. At x = 0: alpha^R + 2 (P/F) alpha^RT(a) (eq. 6.21).
+    """
+    force = two_wheel_force(transfer_to_wheel, wheel_point, between_wheels, z_w)
+    return np.asarray(direct) + force * (np.asarray(from_left) + np.asarray(from_right))
+
+
+def wheel_forces(receptances: ArrayLike, excitation: ArrayLike, z_w: ArrayLike) -> NDArray[np.complex128]:
+    """Interaction forces P_n/F of M passive wheels (eq. 6.23-6.26, 6.30-6.34), (F, M), dimensionless.
+
+    ``receptances`` (F, M, M): alpha(z_m, z_n) of the bare track between the wheel positions
+    (the point receptances on the diagonal); ``excitation`` (F, M): alpha(z_m, 0), the bare rail at
+    each wheel per unit force at z = 0; ``z_w`` (F, M) (or broadcastable): each wheel's Z_w, N/m.
+    Solves u_m + sum_n alpha(z_m, z_n) Z_n u_n = alpha(z_m, 0) for the wheel displacements u and
+    returns P_n/F = -Z_n u_n. One stacked solve over frequency.
+    """
+    alpha = np.asarray(receptances, dtype=complex)
+    rhs = np.asarray(excitation, dtype=complex)
+    z = np.broadcast_to(np.asarray(z_w, dtype=complex), rhs.shape)
+    system = alpha * z[:, None, :]
+    count = alpha.shape[-1]
+    system[:, np.arange(count), np.arange(count)] += 1.0
+    displacement = np.linalg.solve(system, rhs[..., None])[..., 0]
+    return -z * displacement
+
+
+def receptance_with_wheels(direct: ArrayLike, from_wheels: ArrayLike, forces: ArrayLike) -> NDArray[np.complex128]:
+    """Rail receptance at P points with M wheels on the track (eq. 6.27-6.29, 6.35), (F, P), m/N.
+
+    ``direct`` (F, P): alpha(x, 0) of the bare track; ``from_wheels`` (F, P, M): alpha(x, z_n);
+    ``forces`` (F, M): P_n/F from :func:`wheel_forces`. alpha_w(x) = alpha(x, 0) + sum_n (P_n/F) alpha(x, z_n).
+    """
+    return np.asarray(direct) + np.einsum("fpm,fm->fp", np.asarray(from_wheels), np.asarray(forces))
