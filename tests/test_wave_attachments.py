@@ -18,8 +18,10 @@ from test_wave_solver import OMEGA, SPACING, _library_rail, assert_same_response
 
 from railfw.errors import ModelDomainError
 from railfw.interfaces import SupportLaw, SupportValues
+from railfw.kernels.wheel_interaction import receptance_with_wheels, wheel_forces
 from railfw.rails.timoshenko import TimoshenkoRail
 from railfw.solvers.base import Attachments, TrackProblem, TrackResponse
+from railfw.solvers.discrete import DiscreteGreenSolver
 from railfw.solvers.wave import WaveScatteringSolver
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
 
@@ -100,10 +102,9 @@ def superposed(problem: TrackProblem, solver: WaveScatteringSolver, at: np.ndarr
 
     a = response(0.0, wheels)  # (F, W)
     h = np.stack([response(z, wheels) for z in wheels], axis=-1)  # (F, W receiver, W source)
-    impedance = problem.attachments.dynamic_stiffness(OMEGA)[:, :, 0, 0]  # (F, W)
-    y = np.linalg.solve(np.eye(wheels.size) + h * impedance[:, None, :], a[..., None])[..., 0]
+    forces = wheel_forces(h, a, problem.attachments.dynamic_stiffness(OMEGA)[:, :, 0, 0])  # P/F (F, W)
     to_points = np.stack([response(z, at) for z in wheels], axis=-1)  # (F, P, W)
-    return response(0.0, at) - np.einsum("fpw,fw,fw->fp", to_points, impedance, y)
+    return receptance_with_wheels(response(0.0, at), to_points, forces)
 
 
 AT = np.round(np.array([-7.3, -1.8, -0.45, 0.0, 0.6, 1.8, 2.55, 6.0, 12.3]), 6)
@@ -196,6 +197,23 @@ def test_two_wheels_equal_the_superposition_of_wheel_free_solves(far_field, rail
     assert relative_error(result.point[:, 0], superposed(problem, solver, np.zeros(1))[:, 0]) <= 1e-9
 
 
+@pytest.mark.parametrize("wheels", [[1.8], [-1.25, 2.1], [-18.0, -16.2, -3.6, -1.8, 1.85, 3.6, 16.2, 18.0]],
+                         ids=["one", "two", "eight"])
+@pytest.mark.parametrize("layout", ["midspan", "irregular"])
+def test_wave_and_dense_solvers_agree_with_wheels(wheels, layout):
+    """Free far field (the dense solver's finite layout), chapter-6 discrete track, 1e-8 relative."""
+    rng = np.random.default_rng(12)
+    z = midspan(80) if layout == "midspan" else np.round(np.cumsum(rng.uniform(0.45, 0.75, 80)) - 24.07, 6)
+    support_values = values(z.size) if layout == "midspan" else values(z.size, rng)
+    problem = wheel_track(z, wheels, support_values=support_values)
+    at = np.round(np.concatenate([AT, [-16.9, 20.1]]), 6)
+    dense = DiscreteGreenSolver(symmetry="off").solve(OMEGA, problem, at)
+    wave = WaveScatteringSolver().solve(OMEGA, problem, at)
+    assert_same_response(wave, dense, tolerance=1e-8)
+    assert relative_error(wave.attachment_displacement, dense.attachment_displacement) <= 1e-8
+    assert relative_error(wave.point, dense.point) <= 1e-10
+
+
 def test_eight_wheels_on_an_irregular_track_equal_the_superposition():
     rng = np.random.default_rng(4)
     z = np.round(np.cumsum(rng.uniform(0.45, 0.75, 70)) - 21.13, 6)
@@ -285,6 +303,19 @@ def test_periodic_far_field_needs_the_wheels_within_the_supports():
     assert relative_error(free.transfer, superposed(wheel_track(z, [1.8, 6.0]), WaveScatteringSolver(), AT)) <= 1e-9
 
 
+def test_attachments_that_do_not_fit_the_rail_are_refused():
+    z = midspan(10)
+    with pytest.raises(ModelDomainError, match="vectors"):
+        WaveScatteringSolver().solve(OMEGA[:3], wheel_track(z, [1.8], vectors=np.ones((3, 1))), AT)
+    with pytest.raises(ModelDomainError, match="dynamic stiffness"):
+        WaveScatteringSolver().solve(OMEGA[:3], wheel_track(z, [1.8, 2.0], law=SimpleWheels(1)), AT)
+    with pytest.raises(ModelDomainError, match="finite"):
+        WaveScatteringSolver().solve(OMEGA[:3], wheel_track(z, [np.nan]), AT)
+
+
 def test_no_attachments_returns_no_attachment_displacement():
     response: TrackResponse = WaveScatteringSolver().solve(OMEGA[:3], wheel_track(midspan(10)), AT)
     assert response.attachment_displacement is None
+    empty = Attachments(np.zeros(0), np.array([[1.0], [0.0]]), SimpleWheels(0))
+    problem = replace(wheel_track(midspan(10)), attachments=empty)
+    assert WaveScatteringSolver().solve(OMEGA[:3], problem, AT).attachment_displacement.shape == (3, 0, 1)

@@ -93,6 +93,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from railfw.errors import ModelDomainError
 from railfw.interfaces import SupportValues
 from railfw.kernels.waveguide import WaveguideModes
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
@@ -236,15 +237,17 @@ def _node_tables(omega: NDArray, problem: TrackProblem, modes: WaveguideModes, w
                            np.zeros(0, dtype=np.intp), (p, q))
     vectors = np.asarray(attachments.vectors, dtype=float)
     n, q, w = waves.size, attachments.ports, attachments.count
-    if not np.all(np.isfinite(np.asarray(attachments.positions, dtype=float))):
-        raise ValueError(f"attachment positions must be finite (m), got {attachments.positions}")
     if vectors.shape != (n, q):
-        raise ValueError(
-            f"attachment vectors have shape {vectors.shape}; the rail has {n} coordinates: expected ({n}, q)"
+        raise ModelDomainError(
+            f"attachment vectors have shape {vectors.shape}; rail model {problem.rail.name!r} needs ({n}, q)"
         )
+    if not np.all(np.isfinite(np.asarray(attachments.positions, dtype=float))):
+        raise ModelDomainError(f"attachment positions must be finite (m), got {attachments.positions}")
     impedance = attachments.dynamic_stiffness(omega)
     if impedance.shape != (omega.size, w, q, q):
-        raise ValueError(f"attachment dynamic stiffness has shape {impedance.shape}, expected {(omega.size, w, q, q)}")
+        raise ModelDomainError(
+            f"attachment dynamic stiffness has shape {impedance.shape}; expected (F, W, q, q) = {(omega.size, w, q, q)}"
+        )
     m = max(p, q)
     table = np.zeros((count + w + 1, m, m, omega.size), dtype=complex)
     table[:count, :p, :p] = stiffness[:count]
