@@ -303,6 +303,15 @@ def test_periodic_far_field_needs_the_wheels_within_the_supports():
     assert relative_error(free.transfer, superposed(wheel_track(z, [1.8, 6.0]), WaveScatteringSolver(), AT)) <= 1e-9
 
 
+@pytest.mark.parametrize("at", [AT, np.array([2.5, 7.0])], ids=["both-sides", "right-only"])
+def test_wheel_on_the_free_rail(at):
+    """No supports: one wheel on the free rail, against the superposition of free-rail solves."""
+    problem = wheel_track(np.zeros(0), [1.8])
+    result = WaveScatteringSolver().solve(OMEGA, problem, at)
+    assert result.port_displacement.shape == (OMEGA.size, 0, 1)
+    assert relative_error(result.transfer, superposed(problem, WaveScatteringSolver(), at)) <= 1e-12
+
+
 def test_attachments_that_do_not_fit_the_rail_are_refused():
     z = midspan(10)
     with pytest.raises(ModelDomainError, match="vectors"):

@@ -144,13 +144,14 @@ class _NodeAmplitudes:
     """Wave amplitudes leaving selected nodes of the chain, (n, F) each, addressed by node index.
 
     Only the nodes next to an evaluation point are kept, so the memory does not grow with N.
+    Nodes not kept read as zero (the last slot, never written).
     """
 
     def __init__(self, wanted: NDArray[np.intp], num_nodes: int, shape: tuple[int, int]) -> None:
         wanted = np.unique(wanted[(wanted >= 0) & (wanted < num_nodes)])
         self.slot = np.full(num_nodes, -1, dtype=np.intp)
         self.slot[wanted] = np.arange(wanted.size)
-        self.values = np.zeros((wanted.size, *shape), dtype=complex)
+        self.values = np.zeros((wanted.size + 1, *shape), dtype=complex)
 
     def wants(self, nodes: NDArray[np.intp]) -> NDArray[np.bool_]:
         """Whether each of ``nodes`` (-1: none) is kept."""
