@@ -88,7 +88,7 @@ def wheel_track(positions, wheels=(), rail=None, support_values=None, vectors=No
     return TrackProblem(rail, PadSleeperBallast(), support_values, positions, "discrete", SPACING, attachments)
 
 
-def superposed(problem: TrackProblem, solver: WaveScatteringSolver, at: np.ndarray) -> np.ndarray:
+def superposed(problem: TrackProblem, solver: WaveScatteringSolver, at: np.ndarray, omega=OMEGA) -> np.ndarray:
     """Receptance (F, P) at ``at`` with the wheels, from solves of the track without them (eq. 6.23-6.35).
 
     A unit force at z_j on the wheel-free track is the same track with positions shifted by -z_j.
@@ -98,11 +98,11 @@ def superposed(problem: TrackProblem, solver: WaveScatteringSolver, at: np.ndarr
 
     def response(source: float, points: np.ndarray) -> np.ndarray:  # (F, P): force at source, response at points
         shifted = replace(bare, positions=problem.positions - source)
-        return solver.solve(OMEGA, shifted, points - source).transfer
+        return solver.solve(omega, shifted, points - source).transfer
 
     a = response(0.0, wheels)  # (F, W)
     h = np.stack([response(z, wheels) for z in wheels], axis=-1)  # (F, W receiver, W source)
-    forces = wheel_forces(h, a, problem.attachments.dynamic_stiffness(OMEGA)[:, :, 0, 0])  # P/F (F, W)
+    forces = wheel_forces(h, a, problem.attachments.dynamic_stiffness(omega)[:, :, 0, 0])  # P/F (F, W)
     to_points = np.stack([response(z, at) for z in wheels], axis=-1)  # (F, P, W)
     return receptance_with_wheels(response(0.0, at), to_points, forces)
 
@@ -188,13 +188,14 @@ def test_wheel_at_mid_span_cancels_the_pinned_pinned_peak():
 @pytest.mark.parametrize("far_field", FAR_FIELDS)
 @pytest.mark.parametrize("rail", ["timoshenko", "double_timoshenko", "multi_beam"])
 def test_two_wheels_equal_the_superposition_of_wheel_free_solves(far_field, rail):
-    """Double beam (wheel on the head) and lateral multiple beam (lateral wheel at the top of the head)."""
+    """Double beam (wheel on the head) and lateral multiple beam (lateral wheel at the top of the head), to 5 kHz."""
     rail_model = TimoshenkoRail(UIC60) if rail == "timoshenko" else _library_rail(rail)
+    omega = OMEGA if rail == "timoshenko" else 2 * np.pi * np.arange(50.0, 5000.0 + 1e-9, 25.0)
     problem = wheel_track(midspan(60), [1.8, -3.65], rail=rail_model)
     solver = WaveScatteringSolver(far_field=far_field)
-    result = solver.solve(OMEGA, problem, AT)
-    assert relative_error(result.transfer, superposed(problem, solver, AT)) <= 1e-9
-    assert relative_error(result.point[:, 0], superposed(problem, solver, np.zeros(1))[:, 0]) <= 1e-9
+    result = solver.solve(omega, problem, AT)
+    assert relative_error(result.transfer, superposed(problem, solver, AT, omega)) <= 1e-9
+    assert relative_error(result.point[:, 0], superposed(problem, solver, np.zeros(1), omega)[:, 0]) <= 1e-9
 
 
 @pytest.mark.parametrize("wheels", [[1.8], [-1.25, 2.1], [-18.0, -16.2, -3.6, -1.8, 1.85, 3.6, 16.2, 18.0]],
@@ -212,6 +213,16 @@ def test_wave_and_dense_solvers_agree_with_wheels(wheels, layout):
     assert_same_response(wave, dense, tolerance=1e-8)
     assert relative_error(wave.attachment_displacement, dense.attachment_displacement) <= 1e-8
     assert relative_error(wave.point, dense.point) <= 1e-10
+
+
+@pytest.mark.parametrize("rail", ["double_timoshenko", "multi_beam"])
+def test_wave_and_dense_solvers_agree_with_wheels_on_multi_port_rails(rail):
+    omega = 2 * np.pi * np.arange(50.0, 5000.0 + 1e-9, 50.0)
+    problem = wheel_track(midspan(40), [-1.25, 1.8], rail=_library_rail(rail))
+    dense = DiscreteGreenSolver(symmetry="off").solve(omega, problem, AT)
+    wave = WaveScatteringSolver().solve(omega, problem, AT)
+    assert_same_response(wave, dense, tolerance=1e-8)
+    assert relative_error(wave.attachment_displacement, dense.attachment_displacement) <= 1e-8
 
 
 def test_eight_wheels_on_an_irregular_track_equal_the_superposition():
