@@ -250,3 +250,61 @@ class Study(ABC):
     def summary(self, dataset: Any) -> dict[str, float]:
         """Scalar summary metrics of a result (logged to MLflow); empty by default."""
         return {}
+
+
+# --- noise building blocks: roughness and radiation (docs/theory/noise.md) -----------------------
+
+__all__ += ["RoughnessModel", "RadiationModel"]
+
+
+class RoughnessModel(ABC):
+    """A roughness spectrum in one-third-octave wavelength bands (docs/theory/noise.md#roughness).
+
+    Constructed from the mapping of its parameters (``prefix`` is the config node it came from, e.g.
+    ``study.roughness.rail``, used in error messages); validated in the constructor.
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    reference: ClassVar[str] = ""
+    #: parameter names this model reads besides ``model``
+    parameter_names: ClassVar[tuple[str, ...]] = ()
+
+    def __init__(self, params: Mapping[str, Any], prefix: str = "roughness") -> None:
+        self.params = dict(params)
+        self.prefix = prefix
+
+    @abstractmethod
+    def spectrum(self, wavelength_bands: NDArray) -> NDArray:
+        """Band levels, dB re 1 um, of the one-third-octave wavelength bands centred at ``wavelength_bands`` (m)."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.params})"
+
+
+class RadiationModel(ABC):
+    """Sound power radiated per unit mean-square velocity of a vibrating track component.
+
+    Normalisation (docs/theory/noise.md#radiation): W = P(f) <v^2>, with <v^2> the time-averaged
+    (mean-square, i.e. |v|^2 / 2 for amplitude |v|) normal velocity of the component, spatially
+    averaged. P is in W/(m/s)^2 per metre of rail for the rail and per sleeper for sleepers.
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    reference: ClassVar[str] = ""
+    #: parameter names this model reads besides ``model``
+    parameter_names: ClassVar[tuple[str, ...]] = ()
+    #: components the model may describe: "rail" (per metre), "sleeper" (per sleeper)
+    applies_to: ClassVar[tuple[str, ...]] = ("rail", "sleeper")
+
+    def __init__(self, params: Mapping[str, Any], prefix: str = "radiation") -> None:
+        self.params = dict(params)
+        self.prefix = prefix
+
+    @abstractmethod
+    def sound_power_per_velocity(self, frequency: NDArray) -> NDArray:
+        """P(f) (W/(m/s)^2, per metre of rail or per sleeper) at frequencies ``frequency`` (Hz)."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.params})"

@@ -9,7 +9,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["MIN_BAND_POINTS", "third_octave_bands", "nominal_label", "band_counts", "band_average"]
+__all__ = [
+    "MIN_BAND_POINTS", "third_octave_bands", "nominal_label", "band_counts", "band_average", "band_number",
+    "band_edges",
+]
 
 #: fewest narrow-band points for a band average that represents the band (fewer: flagged, not dropped)
 MIN_BAND_POINTS = 3
@@ -56,3 +59,20 @@ def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, uppe
     sums = v @ inside.T.astype(float)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
+
+
+def band_number(centre: ArrayLike) -> NDArray[np.int64]:
+    """Band index n of one-third-octave centres (Hz): f_m = 1000 * 10^(n/10); nominal centres accepted."""
+    c = np.asarray(centre, dtype=float)
+    if np.any(~np.isfinite(c)) or np.any(c <= 0):
+        raise ValueError("band centres must be finite and > 0 Hz")
+    n = np.rint(10 * np.log10(c / 1000.0))
+    if np.any(np.abs(10 * np.log10(c / 1000.0) - n) > 0.05):  # nominal labels lie within 1.2 % of exact
+        raise ValueError("not one-third-octave band centres (IEC 61260-1, base 10)")
+    return n.astype(np.int64)
+
+
+def band_edges(centre: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Exact centre, lower and upper edge (Hz) of the one-third-octave bands with (nominal) centres ``centre``."""
+    exact = 1000.0 * 10.0 ** (band_number(centre) / 10.0)
+    return exact, exact * 10 ** (-1 / 20), exact * 10 ** (1 / 20)

@@ -1,0 +1,94 @@
+"""Radiation of rail and sleepers: 2-D cylinder efficiencies, baffled sleeper piston with grouping.
+
+Pure functions of arrays (docs/theory/noise.md#radiation). Sound power per unit mean-square
+velocity P(f) in W/(m/s)^2: W = P <v^2>, <v^2> the time-averaged square of the velocity (|v|^2/2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import jvp, yvp
+
+__all__ = [
+    "AIR_DENSITY", "SOUND_SPEED", "cylinder_efficiency", "rail_power_per_velocity", "piston_cutoff",
+    "grouping_frequency", "group_size", "sleeper_efficiency", "sleeper_power_per_velocity",
+]
+
+#: density of air, kg/m^3 (thesis ch. 8.4)
+AIR_DENSITY = 1.21
+#: speed of sound in air, m/s
+SOUND_SPEED = 343.0
+
+
+def cylinder_efficiency(ka: ArrayLike, order: int) -> NDArray[np.float64]:
+    """Radiation efficiency of an infinitely long cylinder vibrating in circumferential order n (2-D).
+
+    Surface normal velocity V cos(n theta): sigma_n = 2 / (pi ka |H_n'(ka)|^2), with H_n the Hankel
+    function (H_0' = -H_1). Low ka: sigma_0 -> (pi/2) ka (monopole), sigma_1 -> (pi/2) (ka)^3
+    (dipole); sigma_n -> 1 for ka >> n.
+    """
+    x = np.asarray(ka, dtype=float)
+    if np.any(x <= 0) or np.any(~np.isfinite(x)):
+        raise ValueError("ka must be finite and > 0")
+    return 2.0 / (np.pi * x * (jvp(order, x) ** 2 + yvp(order, x) ** 2))
+
+
+def rail_power_per_velocity(
+    frequency: ArrayLike, radius: float, monopole_fraction: float = 0.0, perimeter: float | None = None,
+    air_density: float = AIR_DENSITY, sound_speed: float = SOUND_SPEED,
+) -> NDArray[np.float64]:
+    """Rail sound power per metre per unit mean-square velocity, W/(m/s)^2 per m.
+
+    P = rho c L [(1 - mu) sigma_1(ka) + mu sigma_0(ka)], k = 2 pi f / c, a the equivalent radius,
+    mu the monopole share, L the radiating perimeter (default pi a: a rigidly translating cylinder,
+    whose surface radiates rho c pi a <v^2> at high frequency). P -> rho c L as sigma -> 1.
+    """
+    f = np.asarray(frequency, dtype=float)
+    ka = 2.0 * np.pi * f * radius / sound_speed
+    length = np.pi * radius if perimeter is None else perimeter
+    sigma = (1.0 - monopole_fraction) * cylinder_efficiency(ka, 1) + monopole_fraction * cylinder_efficiency(ka, 0)
+    return air_density * sound_speed * length * sigma
+
+
+def piston_cutoff(area: ArrayLike, sound_speed: float = SOUND_SPEED) -> NDArray[np.float64]:
+    """Critical frequency f_c = c / sqrt(2 pi S) of a baffled piston of area S = b l (eq. 8.8), Hz."""
+    return sound_speed / np.sqrt(2.0 * np.pi * np.asarray(area, dtype=float))
+
+
+def grouping_frequency(spacing: float, sound_speed: float = SOUND_SPEED) -> float:
+    """Frequency c / (2 d) below which neighbouring sleepers lie within half an acoustic wavelength, Hz."""
+    return sound_speed / (2.0 * spacing)
+
+
+def group_size(frequency: ArrayLike, spacing: float, sound_speed: float = SOUND_SPEED) -> NDArray[np.float64]:
+    """Number of sleepers within half a wavelength, N = max(1, c / (2 f d)) (continuous in f)."""
+    f = np.asarray(frequency, dtype=float)
+    return np.maximum(1.0, sound_speed / (2.0 * f * spacing))
+
+
+def sleeper_efficiency(
+    frequency: ArrayLike, width: float, length: float, spacing: float | None = None,
+    sound_speed: float = SOUND_SPEED,
+) -> NDArray[np.float64]:
+    """Radiation efficiency of one sleeper, a baffled rectangular piston b x l (eq. 8.7-8.8).
+
+    sigma = 1 / (1 + (f_c / f)^2). With ``spacing`` d, N = :func:`group_size` sleepers radiate
+    together below c/(2d) as one piston of area N b l: sigma = 1 / (1 + f_c^2 / (N f^2)).
+    """
+    f = np.asarray(frequency, dtype=float)
+    fc2 = piston_cutoff(width * length, sound_speed) ** 2
+    n = 1.0 if spacing is None else group_size(f, spacing, sound_speed)
+    return 1.0 / (1.0 + fc2 / (n * f**2))
+
+
+def sleeper_power_per_velocity(
+    frequency: ArrayLike, width: float, length: float, spacing: float | None = None,
+    air_density: float = AIR_DENSITY, sound_speed: float = SOUND_SPEED,
+) -> NDArray[np.float64]:
+    """Sleeper sound power per sleeper per unit mean-square velocity, rho c b l sigma, W/(m/s)^2.
+
+    Summed over the L/d sleepers of a length L this is eq. 8.7.
+    """
+    return air_density * sound_speed * width * length * sleeper_efficiency(frequency, width, length, spacing,
+                                                                            sound_speed)
