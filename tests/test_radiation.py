@@ -178,3 +178,11 @@ def test_csv_errors_name_the_file_key(tmp_path):
         assert info.value.key == "study.radiation.rail.file"
     with pytest.raises(ConfigError, match="no such file"):
         build({"model": "tabulated", "file": str(tmp_path / "missing.csv")})
+
+
+@pytest.mark.parametrize("entry", ["roughness", "radiation", "tables.py", "plugin_nodes.py"])
+def test_noise_plugins_import_no_infrastructure(entry):
+    from test_architecture import FORBIDDEN, _files, _imports
+
+    for path in _files(entry):
+        assert not (_imports(path) & FORBIDDEN), path
