@@ -170,7 +170,8 @@ def test_bad_input_names_the_key(node, key):
 
 
 def test_csv_errors_name_the_file_key(tmp_path):
-    for text in ("frequency,level\n50,1\n100,2\n", "frequency_hz,level_db\n50,1\n", "frequency_hz,level_db\n50,x\n100,2\n"):
+    texts = ("frequency,level\n50,1\n100,2\n", "frequency_hz,level_db\n50,1\n", "frequency_hz,level_db\n50,x\n100,2\n")
+    for text in texts:
         file = tmp_path / "r.csv"
         file.write_text(text)
         with pytest.raises(ConfigError) as info:

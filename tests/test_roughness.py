@@ -62,7 +62,8 @@ def test_wheel_and_rail_roughness_add_as_energies():
     wheel = dict(TABLE, levels=[0.0, 3.0, 6.0, 2.0, -4.0])
     both, rail_only, wheel_only = build(wheel=wheel, rail=TABLE), build(rail=TABLE), build(wheel=wheel)
     lam = np.geomspace(0.008, 0.3, 17)
-    expected = 10 * np.log10(10 ** (rail_only.wavelength_levels(lam) / 10) + 10 ** (wheel_only.wavelength_levels(lam) / 10))
+    rail_db, wheel_db = rail_only.wavelength_levels(lam), wheel_only.wavelength_levels(lam)
+    expected = 10 * np.log10(10 ** (rail_db / 10) + 10 ** (wheel_db / 10))
     np.testing.assert_allclose(both.wavelength_levels(lam), expected, atol=1e-12)
     assert np.all(both.wavelength_levels(lam) >= np.maximum(rail_only.wavelength_levels(lam),
                                                               wheel_only.wavelength_levels(lam)))

@@ -33,7 +33,7 @@ class TabulatedRadiation(RadiationModel):
     """
 
     name: ClassVar[str] = "tabulated"
-    description: ClassVar[str] = "sound power per metre (rail) or per sleeper for unit velocity, from lists or a CSV file"
+    description: ClassVar[str] = "sound power per metre (rail) or per sleeper for unit velocity, lists or a CSV file"
     reference: ClassVar[str] = "user data (e.g. TWINS results)"
     parameter_names: ClassVar[tuple[str, ...]] = ("frequencies", "levels", "powers", "file", "velocity", "component")
     applies_to: ClassVar[tuple[str, ...]] = ("rail", "sleeper")

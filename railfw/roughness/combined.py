@@ -125,5 +125,5 @@ def roughness_from_config(node: Any, prefix: str = "roughness") -> Roughness:
         models[part] = None if sub is None else build_plugin("roughness", sub, f"{prefix}.{part}", RoughnessModel)
     if models["wheel"] is None and models["rail"] is None:
         raise ConfigError(f"{prefix}.rail", None, "give a wheel or a rail roughness model (or both)")
-    return Roughness(models["wheel"], models["rail"], _contact_filter(node.get("contact_filter"), f"{prefix}.contact_filter"),
-                     prefix)
+    contact = _contact_filter(node.get("contact_filter"), f"{prefix}.contact_filter")
+    return Roughness(models["wheel"], models["rail"], contact, prefix)

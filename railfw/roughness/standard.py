@@ -116,7 +116,7 @@ class CnossosWheel(_Standard):
 
 
 class CnossosRail(_Standard):
-    """Rail roughness of CNOSSOS-EU (``condition``: E very smooth = ISO 3095 limit, M average network), 2 m to 0.8 mm."""
+    """Rail roughness of CNOSSOS-EU, 2 m to 0.8 mm (``condition``: E = the ISO 3095 limit, M average network)."""
 
     name: ClassVar[str] = "cnossos_rail"
     description: ClassVar[str] = "CNOSSOS-EU rail roughness: E (ISO 3095 limit, extended) or M (average network)"
@@ -124,7 +124,8 @@ class CnossosRail(_Standard):
     parameter_names: ClassVar[tuple[str, ...]] = ("offset", "condition")
 
     def __init__(self, params: Mapping[str, Any], prefix: str = "roughness") -> None:
-        self.condition = p.choice({"condition": params.get("condition", "M")}, "condition", tuple(CNOSSOS_RAIL), prefix)
+        condition = {"condition": params.get("condition", "M")}
+        self.condition = p.choice(condition, "condition", tuple(CNOSSOS_RAIL), prefix)
         super().__init__(params, prefix)
 
     def _table(self) -> tuple[NDArray, NDArray]:
