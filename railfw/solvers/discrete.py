@@ -16,9 +16,10 @@ stiffness) and the projected Green's functions are all symmetric about the excit
 system is folded to its half (y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the
 dense solve; otherwise the full system is solved.
 
-An attachment on top of a support (or two at one point) is not singular: the unknowns at that
-point are tied by y_s - y_t = (V_s - V_t)^T q and the system's determinant equals that of the
-merged point impedance V_s Z_s V_s^T + V_t Z_t V_t^T (docs/theory/solvers.md#attachments-wheels).
+An attachment on top of a support (or two at one point) is not singular: both unknowns are
+projections of the same rail state (B^T q and C^T q at one z), and by Sylvester's determinant
+identity the system is regular exactly when the track with the merged point impedance
+B Z_s B^T + C Z_j C^T there is (docs/theory/solvers.md#attachments-wheels).
 
 Round-off floor
 ---------------
@@ -58,8 +59,8 @@ ROUNDOFF_TOLERANCE = 1e-2
 def roundoff_limited(point: NDArray, transfer: NDArray, unknowns: int) -> NDArray[np.bool_]:
     """Transfer receptances (F, P) the dense solve cannot resolve: estimated relative error > 1 %.
 
-    ``point`` (F,) and ``transfer`` (F, P) in m/N; ``unknowns`` N p of the dense system. The error
-    estimate is ROUNDOFF_FACTOR eps N p |point| / |transfer| (module docstring).
+    ``point`` (F,) and ``transfer`` (F, P) in m/N; ``unknowns`` K = N p (+ W q with attachments) of the
+    dense system. The error estimate is ROUNDOFF_FACTOR eps K |point| / |transfer| (module docstring).
     """
     floor = ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE
     return np.abs(transfer) < floor * np.abs(np.asarray(point))[:, None]
@@ -79,7 +80,7 @@ def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inpu
 
 
 def mirror_index(positions: NDArray) -> NDArray[np.intp] | None:
-    """Index of the support mirrored about z = 0 for each support, or None if there is none."""
+    """Index of the point mirrored about z = 0 for each point (support or attachment), or None if there is none."""
     keys = np.round(positions / _POSITION_RESOLUTION).astype(np.int64)
     lookup = {key: i for i, key in enumerate(keys)}
     if len(lookup) != keys.size:
