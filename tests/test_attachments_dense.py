@@ -219,12 +219,12 @@ def test_dense_wheels_equal_general_kernel_on_an_irregular_track():
     solver = DiscreteGreenSolver()
     z_ = SimpleWheels(contact=(1.14e9, 0.7e9)).dynamic_stiffness(OMEGA)[..., 0, 0]
     forces = wi.wheel_forces(_bare_receptance_matrix(solver, bare, at, at), solver.solve(OMEGA, bare, at).transfer, z_)
-    np.testing.assert_allclose(-z_ * loaded.attachment_displacement[..., 0], forces, rtol=1e-7)
+    np.testing.assert_allclose(-z_ * loaded.attachment_displacement[..., 0], forces, rtol=1e-8)
     targets = np.concatenate([[0.0], x])
     direct = solver.solve(OMEGA, bare, targets).transfer
     expected = wi.receptance_with_wheels(direct, _bare_receptance_matrix(solver, bare, targets, at), forces)
     np.testing.assert_allclose(loaded.point[:, 0], expected[:, 0], rtol=1e-8)
-    np.testing.assert_allclose(loaded.transfer, expected[:, 1:], rtol=1e-7)
+    np.testing.assert_allclose(loaded.transfer, expected[:, 1:], rtol=1e-8)
 
 
 def test_transfer_receptances_with_wheels_are_reciprocal_on_an_irregular_track():
@@ -275,6 +275,21 @@ def test_folding_with_symmetric_wheels_is_exact(excitation, monkeypatch):
                                atol=1e-10 * scale)
     solver = DiscreteGreenSolver("auto")
     assert solver.estimated_seconds(problem, at, 10) < DiscreteGreenSolver("off").estimated_seconds(problem, at, 10)
+
+
+def test_folding_with_symmetric_wheels_on_the_double_beam_is_exact(monkeypatch):
+    calls = []
+    original = discrete_module._solve_folded
+    monkeypatch.setattr(discrete_module, "_solve_folded", lambda *a: calls.append(1) or original(*a))
+    rail = double_rail()
+    bare = dataclasses.replace(make_problem(CH6_RAIL, CH6_SUPPORT, count=41, excitation="sleeper"), rail=rail)
+    problem = with_wheels(bare, wheels([-1.8, 0.0, 1.8], vectors=rail.excitation()[:, None]))
+    folded = DiscreteGreenSolver("auto").solve(OMEGA, problem, np.array([0.9]))
+    full = DiscreteGreenSolver("off").solve(OMEGA, problem, np.array([0.9]))
+    assert calls == [1]
+    np.testing.assert_allclose(folded.point, full.point, rtol=1e-10)
+    np.testing.assert_allclose(folded.transfer, full.transfer, rtol=1e-9)
+    np.testing.assert_allclose(folded.attachment_displacement, full.attachment_displacement, rtol=1e-9)
 
 
 def test_asymmetric_wheels_are_not_folded(monkeypatch):
