@@ -192,7 +192,7 @@ class _System:
         solution = np.linalg.solve(system, vector[..., None])[..., 0]
         return [
             solution[:, start:stop].reshape(-1, count, ports)
-            for (count, ports), start, stop in zip(self.shapes, self.offsets[:-1], self.offsets[1:])
+            for (count, ports), start, stop in zip(self.shapes, self.offsets[:-1], self.offsets[1:], strict=True)
         ]
 
 
@@ -213,20 +213,21 @@ def solve_superposition(green: GreenFunction, sets: list[PointSet], force: NDArr
 def _solve_folded(green: GreenFunction, sets: list[PointSet], force: NDArray, mirrors: list[NDArray]) -> list[NDArray]:
     """:func:`solve_superposition` for a layout symmetric about z = 0: unknowns z >= 0 only (y_-n = y_n)."""
     halves = []
-    for s, mirror in zip(sets, mirrors):
+    for s, mirror in zip(sets, mirrors, strict=True):
         half = np.flatnonzero(s.positions >= -_POSITION_RESOLUTION / 2)
         halves.append((half, mirror[half]))
-    system = _System(sets[0].stiffness.shape[0], [(h.size, s.vectors.shape[1]) for s, (h, _) in zip(sets, halves)])
-    for i, (a, (ha, _)) in enumerate(zip(sets, halves)):
+    shapes = [(h.size, s.vectors.shape[1]) for s, (h, _) in zip(sets, halves, strict=True)]
+    system = _System(sets[0].stiffness.shape[0], shapes)
+    for i, (a, (ha, _)) in enumerate(zip(sets, halves, strict=True)):
         za = a.positions[ha]
-        for j, (b, (hb, pb)) in enumerate(zip(sets, halves)):
+        for j, (b, (hb, pb)) in enumerate(zip(sets, halves, strict=True)):
             coupling = _green_at(green, za[:, None] - b.positions[hb][None, :], a.vectors, b.vectors)
             folded = _green_at(green, za[:, None] - b.positions[pb][None, :], a.vectors, b.vectors)
             distinct = pb != hb  # a point at z = 0 has no separate mirror image
             system.set_block(i, j, coupling + folded * distinct[None, None, :, None, None], b.stiffness[:, hb])
-    rhs = [_green_at(green, a.positions[ha], a.vectors, force)[..., 0] for a, (ha, _) in zip(sets, halves)]
+    rhs = [_green_at(green, a.positions[ha], a.vectors, force)[..., 0] for a, (ha, _) in zip(sets, halves, strict=True)]
     result = []
-    for a, (ha, pa), yh in zip(sets, halves, system.solve(rhs)):
+    for a, (ha, pa), yh in zip(sets, halves, system.solve(rhs), strict=True):
         full = np.empty((yh.shape[0], a.positions.size, yh.shape[2]), dtype=complex)
         full[:, ha] = yh
         full[:, pa] = yh
@@ -242,7 +243,7 @@ def observe(
     ``forces``: Z_t y_t (F, K, p) per point set, the force each point takes up from the rail.
     """
     result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
-    for s, taken in zip(sets, forces):
+    for s, taken in zip(sets, forces, strict=True):
         from_points = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, K, o, p)
         result = result - np.einsum("fxnop,fnp->fxo", from_points, taken)
     return result
@@ -291,7 +292,7 @@ class DiscreteGreenSolver(TrackSolver):
         else:
             displacements = _solve_folded(green, sets, force, mirrors)
 
-        forces = [_taken(s, y) for s, y in zip(sets, displacements)]
+        forces = [_taken(s, y) for s, y in zip(sets, displacements, strict=True)]
         point = observe(green, np.zeros(1), outputs, force, sets, forces)[:, 0]
         at = np.atleast_1d(np.asarray(positions, float))
         transfer = observe(green, at, outputs[:, :1], force, sets, forces)[..., 0]
