@@ -16,9 +16,10 @@ stiffness) and the projected Green's functions are all symmetric about the excit
 system is folded to its half (y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the
 dense solve; otherwise the full system is solved.
 
-An attachment on top of a support (or two at one point) is not singular: the unknowns at that
-point are tied by y_s - y_t = (V_s - V_t)^T q and the system's determinant equals that of the
-merged point impedance V_s Z_s V_s^T + V_t Z_t V_t^T (docs/theory/solvers.md#attachments-wheels).
+An attachment on top of a support (or two at one point) is not singular: both unknowns are
+projections of the same rail state (B^T q and C^T q at one z), and by Sylvester's determinant
+identity the system is regular exactly when the track with the merged point impedance
+B Z_s B^T + C Z_j C^T there is (docs/theory/solvers.md#attachments-wheels).
 
 Round-off floor
 ---------------
@@ -58,8 +59,8 @@ ROUNDOFF_TOLERANCE = 1e-2
 def roundoff_limited(point: NDArray, transfer: NDArray, unknowns: int) -> NDArray[np.bool_]:
     """Transfer receptances (F, P) the dense solve cannot resolve: estimated relative error > 1 %.
 
-    ``point`` (F,) and ``transfer`` (F, P) in m/N; ``unknowns`` N p of the dense system. The error
-    estimate is ROUNDOFF_FACTOR eps N p |point| / |transfer| (module docstring).
+    ``point`` (F,) and ``transfer`` (F, P) in m/N; ``unknowns`` K = N p (+ W q with attachments) of the
+    dense system. The error estimate is ROUNDOFF_FACTOR eps K |point| / |transfer| (module docstring).
     """
     floor = ROUNDOFF_FACTOR * np.finfo(float).eps * unknowns / ROUNDOFF_TOLERANCE
     return np.abs(transfer) < floor * np.abs(np.asarray(point))[:, None]
@@ -79,7 +80,7 @@ def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inpu
 
 
 def mirror_index(positions: NDArray) -> NDArray[np.intp] | None:
-    """Index of the support mirrored about z = 0 for each support, or None if there is none."""
+    """Index of the point mirrored about z = 0 for each point (support or attachment), or None if there is none."""
     keys = np.round(positions / _POSITION_RESOLUTION).astype(np.int64)
     lookup = {key: i for i, key in enumerate(keys)}
     if len(lookup) != keys.size:
@@ -191,7 +192,7 @@ class _System:
         solution = np.linalg.solve(system, vector[..., None])[..., 0]
         return [
             solution[:, start:stop].reshape(-1, count, ports)
-            for (count, ports), start, stop in zip(self.shapes, self.offsets[:-1], self.offsets[1:])
+            for (count, ports), start, stop in zip(self.shapes, self.offsets[:-1], self.offsets[1:], strict=True)
         ]
 
 
@@ -212,20 +213,21 @@ def solve_superposition(green: GreenFunction, sets: list[PointSet], force: NDArr
 def _solve_folded(green: GreenFunction, sets: list[PointSet], force: NDArray, mirrors: list[NDArray]) -> list[NDArray]:
     """:func:`solve_superposition` for a layout symmetric about z = 0: unknowns z >= 0 only (y_-n = y_n)."""
     halves = []
-    for s, mirror in zip(sets, mirrors):
+    for s, mirror in zip(sets, mirrors, strict=True):
         half = np.flatnonzero(s.positions >= -_POSITION_RESOLUTION / 2)
         halves.append((half, mirror[half]))
-    system = _System(sets[0].stiffness.shape[0], [(h.size, s.vectors.shape[1]) for s, (h, _) in zip(sets, halves)])
-    for i, (a, (ha, _)) in enumerate(zip(sets, halves)):
+    shapes = [(h.size, s.vectors.shape[1]) for s, (h, _) in zip(sets, halves, strict=True)]
+    system = _System(sets[0].stiffness.shape[0], shapes)
+    for i, (a, (ha, _)) in enumerate(zip(sets, halves, strict=True)):
         za = a.positions[ha]
-        for j, (b, (hb, pb)) in enumerate(zip(sets, halves)):
+        for j, (b, (hb, pb)) in enumerate(zip(sets, halves, strict=True)):
             coupling = _green_at(green, za[:, None] - b.positions[hb][None, :], a.vectors, b.vectors)
             folded = _green_at(green, za[:, None] - b.positions[pb][None, :], a.vectors, b.vectors)
             distinct = pb != hb  # a point at z = 0 has no separate mirror image
             system.set_block(i, j, coupling + folded * distinct[None, None, :, None, None], b.stiffness[:, hb])
-    rhs = [_green_at(green, a.positions[ha], a.vectors, force)[..., 0] for a, (ha, _) in zip(sets, halves)]
+    rhs = [_green_at(green, a.positions[ha], a.vectors, force)[..., 0] for a, (ha, _) in zip(sets, halves, strict=True)]
     result = []
-    for a, (ha, pa), yh in zip(sets, halves, system.solve(rhs)):
+    for a, (ha, pa), yh in zip(sets, halves, system.solve(rhs), strict=True):
         full = np.empty((yh.shape[0], a.positions.size, yh.shape[2]), dtype=complex)
         full[:, ha] = yh
         full[:, pa] = yh
@@ -241,7 +243,7 @@ def observe(
     ``forces``: Z_t y_t (F, K, p) per point set, the force each point takes up from the rail.
     """
     result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
-    for s, taken in zip(sets, forces):
+    for s, taken in zip(sets, forces, strict=True):
         from_points = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, K, o, p)
         result = result - np.einsum("fxnop,fnp->fxo", from_points, taken)
     return result
@@ -290,7 +292,7 @@ class DiscreteGreenSolver(TrackSolver):
         else:
             displacements = _solve_folded(green, sets, force, mirrors)
 
-        forces = [_taken(s, y) for s, y in zip(sets, displacements)]
+        forces = [_taken(s, y) for s, y in zip(sets, displacements, strict=True)]
         point = observe(green, np.zeros(1), outputs, force, sets, forces)[:, 0]
         at = np.atleast_1d(np.asarray(positions, float))
         transfer = observe(green, at, outputs[:, :1], force, sets, forces)[..., 0]
