@@ -12,12 +12,17 @@ Config glue between the ``track``/``vehicle`` nodes and the pure kernels
 - ``track.preload.pad_dynamic_ratio``: dynamic / static pad stiffness (3.6);
 - ``track.preload.pad_table.loads`` (N) / ``.static_stiffness`` (N/m): the pad's static
   load-stiffness table (null: Table 4.1);
+- ``track.preload.foundation``: ``varying`` (each support at its own preload, default),
+  ``uniform_soft`` (every support unloaded) or ``uniform_stiff`` (every support as the one nearest
+  the wheel nearest the excitation point): the thesis's comparison tracks (Fig. 4.11-4.15);
 - ``track.preload.pad_table_file``: the same table from a CSV file (columns preload in N, static
   stiffness in N/m; one header line allowed; a relative path is taken from the working directory).
 
 With wheels (``vehicle.wheel_loads``) the discrete track's pad and ballast stiffnesses become the
-dynamic stiffnesses at each support's preload (eq. 4.1, 4.10; Table 4.1 x ratio); loss factors
-and sleeper masses are kept, and the solvers are unchanged.
+dynamic stiffnesses at each support's preload (eq. 4.1, 4.10; Table 4.1 x ratio); a continuous
+foundation becomes uniform at the preload under the wheel nearest the excitation point (equivalent
+linear foundation, eq. 4.8 / 7.4-7.6). Loss factors and sleeper masses are kept, and the solvers
+are unchanged.
 """
 
 from __future__ import annotations
@@ -32,13 +37,13 @@ import numpy as np
 
 from railfw import params as p
 from railfw.errors import ConfigError
-from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS, PAD_DYNAMIC_RATIO, PreloadPad
+from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS, PAD_DYNAMIC_RATIO, PreloadPad, initial_preloads
 from railfw.kernels.static_beam import SupportPreloads
 from railfw.solvers.base import TrackProblem
 from railfw.supports.preloaded import PreloadedPadSleeperBallast
 from railfw.vehicle import Wheels, check_on_track
 
-__all__ = ["PRELOAD_KEYS", "METHODS", "PreloadSettings", "preload_settings", "loaded_problem", "DEFAULT_DOMAIN_LENGTH"]
+__all__ = ["PRELOAD_KEYS", "METHODS", "FOUNDATIONS", "PreloadSettings", "preload_settings", "loaded_problem", "DEFAULT_DOMAIN_LENGTH"]
 
 log = logging.getLogger(__name__)
 
@@ -46,20 +51,24 @@ log = logging.getLogger(__name__)
 PRELOAD_KEYS: tuple[str, ...] = (
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
+    "preload.foundation",
 )
 METHODS: tuple[str, ...] = ("exact", "equivalent_linear")
+#: ``track.preload.foundation``: the loaded track itself or a uniform one (thesis ch. 4.5.2)
+FOUNDATIONS: tuple[str, ...] = ("varying", "uniform_soft", "uniform_stiff")
 #: converged domain length, m (support loads balance the wheel load within 0.5 % from 6 m)
 DEFAULT_DOMAIN_LENGTH = 8.0
 
 
 @dataclass(frozen=True)
 class PreloadSettings:
-    """Validated ``track.preload.*``: method, domain length (m), static ballast class, pad law."""
+    """Validated ``track.preload.*``: method, domain length (m), static ballast class, pad law, foundation."""
 
     method: str
     domain_length: float
     ballast: str
     pad: PreloadPad
+    foundation: str = "varying"
 
     def law(self, ballast: str | None = None) -> PreloadedPadSleeperBallast:
         """The preloaded support law with these settings (``ballast`` overrides the class)."""
@@ -123,33 +132,62 @@ def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
         node = {}
     if not isinstance(node, Mapping):
         raise ConfigError("track.preload", node, "must be a config node (method, domain_length, ballast, ...)")
-    filled = {"method": "exact", "domain_length": DEFAULT_DOMAIN_LENGTH, "ballast": "medium",
+    filled = {"method": "exact", "domain_length": DEFAULT_DOMAIN_LENGTH, "ballast": "medium", "foundation": "varying",
               "pad_dynamic_ratio": PAD_DYNAMIC_RATIO, **{k: v for k, v in node.items() if v is not None}}
     method = p.choice(filled, "method", METHODS, "track.preload")
     length = p.positive(filled, "domain_length", "track.preload", low=1.0, high=100.0, unit="m")
     ballast = p.choice(filled, "ballast", tuple(BALLAST_STATIC_FACTORS), "track.preload")
     ratio = p.positive(filled, "pad_dynamic_ratio", "track.preload", low=1.0, high=20.0)
-    return PreloadSettings(method, length, ballast, _pad(node, ratio))
+    foundation = p.choice(filled, "foundation", FOUNDATIONS, "track.preload")
+    return PreloadSettings(method, length, ballast, _pad(node, ratio), foundation)
+
+
+def _uniform(values, state: SupportPreloads, law, index: int | None) -> tuple[Any, SupportPreloads]:
+    """Every support at the preloads of support ``index`` of ``state`` (None: unloaded)."""
+    f = law.foundation
+    if index is None:
+        load = 0.0
+    else:
+        load = float(state.foundation_load[index])
+    ones = np.ones(values.count)
+    pad, ballast = initial_preloads(load * ones, f.clip_load, f.rail_weight, f.sleeper_weight)
+    n = state.pad_preload.size
+    uniform = replace(state, foundation_load=np.full(n, load), pad_preload=np.full(n, pad[0]),
+                      ballast_preload=np.full(n, ballast[0]))
+    return law.preloaded_values(values, pad, ballast), uniform
 
 
 def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSettings) -> tuple[TrackProblem, SupportPreloads]:
     """``problem`` with every support's pad and ballast stiffness at its static preload.
 
-    Discrete supports only. The periodic far field continues the outermost supports, so they
-    should be unloaded: a WARNING says when they carry more than 1 % of the largest wheel load.
+    Discrete supports: each at its own preload (``settings.method``). The periodic far field
+    continues the outermost supports, so they should be unloaded: a WARNING says when they carry
+    more than 1 % of the largest wheel load. A continuous foundation becomes uniform at the preload
+    under the wheel nearest the excitation point, from the equivalent linear foundation (eq. 4.8
+    for one wheel, 7.4-7.6 for several; ``settings.method`` does not apply).
+    ``settings.foundation`` ``uniform_soft`` / ``uniform_stiff``: every support unloaded / as the
+    support nearest the wheel nearest the excitation point (the state records those preloads).
     """
-    if problem.support != "discrete":
-        raise ConfigError("track.support", problem.support,
-                          "discrete for a loaded track (vehicle.wheel_loads set); the continuous loaded "
-                          "foundation is not available yet")
-    check_on_track(wheels, problem.positions, problem.spacing)
     law = settings.law()
+    if problem.support != "discrete":
+        values, state = law.uniform_loaded_values(
+            problem.values, wheels.positions, wheels.loads, problem.spacing, 0.0, settings.domain_length,
+        )
+        if settings.foundation == "uniform_soft":
+            values, state = _uniform(problem.values, state, law, None)
+        return replace(problem, values=values), state
+    check_on_track(wheels, problem.positions, problem.spacing)
     values, state = law.loaded_values(
         problem.values, problem.positions, wheels.positions, wheels.loads, problem.spacing,
         settings.method, settings.domain_length,
     )
+    if settings.foundation == "uniform_stiff":
+        wheel = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]
+        values, state = _uniform(problem.values, state, law, int(np.argmin(np.abs(problem.positions - wheel))))
+    elif settings.foundation == "uniform_soft":
+        values, state = _uniform(problem.values, state, law, None)
     outer = np.abs(state.foundation_load[[0, -1]]).max()
-    if outer > 0.01 * wheels.loads.max():
+    if settings.foundation == "varying" and outer > 0.01 * wheels.loads.max():
         log.warning("loaded track: the outer supports carry %.3g N; the periodic far field continues them "
                     "(raise track.num_supports for an unloaded far track)", outer)
     return replace(problem, values=values), state

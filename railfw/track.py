@@ -32,6 +32,7 @@ TRACK_KEYS: tuple[str, ...] = (
     # read by railfw.preload (PRELOAD_KEYS) for loaded tracks and the preload study
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
+    "preload.foundation",
 )
 
 

@@ -31,7 +31,8 @@ from railfw.errors import ConfigError
 from railfw.results import open_result, save_result, validate_dataset
 from railfw.studies.comparison import ExcitationComparisonStudy
 
-PRESETS = sorted(p.stem for p in (Path(railfw.CONFIG_DIR) / "experiment" / "thesis").glob("fig*.yaml"))
+#: chapters 2 and 3 (the loaded-track presets fig4_*, fig7_* are tested in tests/test_preload_presets.py)
+PRESETS = sorted(p.stem for p in (Path(railfw.CONFIG_DIR) / "experiment" / "thesis").glob("fig[23]_*.yaml"))
 #: coarser grids for the heavier presets (the presets themselves use 1 Hz steps)
 FAST = {
     "fig2_9": ("frequency.num=3226",),  # 2 Hz

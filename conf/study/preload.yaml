@@ -3,3 +3,4 @@
 name: preload
 excitations: [sleeper]   # support layouts: sleeper (a support at z = 0) and/or midspan (Fig. 4.8)
 ballast_classes: null    # static ballast classes solved in turn, e.g. [soft, medium, stiff]; null: track.preload.ballast
+linear_modulus: fit      # linear foundation set beside the solution: fit (eq. 7.6) | equal_deflection (eq. 4.8, Fig. 4.7)

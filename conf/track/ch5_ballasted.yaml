@@ -19,3 +19,4 @@ preload:                   # static wheel loads (vehicle.*): preload-dependent p
   pad_dynamic_ratio: 3.6   # dynamic / static pad stiffness
   pad_table: null          # null: Table 4.1; else {loads: [N...], static_stiffness: [N/m...]}
   pad_table_file: null     # or a CSV file: columns preload (N), static stiffness (N/m)
+  foundation: varying      # varying (each support at its preload) | uniform_soft (unloaded) | uniform_stiff (as under the wheel)

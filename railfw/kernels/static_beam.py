@@ -14,6 +14,9 @@ support positions), loads in N, deflection in m (downwards positive). See docs/t
   :func:`equal_deflection_modulus`: eq. 4.8.
 * :func:`support_preloads`: all of it, exact or equivalent linear, for a preload study or a loaded
   dynamic track (pad and ballast preloads per support, eq. 4.10).
+* :func:`uniform_foundation_preload`: the loaded *continuous* foundation, made uniform at the
+  preload under one wheel of the equivalent linear foundation (eq. 4.8 for one wheel, 7.4-7.6 for
+  several).
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ __all__ = [
     "equivalent_linear_modulus",
     "equal_deflection_modulus",
     "support_preloads",
+    "uniform_foundation_preload",
 ]
 
 #: UIC 60 rail bending stiffness EI, N m^2 (ch. 4.3.2)
@@ -323,8 +327,9 @@ class SupportPreloads:
 
     Per support (order of ``support_positions``): ``foundation_load`` P_f, ``pad_preload`` and
     ``ballast_preload`` (N, eq. 4.10). On ``positions`` (m): ``deflection`` (m) and ``reaction``
-    (N/m). ``equivalent_modulus`` (N/m^2): the eq. 7.6 fit. ``load_balance``: sum of P_f over the
-    supports / sum of wheel loads.
+    (N/m). ``equivalent_modulus`` (N/m^2): the eq. 7.6 fit (``method`` "uniform", the loaded
+    continuous foundation: the modulus it used, eq. 4.8 or 7.6). ``load_balance``: sum of P_f over
+    the supports / sum of wheel loads (uniform: integral of the reaction / sum of wheel loads).
     """
 
     method: str
@@ -389,3 +394,46 @@ def support_preloads(
     return SupportPreloads(
         method, zs, pf, pad, ballast, grid, deflection(grid), reaction(grid), modulus, float(pf.sum() / pw.sum()),
     )
+
+
+def uniform_foundation_preload(
+    wheel_positions: ArrayLike,
+    wheel_loads: ArrayLike,
+    foundation: SeriesFoundation,
+    spacing: float = SPAN,
+    at: float = 0.0,
+    domain_length: float = 8.0,
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+    fit_half_length: float | None = None,
+    grid_step: float = 0.01,
+) -> SupportPreloads:
+    """Preload of a loaded continuous foundation made uniform (eq. 4.7-4.8, 7.4-7.6, 4.10).
+
+    The rail rests on the equivalent linear foundation of modulus k (N/m^2): for one wheel the
+    equal-deflection modulus of eq. 4.8 (u(0) from the exact non-linear solution,
+    :func:`solve_static_beam` with ``domain_length``), for several the eq. 7.6 fit. The wheel
+    nearest ``at`` (m; the excitation point) defines the uniform foundation: its support load is
+    the non-linear law at the linear deflection there, P_f = F(u(z_w)) (as the thesis's
+    equivalent-linear method takes its reactions), and the pad and ballast preloads follow by
+    eq. 4.10. The result has one "support", at z_w; ``deflection`` / ``reaction`` are the linear
+    deflection and F(u)/d on a grid, ``equivalent_modulus`` is k and ``load_balance`` the
+    integral of F(u)/d over the grid / sum of the loads.
+    """
+    zw, pw = _wheels(wheel_positions, wheel_loads)
+    d = _positive("track.preload.spacing", spacing)
+    length = _positive("track.preload.domain_length", domain_length)
+    if zw.size == 1:
+        exact = solve_static_beam(zw, pw, foundation, d, bending_stiffness, length)
+        modulus = equal_deflection_modulus(float(pw[0]), float(exact.deflection(zw[0])), bending_stiffness)
+    else:
+        modulus = equivalent_linear_modulus(zw, pw, foundation, d, bending_stiffness, fit_half_length)
+    wheel = float(zw[int(np.argmin(np.abs(zw - at)))])
+    pf = foundation.load(winkler_deflection(np.array([wheel]), zw, pw, modulus, bending_stiffness))
+    pad, ballast = initial_preloads(pf, foundation.clip_load, foundation.rail_weight, foundation.sleeper_weight)
+    grid = np.arange(zw[0] - length, zw[-1] + length + 0.5 * grid_step, grid_step)
+    u = winkler_deflection(grid, zw, pw, modulus, bending_stiffness)
+    reaction = foundation.load(u) / d
+    weights = np.full(grid.size, grid_step)
+    weights[[0, -1]] *= 0.5
+    balance = float(np.sum(weights * reaction) / pw.sum())
+    return SupportPreloads("uniform", np.array([wheel]), pf, pad, ballast, grid, u, reaction, modulus, balance)

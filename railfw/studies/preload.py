@@ -9,7 +9,10 @@ Config: ``vehicle.wheel_positions`` / ``wheel_loads`` (at least one wheel), ``tr
 
 - ``study.excitations``: support layouts, ``sleeper`` (support n at n d, a support under the
   excitation point z = 0) and / or ``midspan`` (support n at (n - 1/2) d), as in Fig. 4.8;
-- ``study.ballast_classes``: static ballast classes solved in turn (null: ``track.preload.ballast``).
+- ``study.ballast_classes``: static ballast classes solved in turn (null: ``track.preload.ballast``);
+- ``study.linear_modulus``: the modulus of the linear foundation set beside the solution (Fig. 4.7,
+  7.2-7.3): ``fit`` (eq. 7.6, default) or ``equal_deflection`` (eq. 4.8: its Winkler deflection
+  peaks at the solution's largest deflection; needs ``track.preload.method=exact`` for Fig. 4.7).
 
 Supports n = -M ... M cover the whole solved domain (beyond it they are unloaded). Dataset: dims
 ``ballast_class``, ``excitation``, ``support`` and ``position`` (m, the wheels' axis); see
@@ -33,12 +36,20 @@ from railfw import vehicle as vehicle_config
 from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS
-from railfw.kernels.static_beam import SupportPreloads, support_preloads
+from railfw.kernels.static_beam import (
+    SupportPreloads,
+    equal_deflection_modulus,
+    support_preloads,
+    winkler_deflection,
+)
 from railfw.preload import PreloadSettings, preload_settings
 from railfw.results import data_array
 from railfw.track import EXCITATIONS
 
-__all__ = ["PreloadStudy", "PreloadPlan", "layout"]
+__all__ = ["PreloadStudy", "PreloadPlan", "layout", "LINEAR_MODULI"]
+
+#: ``study.linear_modulus`` choices
+LINEAR_MODULI = ("fit", "equal_deflection")
 
 
 def layout(excitation: str, count: int, spacing: float) -> NDArray:
@@ -69,6 +80,7 @@ class PreloadPlan:
     excitations: list[str]
     ballast_classes: list[str]
     count: int
+    linear_modulus: str = "fit"
 
 
 class PreloadStudy(Study):
@@ -76,7 +88,7 @@ class PreloadStudy(Study):
 
     name: ClassVar[str] = "preload"
     description: ClassVar[str] = "static preloads and preloaded pad/ballast stiffnesses under wheel loads (ch. 4, 7.2)"
-    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitations", "ballast_classes")
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitations", "ballast_classes", "linear_modulus")
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
         return self.compute(self.prepare(cfg))
@@ -93,9 +105,27 @@ class PreloadStudy(Study):
         spacing = p.positive(track, "spacing", "track")
         excitations = _names(study, "excitations", EXCITATIONS, ["sleeper"])
         classes = _names(study, "ballast_classes", tuple(BALLAST_STATIC_FACTORS), [settings.ballast])
+        linear = p.choice({"linear_modulus": "fit", **{k: v for k, v in study.items() if v is not None}},
+                          "linear_modulus", LINEAR_MODULI, "study")
         reach = float(np.max(np.abs(wheels.positions))) + settings.domain_length
         count = int(np.ceil(reach / spacing)) + 1
-        return PreloadPlan(wheels, settings, spacing, excitations, classes, count)
+        return PreloadPlan(wheels, settings, spacing, excitations, classes, count, linear)
+
+    @staticmethod
+    def _linear(plan: PreloadPlan, state: SupportPreloads, grid: NDArray) -> tuple[float, NDArray]:
+        """Modulus (N/m^2) and deflection (m) on ``grid`` of the linear foundation beside ``state``."""
+        zw, pw = plan.wheels.positions, plan.wheels.loads
+        if plan.linear_modulus == "fit":
+            k = state.equivalent_modulus
+        else:  # eq. 4.8, generalised: the Winkler superposition peaks at the solution's largest deflection
+            k = equal_deflection_modulus(float(pw.max()), float(np.max(state.deflection)))
+            for _ in range(60):  # one wheel: exact at once; several: fixed point on the peak ratio
+                peak = float(np.max(winkler_deflection(grid, zw, pw, k)))
+                ratio = peak / float(np.max(state.deflection))
+                if abs(ratio - 1) < 1e-10:
+                    break
+                k *= ratio ** (4 / 3)
+        return float(k), winkler_deflection(grid, zw, pw, k)
 
     def compute(self, plan: PreloadPlan) -> xr.Dataset:
         """Solve every ballast class and support layout; one Dataset."""
@@ -113,6 +143,9 @@ class PreloadStudy(Study):
         first = states[plan.ballast_classes[0], plan.excitations[0]]
         grid = first.positions
         per_class = [states[cls, plan.excitations[0]] for cls in plan.ballast_classes]
+        linear = [self._linear(plan, s, grid) for s in per_class]
+        mixed = [plan.settings.law(cls).foundation.load(u) / plan.spacing
+                 for cls, (_, u) in zip(plan.ballast_classes, linear, strict=True)]
 
         def support_var(values, units: str, long_name: str) -> xr.DataArray:
             data = [[values(cls, exc) for exc in plan.excitations] for cls in plan.ballast_classes]
@@ -142,6 +175,15 @@ class PreloadStudy(Study):
                                           "dynamic pad stiffness at the preload (Table 4.1 x ratio)")
         ds["ballast_stiffness"] = support_var(lambda c, e: stiff[c, e][1], "N/m",
                                               "dynamic ballast stiffness at the preload (eq. 4.1)")
+        rule = "eq. 7.6 fit" if plan.linear_modulus == "fit" else "eq. 4.8, equal largest deflection"
+        ds["linear_modulus"] = data_array([k for k, _ in linear], ("ballast_class",), "N/m^2",
+                                          f"modulus of the linear foundation ({rule})")
+        ds["linear_deflection"] = data_array([u for _, u in linear], ("ballast_class", "position"), "m",
+                                             f"deflection of the linear foundation (eq. 4.7 / 7.4; {rule})")
+        ds["linear_reaction"] = data_array([k * u for k, u in linear], ("ballast_class", "position"), "N/m",
+                                           "reaction of the linear foundation k u")
+        ds["mixed_reaction"] = data_array(mixed, ("ballast_class", "position"), "N/m",
+                                          "non-linear law at the linear deflection F(u)/d (equivalent-linear method)")
         ds["equivalent_modulus"] = data_array([s.equivalent_modulus for s in per_class], ("ballast_class",),
                                               "N/m^2", "equivalent linear foundation modulus (eq. 7.6)")
         ds["load_balance"] = data_array(
@@ -156,6 +198,7 @@ class PreloadStudy(Study):
             preload_domain_length=float(plan.settings.domain_length),
             pad_dynamic_ratio=float(plan.settings.pad.dynamic_ratio),
             spacing=float(plan.spacing),
+            linear_modulus=plan.linear_modulus,
         )
         return ds
 
@@ -183,37 +226,51 @@ class PreloadStudy(Study):
                     f"{prefix}load_balance": float(part["load_balance"]),
                     f"{prefix}max_deflection": float(part["deflection"].max()),
                     f"{prefix}equivalent_modulus": float(part["equivalent_modulus"]),
+                    f"{prefix}linear_modulus": float(part["linear_modulus"]),
                 })
         return {k: v for k, v in metrics.items() if np.isfinite(v)}
 
     @staticmethod
     def plot(ds: xr.Dataset, path: str | Path) -> Path:
-        """Deflection (mm) and the preloaded pad and ballast stiffnesses (MN/m) per support."""
+        """Deflection (mm) and reaction (kN/m), each beside the linear foundation's (Fig. 4.7, 7.2-7.3),
+        and the preloaded pad and ballast stiffnesses (MN/m) per support (Fig. 7.5)."""
         from railfw.plotting import DPI, new_figure
 
-        fig, (ax_u, ax_p, ax_b) = new_figure(3)
+        fig, (ax_u, ax_r, ax_p, ax_b) = new_figure(4)
         z = ds["position"].values
         markers = dict(zip([str(e) for e in ds["excitation"].values], "os", strict=False))
+        method = ds.attrs["preload_method"].replace("_", " ")
         for i, cls in enumerate(ds["ballast_class"].values):
-            ax_u.plot(z, 1e3 * ds["deflection"].sel(ballast_class=cls).values, color=f"C{i}", label=f"{cls} ballast")
+            part = ds.sel(ballast_class=cls)
+            k = float(part["linear_modulus"]) / 1e6
+            ax_u.plot(z, 1e3 * part["deflection"].values, color=f"C{i}", label=f"{cls}: {method}")
+            ax_u.plot(z, 1e3 * part["linear_deflection"].values, color=f"C{i}", ls="--", lw=0.8,
+                      label=f"{cls}: linear, k = {k:.2f} MN/m²")
+            ax_r.plot(z, part["foundation_reaction"].values / 1e3, color=f"C{i}", label=f"{cls}: {method}")
+            ax_r.plot(z, part["mixed_reaction"].values / 1e3, color=f"C{i}", ls="--", lw=0.8,
+                      label=f"{cls}: non-linear law at the linear deflection")
+            ax_r.plot(z, part["linear_reaction"].values / 1e3, color=f"C{i}", ls=":", lw=0.8,
+                      label=f"{cls}: linear k u")
             for exc, marker in markers.items():
-                part = ds.sel(ballast_class=cls, excitation=exc)
-                zs = part["support_position"].values
+                sub = part.sel(excitation=exc)
+                zs = sub["support_position"].values
                 for ax, var in ((ax_p, "pad_stiffness"), (ax_b, "ballast_stiffness")):
-                    ax.plot(zs, part[var].values / 1e6, color=f"C{i}", marker=marker, ms=3, lw=0.8,
+                    ax.plot(zs, sub[var].values / 1e6, color=f"C{i}", marker=marker, ms=3, lw=0.8,
                             label=f"{cls}, {exc}")
         ax_u.invert_yaxis()
         ax_u.set_ylabel("deflection (mm)")
+        ax_r.set_ylabel("reaction (kN/m)")
         ax_p.set_ylabel("pad stiffness (MN/m)")
         ax_b.set_ylabel("ballast stiffness (MN/m)")
         ax_b.set_xlabel("position (m)")
-        for ax in (ax_u, ax_p, ax_b):
+        for ax in (ax_u, ax_r, ax_p, ax_b):
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=6.5, ncol=3)
+            ax.legend(fontsize=6, ncol=3)
         for zw in np.atleast_1d(ds.attrs["wheel_positions"]):
-            ax_u.axvline(float(zw), color="0.5", lw=0.6, ls=":")
+            for ax in (ax_u, ax_r):
+                ax.axvline(float(zw), color="0.5", lw=0.6, ls=":")
         loads = ", ".join(f"{f / 1e3:g}" for f in np.atleast_1d(ds.attrs["wheel_loads"]))
-        fig.suptitle(f"static preload: wheel loads {loads} kN, {ds.attrs['preload_method']}", fontsize=9)
+        fig.suptitle(f"static preload: wheel loads {loads} kN, {method}", fontsize=9)
         path = Path(path)
         fig.savefig(path, dpi=DPI)
         return path

@@ -309,14 +309,15 @@ class ReceptanceStudy(Study):
     def _add_preload(ds: xr.Dataset, plan: ReceptancePlan) -> None:
         """Loads (attributes) and per-support preloads and dynamic stiffnesses of a loaded track."""
         state, values = plan.preload, plan.problem.values
+        n = state.pad_preload.size  # a continuous foundation: one entry, the wheel defining it (uniform)
         ds.coords["support_position"] = data_array(
-            plan.problem.positions, ("support",), "m", "support position from the excitation point"
+            state.support_positions, ("support",), "m", "support position from the excitation point"
         )
         ds["pad_preload"] = data_array(state.pad_preload, ("support",), "N", "static pad preload (eq. 4.10)")
         ds["ballast_preload"] = data_array(state.ballast_preload, ("support",), "N", "static ballast preload (eq. 4.10)")
-        ds["pad_stiffness"] = data_array(np.broadcast_to(values.pad_stiffness, (values.count,)), ("support",),
+        ds["pad_stiffness"] = data_array(np.broadcast_to(values.pad_stiffness, (values.count,))[:n], ("support",),
                                          "N/m", "dynamic pad stiffness at the preload")
-        ds["ballast_stiffness"] = data_array(np.broadcast_to(values.ballast_stiffness, (values.count,)),
+        ds["ballast_stiffness"] = data_array(np.broadcast_to(values.ballast_stiffness, (values.count,))[:n],
                                              ("support",), "N/m", "dynamic ballast stiffness at the preload")
         ds.attrs.update(
             wheel_positions=[float(z) for z in plan.wheels.positions],
@@ -325,6 +326,7 @@ class ReceptanceStudy(Study):
             preload_domain_length=float(plan.preload_settings.domain_length),
             preload_ballast=plan.preload_settings.ballast,
             load_balance=float(state.load_balance),
+            preload_equivalent_modulus=float(state.equivalent_modulus),
         )
 
     @staticmethod

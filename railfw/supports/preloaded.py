@@ -35,7 +35,12 @@ from railfw.kernels.preload_laws import (
     ballast_static,
     initial_preloads,
 )
-from railfw.kernels.static_beam import RAIL_BENDING_STIFFNESS, SupportPreloads, support_preloads
+from railfw.kernels.static_beam import (
+    RAIL_BENDING_STIFFNESS,
+    SupportPreloads,
+    support_preloads,
+    uniform_foundation_preload,
+)
 from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
 
 __all__ = ["PreloadedPadSleeperBallast"]
@@ -128,3 +133,24 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
             domain_length, bending_stiffness,
         )
         return self.preloaded_values(values, state.pad_preload, state.ballast_preload), state
+
+    def uniform_loaded_values(
+        self,
+        values: SupportValues,
+        wheel_positions: ArrayLike,
+        wheel_loads: ArrayLike,
+        spacing: float,
+        at: float = 0.0,
+        domain_length: float = 8.0,
+        bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+    ) -> tuple[SupportValues, SupportPreloads]:
+        """Every support at the preload under the wheel nearest ``at`` (m): the loaded continuous foundation.
+
+        The preload is that of the equivalent linear foundation (eq. 4.8 for one wheel, 7.6 for
+        several; :func:`railfw.kernels.static_beam.uniform_foundation_preload`).
+        """
+        state = uniform_foundation_preload(
+            wheel_positions, wheel_loads, self.foundation, spacing, at, domain_length, bending_stiffness,
+        )
+        ones = np.ones(values.count)
+        return self.preloaded_values(values, state.pad_preload[0] * ones, state.ballast_preload[0] * ones), state
