@@ -85,6 +85,7 @@ def test_loaded_excitation_comparison_keeps_each_layout():
     ("+track.preload.pad_table={loads:[3e4,2e4],static_stiffness:[1e7,2e7]}", "track.preload.pad_table.loads"),
     ("+track.preload.pad_table={loads:[2e4,3e4],static_stiffness:[1e7]}", "track.preload.pad_table.static_stiffness"),
     ("vehicle.wheel_positions=[30.0]", "vehicle.wheel_positions"),
+    ("track.preload.foundation=stiff", "track.preload.foundation"),
 ])
 def test_bad_preload_settings_name_the_key(override, key):
     overrides = ["vehicle=single_75kN", override]
@@ -106,9 +107,48 @@ def test_a_pad_table_from_config():
     np.testing.assert_allclose(pad.static_stiffness_at([1e4, 8e4]), [19e6, 200e6])
 
 
-def test_continuous_loaded_track_is_refused():
-    with pytest.raises(ConfigError, match="track.support"):
-        ReceptanceStudy().prepare(_plain("vehicle=single_75kN", "track.support=continuous"))
+def test_loaded_continuous_foundation_is_uniform_at_the_wheel_preload():
+    """One wheel: eq. 4.8 modulus; the foundation is uniform at the preload under the wheel."""
+    continuous = ("track.support=continuous", "frequency.num=726")
+    unloaded, ds = _run(*continuous), _run(*continuous, "vehicle=single_75kN")
+    validate_dataset(ds)
+    assert ds.attrs["preload_equivalent_modulus"] == pytest.approx(30.05e6, rel=0.002)  # eq. 4.8, L = 8 m
+    assert ds["support_position"].values.tolist() == [0.0]
+    assert ds["pad_preload"].item() == pytest.approx(46.16e3, abs=50)  # P_f = F(u(0)) = 25.80 kN + 20.36 kN
+    assert ds["pad_stiffness"].item() == pytest.approx(180.0e6, rel=0.002)
+    assert ds["ballast_stiffness"].item() == pytest.approx(371.2e6, rel=0.002)
+    f = ds["frequency"].values
+    assert peaks(f, unloaded["receptance"].values, 1.0).tolist() == [132.0, 258.0]
+    assert peaks(f, ds["receptance"].values, 1.0).tolist() == [208.0, 416.0]
+    # the same as the unloaded continuous track with those per-support stiffnesses
+    same = _run(*continuous, f"track.pad.stiffness={ds['pad_stiffness'].item()}",
+                f"track.ballast.stiffness={ds['ballast_stiffness'].item()}")
+    np.testing.assert_allclose(ds["receptance"].values, same["receptance"].values, rtol=1e-12)
+
+
+def test_loaded_continuous_foundation_with_several_wheels():
+    """Several wheels: eq. 7.6 modulus, the wheel nearest the excitation point defines the foundation."""
+    ds = _run("track.support=continuous", "vehicle=wagon")
+    assert ds.attrs["preload_equivalent_modulus"] == pytest.approx(32.58e6, rel=0.002)  # eq. 7.6, medium
+    assert abs(ds["support_position"].item()) == pytest.approx(1.8)
+    assert ds["pad_preload"].item() == pytest.approx(46.07e3, abs=50)
+    soft = _run("track.support=continuous", "vehicle=wagon", "track.preload.foundation=uniform_soft")
+    assert soft["pad_stiffness"].item() == pytest.approx(68.8e6, rel=0.002)
+
+
+def test_uniform_foundations_of_a_loaded_discrete_track():
+    varying = _run("vehicle=single_75kN", "study.excitation=sleeper")
+    stiff = _run("vehicle=single_75kN", "study.excitation=sleeper", "track.preload.foundation=uniform_stiff")
+    soft = _run("vehicle=single_75kN", "study.excitation=sleeper", "track.preload.foundation=uniform_soft")
+    under = int(np.argmin(np.abs(varying["support_position"].values)))
+    np.testing.assert_array_equal(stiff["pad_stiffness"].values, varying["pad_stiffness"].values[under])
+    np.testing.assert_array_equal(stiff["ballast_preload"].values, varying["ballast_preload"].values[under])
+    np.testing.assert_allclose(soft["pad_stiffness"].values, 68.8e6, rtol=0.002)
+    np.testing.assert_allclose(soft["ballast_stiffness"].values, 151.0e6, rtol=0.002)
+    unloaded = _run("study.excitation=sleeper")  # the ch. 5 track is the unloaded ch. 4 track
+    np.testing.assert_allclose(np.abs(soft["receptance"].values), np.abs(unloaded["receptance"].values), rtol=2e-3)
+    level = [np.abs(ds["receptance"].values[0]) for ds in (soft, varying, stiff)]
+    assert level[0] > level[1] > level[2]  # 50 Hz: the stiffer the foundation, the lower the receptance
 
 
 def test_a_pad_table_from_a_csv_file(tmp_path):

@@ -161,6 +161,27 @@ def test_pad_pchip_reproduces_the_thesis_pairs():
     assert np.all(np.abs(err[:2]) < 0.003)  # the unloaded pad: 68.8 MN/m at 20.36 kN
 
 
+def test_pad_pchip_against_every_table_pair():
+    """All 72 pad entries of Tables 4.3-4.6 (the thesis's own preloads -> its dynamic stiffnesses).
+
+    The eight distinct pairs above over-sample the steep part of the curve (three of them above
+    48 kN, where the thesis read a smooth figure): median |error| 1.9 % there, 0.32 % over every
+    table entry, -0.09 % signed (docs/theory/preload.md section 1).
+    """
+    loads, stiff = [], []
+    for by_where in TABLES.values():
+        for table in by_where.values():
+            for cls in CLASSES:
+                loads += table["pad"][cls]
+                stiff += table["pad_dyn"][cls]
+    err = PreloadPad().dynamic_stiffness(np.array(loads) * 1e3) / (np.array(stiff) * 1e6) - 1
+    assert err.size == 72
+    assert np.median(np.abs(err)) == pytest.approx(0.0032, abs=0.0005)
+    assert abs(np.median(err)) < 0.002 and np.max(np.abs(err)) < 0.045  # max 4.2 % (58.07 kN)
+    below_30 = np.array(loads) < 30
+    assert np.max(np.abs(err[below_30])) < 0.015  # 1.4 % at 28.46 kN; below 40 kN 2.9 % (38.25 kN)
+
+
 def test_pad_law_shape():
     pad = PreloadPad()
     assert pad.static_stiffness_at(0.0) == pytest.approx(19e6)

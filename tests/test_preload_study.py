@@ -42,6 +42,7 @@ def test_single_wheel_dataset():
     assert 1.28e-3 < u.max() < 1.32e-3 and ds["position"].values[np.argmax(u)] == pytest.approx(0, abs=0.01)
     np.testing.assert_allclose(ds["equivalent_modulus"].item(), 30.36e6, rtol=0.01)  # docs/theory/preload.md 7
     metrics = PreloadStudy().summary(ds)
+    assert metrics["linear_modulus"] == metrics["equivalent_modulus"]  # study.linear_modulus=fit
     assert 150e6 < metrics["pad_stiffness_under_wheel"] < 190e6
     assert metrics["load_balance"] == pytest.approx(ds["load_balance"].item())
 
@@ -71,6 +72,7 @@ def test_summary_prefixes_several_cases_and_plot(tmp_path):
     (["vehicle=single_75kN", "study.ballast_classes=[hard]"], "study.ballast_classes"),
     (["vehicle=single_75kN", "study.excitations=sleeper"], "study.excitations"),
     (["vehicle=single_75kN", "+study.wheel=1"], "study.wheel"),
+    (["vehicle=single_75kN", "study.linear_modulus=mean"], "study.linear_modulus"),
     (["vehicle.wheel_positions=[0.0]", "vehicle.wheel_loads=[-1e4]"], "vehicle.wheel_loads"),
 ])
 def test_bad_input_is_refused_before_computing(overrides, key):
