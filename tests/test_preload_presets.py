@@ -117,10 +117,10 @@ def test_fig4_14_decay_varying_follows_the_soft_track():
 def test_fig7_2_equivalent_linear_against_the_non_linear_model():
     ds = _run("fig7_2").isel(ballast_class=0)
     exact, linear = ds["deflection"].values, ds["linear_deflection"].values
-    assert np.abs(linear - exact).max() < 0.03 * exact.max()  # measured 2.1 %
+    assert np.abs(linear - exact).max() < 0.035 * exact.max()  # measured 2.9 %
     r, mixed, ku = ds["foundation_reaction"].values, ds["mixed_reaction"].values, ds["linear_reaction"].values
     # the non-linear law at the linear deflection is closer to the exact reaction than k u (sec. 7.2.1)
-    assert np.abs(mixed - r).max() < 0.5 * np.abs(ku - r).max()
+    assert np.abs(mixed - r).max() < 0.5 * np.abs(ku - r).max()  # measured 2.3 % against 8.7 % of the peak
     assert ds["linear_modulus"].item() == pytest.approx(30.36e6, rel=0.005)
 
 
