@@ -8,9 +8,11 @@
 # The three foundations are three runs of this preset, one sweep:
 #   railfw -m +experiment=thesis/fig4_12        (track.preload.foundation=varying,uniform_soft,uniform_stiff)
 # compare them in MLflow (docs/theory/preload.md section 13). A single run is the varying foundation.
-# Simplified: the periodic far field (unloaded supports continue beyond the N) instead of the
-# thesis's finite layout; preloads from the beam solution at every support (the thesis kept
-# Table 4.6's values at six supports each side and the unloaded ones beyond, within 0.3 kN of ours).
+# The thesis's finite layout (solver.far_field=free, N supports); the decay rate is taken over
+# 9 spans only (not part of the figure: 40 supports cover 9 spans plus the 10-span margin).
+# Simplified: preloads from the beam solution at every support (the thesis kept
+# Table 4.6's values at six supports each side and unloaded ones beyond; ours beyond the sixth are
+# within 0.05 kN of unloaded).
 # Preload only: the wheel has no dynamics here (thesis ch. 4).
 defaults:
   - override /rail: ch4_timoshenko
@@ -27,12 +29,14 @@ track:
     foundation: varying
 study:
   tdr: false
-  decay_spans: 30
+  decay_spans: 9
   positions: []
 frequency:
   start: 50.0
   stop: 1500.0
   num: 1451
+solver:
+  far_field: free       # the thesis's finite layout of N supports
 hydra:
   sweeper:
     params:
