@@ -43,7 +43,8 @@ from railfw.solvers.base import TrackProblem
 from railfw.supports.preloaded import PreloadedPadSleeperBallast
 from railfw.vehicle import Wheels, check_on_track
 
-__all__ = ["PRELOAD_KEYS", "METHODS", "FOUNDATIONS", "PreloadSettings", "preload_settings", "loaded_problem", "DEFAULT_DOMAIN_LENGTH"]
+__all__ = ["PRELOAD_KEYS", "METHODS", "FOUNDATIONS", "PreloadSettings", "preload_settings", "loaded_problem",
+           "DEFAULT_DOMAIN_LENGTH"]
 
 log = logging.getLogger(__name__)
 

@@ -181,7 +181,7 @@ def test_ch7_preload_raises_the_decay_rate_near_400_hz():
     assert diff[i] == pytest.approx(3.0, rel=0.25) and f[i] == pytest.approx(400.0, rel=0.2)  # thesis plot reading
     high = f > 1500
     assert np.all(np.abs(diff[high]) < 0.2)  # measured <= 0.06 dB/m above 1.5 kHz: similar (thesis: from ~2 kHz)
-    assert np.all(diff[(f > 270) & (f < 440)] > 1.0)  # the preloaded track decays faster around the peak (0.92 at 450 Hz)
+    assert np.all(diff[(f > 270) & (f < 440)] > 1.0)  # faster decay around the peak (0.92 dB/m at 450 Hz)
     # below 200 Hz a second rise (loaded supports still below their bounce resonance), 2.19 dB/m at
     # 150 Hz on a decay of 6.4 dB/m; the thesis calls the models "very similar" up to ~200 Hz
     low = f < 200
