@@ -75,6 +75,10 @@ LIMITS: dict[str, Limit] = {
     "track.sleeper.mass": Limit("kg", (0.0, 5000.0), (0.0, 500.0)),
     "track.ballast.stiffness": Limit("N/m", (1e5, 1e11), (5e6, 1e9)),
     "track.ballast.loss_factor": Limit("", (0.0, LOSS_FACTOR_MAX), (0.0, 1.5)),
+    # random track: bounds of the random factors (track.random.spacing uses track.spacing)
+    "track.random.ballast_factor": Limit("", (0.0, 10.0), (0.0, 3.0)),
+    "track.random.pad_factor": Limit("", (0.0, 10.0), (0.1, 3.0)),
+    "track.random.mass_factor": Limit("", (0.0, 10.0), (0.0, 3.0)),
     # frequency axis
     "frequency.start": Limit("Hz", (0.1, 1e5), (1.0, 2e4)),
     "frequency.stop": Limit("Hz", (0.1, 1e5), (1.0, 2e4)),

@@ -95,15 +95,15 @@ def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
 class _Progress:
     """Progress of a sweep: a tqdm bar on a terminal (``bar=True``), else throttled INFO log lines."""
 
-    def __init__(self, total: int, description: str, bar: bool) -> None:
-        self.total, self.description, self.done = total, description, 0
+    def __init__(self, total: int, description: str, bar: bool, unit: str = "frequencies") -> None:
+        self.total, self.description, self.done, self.unit = total, description, 0, unit
         self.start = self.last = time.perf_counter()
         self.logged = False
         self.bar: Any = None
         if bar and total and sys.stderr.isatty():
             from tqdm.auto import tqdm
 
-            self.bar = tqdm(total=total, desc=description, unit="freq", leave=False)
+            self.bar = tqdm(total=total, desc=description, unit=unit[:4], leave=False)
 
     def update(self, count: int) -> None:
         self.done += count
@@ -114,15 +114,15 @@ class _Progress:
         if now - self.last >= PROGRESS_INTERVAL and self.done < self.total:
             elapsed = now - self.start
             remaining = elapsed * (self.total - self.done) / max(self.done, 1)
-            log.info("%s: %d/%d frequencies (%.0f %%), %.0f s elapsed, about %.0f s left",
-                     self.description, self.done, self.total, 100 * self.done / self.total, elapsed, remaining)
+            log.info("%s: %d/%d %s (%.0f %%), %.0f s elapsed, about %.0f s left", self.description, self.done,
+                     self.total, self.unit, 100 * self.done / self.total, elapsed, remaining)
             self.last, self.logged = now, True
 
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
         elif self.logged:
-            log.info("%s: %d frequencies in %.1f s", self.description, self.total, time.perf_counter() - self.start)
+            log.info("%s: %d %s in %.1f s", self.description, self.total, self.unit, time.perf_counter() - self.start)
 
 
 def map_chunks(
@@ -132,15 +132,17 @@ def map_chunks(
     n_jobs: int = 1,
     progress: bool = False,
     description: str = "frequencies",
+    unit: str = "frequencies",
 ) -> list[T]:
     """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes.
 
     ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
-    :data:`PROGRESS_INTERVAL` log INFO progress lines. ``func`` must be picklable (a module-level
-    function or a ``functools.partial`` of one).
+    :data:`PROGRESS_INTERVAL` log INFO progress lines, counting ``unit`` (the elements of
+    ``values``: frequencies, or e.g. random-track samples). ``func`` must be picklable (a
+    module-level function or a ``functools.partial`` of one).
     """
     jobs = effective_jobs(n_jobs)
-    tracker = _Progress(sum(c.stop - c.start for c in chunks), description, bool(progress))
+    tracker = _Progress(sum(c.stop - c.start for c in chunks), description, bool(progress), unit)
     results: list[T] = []
     try:
         if jobs == 1 or len(chunks) == 1:

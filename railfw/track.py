@@ -4,6 +4,13 @@ Support positions are measured from the excitation point (z = 0). Mid-span excit
 at z = (n - (N-1)/2) d, N even. Above a sleeper: a support at z = 0 and the layout symmetric,
 so N is odd (an even ``track.num_supports`` gets one more support; the Dataset records the
 actual number).
+
+``track.layout``: ``uniform`` (the above), ``explicit`` (``track.positions``, values from
+``track.*``) or ``file`` (``track.layout_file``, a CSV with per-support values; :mod:`railfw.layout`).
+An explicit or file layout replaces ``track.spacing`` and ``track.num_supports``; the excitation is
+at its z = 0 and the problem's spacing is the mean spacing. With the periodic far field an
+irregular layout is continued by the mean uniform track (:func:`railfw.layout.with_mean_far_field`).
+``track.random.*`` is read only by the ``random_track`` study.
 """
 
 from __future__ import annotations
@@ -17,14 +24,20 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw import registry
 from railfw.errors import ConfigError
+from railfw import layout as layouts
 from railfw.interfaces import RailModel, SupportLaw, SupportValues
 from railfw.solvers.base import TrackProblem
 
 __all__ = ["build_rail", "build_support_values", "support_positions", "build_track", "EXCITATIONS", "TRACK_KEYS",
-           "check_poisson_ratio"]
+           "RANDOM_KEYS", "check_poisson_ratio", "check_not_random"]
 
 EXCITATIONS = ("midspan", "sleeper")
 
+#: ``track.random.*`` keys (the random_track study; null / unset elsewhere)
+RANDOM_KEYS: tuple[str, ...] = (
+    "random.spacing", "random.ballast_factor", "random.pad_factor", "random.mass_factor", "random.method",
+    "random.table_size",
+)
 #: ``track.*`` keys read by the track builder itself; the support law declares the rest
 #: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
 TRACK_KEYS: tuple[str, ...] = (
@@ -32,6 +45,10 @@ TRACK_KEYS: tuple[str, ...] = (
     # read by railfw.preload (PRELOAD_KEYS) for loaded tracks and the preload study
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
+    # irregular layouts (railfw.layout)
+    "layout", "positions", "layout_file",
+    # random track: read by the random_track study (railfw.random_layout)
+    *RANDOM_KEYS,
 )
 
 
@@ -94,17 +111,60 @@ def support_positions(count: int, spacing: float, excitation: str) -> NDArray[np
     return (np.arange(n) - (n - 1) // 2) * spacing
 
 
-def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], excitation: str) -> TrackProblem:
-    """Validate the rail and track config nodes and assemble the track problem."""
+def check_not_random(track_node: Mapping[str, Any], reader: str = "this study") -> None:
+    """Refuse ``track.random.*`` settings outside the random_track study (they would be ignored)."""
+    node = track_node.get("random")
+    if node is None:
+        return
+    if not isinstance(node, Mapping):
+        raise ConfigError("track.random", node, "must be a mapping (spacing, ballast_factor, ...)")
+    for key in ("spacing", "ballast_factor", "pad_factor", "mass_factor"):
+        if node.get(key) is not None:
+            raise ConfigError(f"track.random.{key}", node.get(key),
+                              f"is read only by study=random_track, not by {reader}; drop it or set study=random_track")
+
+
+def _layout(track_node: Mapping[str, Any], kind: str, spacing: float, count: int, excitation: str,
+            far_field: str) -> tuple[NDArray, SupportValues, float]:
+    """Positions, per-support values and mean spacing of the configured layout."""
+    if kind == "uniform":
+        positions = support_positions(count, spacing, excitation)
+        return positions, build_support_values(track_node, positions.size), spacing
+    if kind == "explicit":
+        positions, columns = layouts.explicit_positions(track_node), {}
+    else:
+        path = track_node.get("layout_file")
+        if not isinstance(path, str) or not path:
+            raise ConfigError("track.layout_file", path, "needs the path of a CSV file (columns position, ...)")
+        positions, columns = layouts.read_layout_file(path)
+    values = build_support_values(track_node, positions.size)
+    if columns:
+        values = SupportValues(**{**values.__dict__, **columns})
+    mean_spacing = float(positions[-1] - positions[0]) / (positions.size - 1)
+    if far_field == "periodic" and not layouts.is_regular(positions, values):
+        positions, values = layouts.with_mean_far_field(positions, values, mean_spacing, values.mean())
+    return positions, values, mean_spacing
+
+
+def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], excitation: str,
+                far_field: str = "periodic") -> TrackProblem:
+    """Validate the rail and track config nodes and assemble the track problem.
+
+    ``far_field``: the solver's (``solver.far_field``); ``periodic`` continues an irregular
+    explicit or file layout with its mean uniform track.
+    """
     if excitation not in EXCITATIONS:
         raise ConfigError("study.excitation", excitation, f"must be one of {', '.join(EXCITATIONS)}")
     rail = build_rail(rail_node)
     support = p.choice(track_node, "support", ("discrete", "continuous"), "track")
+    kind = layouts.layout_kind(track_node)
+    check_not_random(track_node)
+    if kind != "uniform" and support == "continuous":
+        raise ConfigError("track.layout", kind, "a continuous foundation is uniform: use track.layout=uniform")
     spacing = p.positive(track_node, "spacing", "track")
     count = p.integer(track_node, "num_supports", "track")
     law_name = str(track_node.get("law", "pad_sleeper_ballast"))
     law_cls = registry.load("supports", law_name, config_key="track.law")
     law: SupportLaw = law_cls()
-    positions = support_positions(count, spacing, excitation)
-    values = build_support_values(track_node, positions.size)
+    positions, values, spacing = _layout(track_node, kind, spacing, count, excitation, far_field)
     return TrackProblem(rail, law, values, positions, support, spacing)

@@ -245,7 +245,8 @@ class ReceptanceStudy(Study):
         validation.validate_keys(cfg)
         study = cfg["study"]
         excitation = str(study.get("excitation"))
-        problem = build_track(cfg["rail"], cfg["track"], excitation)
+        solver = solver_options(cfg)
+        problem = build_track(cfg["rail"], cfg["track"], excitation, solver["far_field"])
         wheels = vehicle_config.wheels(cfg)
         from railfw.preload import loaded_problem, preload_settings
 
@@ -255,7 +256,6 @@ class ReceptanceStudy(Study):
             problem, state = loaded_problem(problem, wheels, settings)
         frequency = frequency_axis(cfg["frequency"])
         n_jobs = validation.n_jobs(cfg)
-        solver = solver_options(cfg)
         spans = p.integer(study, "decay_spans", "study")
         with_tdr = p.boolean(study, "tdr", "study", default=True)
         decay_distance = spans * problem.spacing

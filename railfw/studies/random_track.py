@@ -1,0 +1,351 @@
+"""Random track study: Monte Carlo statistics over random sleeper spacing and support values (thesis ch. 5).
+
+Config (besides ``rail``, ``track`` with ``track.random.*``, ``frequency``, ``n_jobs``, ``seed``, ``solver``):
+
+- ``study.samples``: number of random tracks (thesis: 100); sample k is the same track for any
+  sample count, ``n_jobs`` or chunking (its own seed, :mod:`railfw.kernels.random_track`)
+- ``study.excitation``: ``midspan`` | ``sleeper``; ``study.decay_spans``: decay rate over that many
+  mean spans (25)
+- ``study.plot_sample``: the sample drawn beside the uniform track (the thesis's "specific sample")
+- ``study.vibration``: also the summed rail and sleeper vibration per unit contact force (eq. 5.8:
+  39 mean spans at d / 4, the 40 sleepers nearest the force)
+
+``track.num_supports`` supports (thesis N = 80) are random; with the periodic far field the mean
+uniform track continues beyond them (docs/theory/random_track.md#far-field). The uniform track
+for comparison has the mean spacing and the mean values. Samples, not frequencies, are the unit
+of parallel work (:func:`railfw.sweep.map_chunks`).
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw import validation
+from railfw import vehicle as vehicle_config
+from railfw.analysis import level_db
+from railfw.errors import ConfigError
+from railfw.frequency import frequency_axis, warn_outside_validity
+from railfw.interfaces import Study
+from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
+from railfw.kernels.decay import level_decay_rate
+from railfw.kernels.vibration import vibration_positions
+from railfw.layout import layout_kind
+from railfw.random_layout import SampleJob, SampleResult, random_spec, solve_layout, solve_samples
+from railfw.results import data_array
+from railfw.solvers import solver_for
+from railfw.studies.receptance import ReceptanceStudy, solver_options
+from railfw.sweep import effective_jobs, map_chunks
+from railfw.track import build_track, support_positions
+
+__all__ = ["RandomTrackStudy", "RandomTrackPlan", "pinned_pinned_prominence", "VIBRATION_SPANS", "VIBRATION_SLEEPERS"]
+
+log = logging.getLogger(__name__)
+
+#: eq. 5.8: rail vibration over this many spans at a quarter span, sleeper vibration of this many sleepers
+VIBRATION_SPANS, VIBRATION_PER_SPAN, VIBRATION_SLEEPERS = 39, 4, 40
+#: estimated serial run time (s) below which the samples are solved in this process (pool start-up)
+SERIAL_BELOW = 1.0
+#: the band whose level the summary reports (Hz, nominal)
+SUMMARY_BAND = "1000"
+
+
+@dataclass(frozen=True)
+class RandomTrackPlan:
+    """A validated random-track computation: the sample job, the sample count, the run settings."""
+
+    job: SampleJob
+    samples: int
+    n_jobs: int
+    excitation: str
+    decay_distance: float
+    plot_sample: int
+
+
+def pinned_pinned_prominence(frequency: NDArray, level: NDArray, peak: float) -> tuple[float, float]:
+    """(frequency, prominence in dB) of the highest level within a third octave of ``peak`` (Hz).
+
+    Prominence: the peak level over the mean of the levels half an octave below and above it
+    (only the side inside the grid where the other one is not); NaN if neither is.
+    """
+    window = (frequency >= peak * 2 ** (-1 / 3)) & (frequency <= peak * 2 ** (1 / 3))
+    if not window.any():
+        return float("nan"), float("nan")
+    i = np.flatnonzero(window)[np.argmax(level[window])]
+    top = frequency[i]
+    sides = [np.interp(f, frequency, level) for f in (top / np.sqrt(2), top * np.sqrt(2))
+             if frequency[0] <= f <= frequency[-1]]
+    return float(top), float(level[i] - np.mean(sides)) if sides else float("nan")
+
+
+def _uniform_peak(frequency: NDArray, level: NDArray) -> float:
+    """The uniform track's pinned-pinned frequency: its highest level above 600 Hz (Hz), NaN if none."""
+    high = frequency >= 600.0
+    return float(frequency[high][np.argmax(level[high])]) if high.any() else float("nan")
+
+
+class RandomTrackStudy(Study):
+    """Point receptance and decay rate statistics over random tracks, with the uniform mean track."""
+
+    name: ClassVar[str] = "random_track"
+    description: ClassVar[str] = "Monte Carlo statistics over random sleeper spacing and support values (ch. 5)"
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "samples", "decay_spans", "plot_sample", "vibration")
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        return self.compute(self.prepare(cfg), progress)
+
+    def prepare(self, cfg: Mapping[str, Any]) -> RandomTrackPlan:
+        """Validate the whole configuration and assemble the sample job; computes nothing."""
+        validation.validate_keys(cfg)
+        study, track = cfg["study"], cfg["track"]
+        excitation = str(study.get("excitation"))
+        kind = layout_kind(track)
+        if kind != "uniform":
+            raise ConfigError("track.layout", kind, "the random_track study draws its own layouts: use track.layout=uniform")
+        if p.choice(track, "support", ("discrete", "continuous"), "track") != "discrete":
+            raise ConfigError("track.support", track.get("support"), "a random track has discrete supports")
+        if vehicle_config.wheels(cfg).loaded:
+            raise ConfigError("vehicle.wheel_positions", cfg["vehicle"].get("wheel_positions"),
+                              "the random_track study models the unloaded track; use vehicle=none")
+        spec = random_spec(track, validation.seed(cfg))
+        solver = solver_options(cfg)
+        base = build_track(cfg["rail"], {k: v for k, v in track.items() if k != "random"}, excitation,
+                           solver["far_field"])
+        samples = p.integer(study, "samples", "study", low=1, high=100_000)
+        plot_sample = p.integer({"plot_sample": 0, **study}, "plot_sample", "study", low=0, high=samples - 1)
+        spans = p.integer(study, "decay_spans", "study")
+        vibration = p.boolean(study, "vibration", "study", default=False)
+        frequency = frequency_axis(cfg["frequency"])
+        n_jobs = validation.n_jobs(cfg)
+        mean_spacing = spec.mean("spacing", base.spacing)
+        uniform = support_positions(base.positions.size, mean_spacing, excitation)
+        decay_distance = spans * mean_spacing
+        positions = [np.array([decay_distance])]
+        vib = None
+        if vibration:
+            points = vibration_positions(mean_spacing, VIBRATION_SPANS, VIBRATION_PER_SPAN)
+            vib = (1, mean_spacing / VIBRATION_PER_SPAN, VIBRATION_SLEEPERS)
+            positions.append(points)
+            if uniform.size < VIBRATION_SLEEPERS:
+                raise ConfigError("track.num_supports", int(uniform.size),
+                                  f"study.vibration sums over the {VIBRATION_SLEEPERS} sleepers nearest the force: "
+                                  f"needs at least {VIBRATION_SLEEPERS} supports")
+        chosen = solver_for(base, **solver)
+        job = SampleJob(spec, base.rail, base.support_law, base.values, base.spacing, uniform, excitation,
+                        solver["far_field"], chosen, frequency, np.concatenate(positions), 0, vib)
+        if solver["far_field"] == "free":
+            reach = {"study.decay_spans": np.array([decay_distance])}
+            ReceptanceStudy._check_coverage(job.problem(uniform, job.mean_values()), reach)
+        warn_outside_validity(base.rail, frequency)
+        return RandomTrackPlan(job, samples, n_jobs, excitation, decay_distance, plot_sample)
+
+    # -------------------------------------------------------------------------------------------
+
+    def compute(self, plan: RandomTrackPlan, progress: bool = False) -> xr.Dataset:
+        """Solve every sample (in parallel over samples) and the uniform track; build the Dataset."""
+        job = plan.job
+        indices = np.arange(plan.samples)
+        jobs = effective_jobs(plan.n_jobs)
+        mean_problem = job.problem(job.uniform_positions, job.mean_values())
+        per_sample = job.solver.estimated_seconds(mean_problem, job.positions, job.frequency.size)
+        if jobs > 1 and per_sample * plan.samples < SERIAL_BELOW:
+            jobs = 1
+        count = min(plan.samples, jobs if jobs == 1 else 10 * jobs)  # about ten chunks per worker: progress
+        bounds = [i * plan.samples // count for i in range(count + 1)]
+        chunks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        label = f"random track: {job.rail.name} on {job.uniform_positions.size} supports"
+        parts = map_chunks(functools.partial(solve_samples, job), indices, chunks, jobs, progress,
+                           description=label, unit="samples")
+        results = [r for part in parts for r in part]
+        uniform = solve_layout(job, job.uniform_positions, _broadcast(job.mean_values(), job.uniform_positions.size))
+        return self._dataset(plan, results, uniform)
+
+    def _dataset(self, plan: RandomTrackPlan, results: list[SampleResult], uniform: SampleResult) -> xr.Dataset:
+        job = plan.job
+        f = job.frequency
+        count = len(results)
+        alpha = np.stack([r.point for r in results])  # (S, F)
+        decay = np.stack([level_decay_rate(r.point, r.decay_transfer, plan.decay_distance) for r in results])
+        uniform_decay = level_decay_rate(uniform.point, uniform.decay_transfer, plan.decay_distance)
+        ds = xr.Dataset(coords={
+            "frequency": data_array(f, ("frequency",), "Hz", "frequency"),
+            "sample": data_array(np.arange(count), ("sample",), "1", "random track sample index"),
+            "support": data_array(np.arange(job.uniform_positions.size), ("support",), "1",
+                                  "support index (from the left)"),
+        })
+        dims = ("sample", "frequency")
+        ds["receptance"] = data_array(alpha, dims, "m/N", "point receptance of each random track")
+        ds["decay_rate"] = data_array(decay, dims, "dB/m", f"decay rate over {plan.decay_distance:g} m, each track")
+        ds["support_position"] = data_array(np.stack([r.positions for r in results]), ("sample", "support"), "m",
+                                            "support position from the excitation point")
+        for field, units, name in (("pad_stiffness", "N/m", "pad stiffness"), ("sleeper_mass", "kg", "sleeper mass"),
+                                   ("ballast_stiffness", "N/m", "ballast stiffness")):
+            values = np.stack([np.broadcast_to(getattr(r.values, field), (job.uniform_positions.size,)) for r in results])
+            ds[field] = data_array(values, ("sample", "support"), units, f"{name} per support")
+        self._statistics(ds, "receptance_level", level_db(alpha), "dB re 1 m/N", "point receptance level")
+        square = np.abs(alpha) ** 2
+        ds["receptance_mean_square"] = data_array(square.mean(axis=0), ("frequency",), "m^2/N^2",
+                                                  "mean of |receptance|^2 over samples")
+        ds["receptance_mean_square_sem"] = data_array(_sem(square), ("frequency",), "m^2/N^2",
+                                                      "Monte Carlo standard error of the mean of |receptance|^2")
+        self._statistics(ds, "receptance_phase", np.degrees(np.angle(alpha)), "deg", "point receptance phase")
+        self._statistics(ds, "decay_rate", decay, "dB/m", "decay rate")
+        running = np.cumsum(level_db(alpha), axis=0) / np.arange(1, count + 1)[:, None]
+        ds["receptance_level_running_mean"] = data_array(
+            running, dims, "dB re 1 m/N", "mean point receptance level over samples 0..k (convergence in the count)")
+        ds["uniform_receptance"] = data_array(uniform.point, ("frequency",), "m/N",
+                                              "point receptance of the uniform (mean) track")
+        ds["uniform_decay_rate"] = data_array(uniform_decay, ("frequency",), "dB/m",
+                                              "decay rate of the uniform (mean) track")
+        centre, lower, upper = third_octave_bands(f[0], f[-1])
+        banded = band_average(f, np.stack([square.mean(axis=0), np.abs(uniform.point) ** 2]), lower, upper)
+        keep = np.isfinite(banded).all(axis=0)
+        ds.coords["band"] = data_array(centre[keep], ("band",), "Hz", "one-third-octave band centre frequency (exact)")
+        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre[keep]], ("band",), "Hz", "nominal band")
+        ds["receptance_band_level"] = data_array(10 * np.log10(banded[0, keep]), ("band",), "dB re 1 m^2/N^2",
+                                                 "one-third-octave level of the mean |receptance|^2")
+        ds["uniform_receptance_band_level"] = data_array(10 * np.log10(banded[1, keep]), ("band",), "dB re 1 m^2/N^2",
+                                                         "one-third-octave level of the uniform track's |receptance|^2")
+        if job.vibration is not None:
+            self._add_vibration(ds, results, uniform, lower[keep], upper[keep])
+        ds.attrs.update(self._attrs(plan, count))
+        return ds
+
+    @staticmethod
+    def _statistics(ds: xr.Dataset, name: str, values: NDArray, units: str, what: str) -> None:
+        """``<name>_mean``, ``_std`` and ``_sem`` (Monte Carlo standard error of the mean) over samples."""
+        ds[f"{name}_mean"] = data_array(values.mean(axis=0), ("frequency",), units, f"mean {what} over samples")
+        ds[f"{name}_std"] = data_array(values.std(axis=0, ddof=1) if values.shape[0] > 1 else np.zeros(values.shape[1]),
+                                       ("frequency",), units, f"standard deviation of the {what} over samples")
+        ds[f"{name}_sem"] = data_array(_sem(values), ("frequency",), units,
+                                       f"Monte Carlo standard error of the mean {what}")
+
+    def _add_vibration(self, ds: xr.Dataset, results: list[SampleResult], uniform: SampleResult,
+                       lower: NDArray, upper: NDArray) -> None:
+        f = ds["frequency"].values
+        for kind, units, what in (("rail", "m^3/(s^2 N^2)", "sum |v|^2 dz over 39 spans (eq. 5.8)"),
+                                  ("sleeper", "m^2/(s^2 N^2)", "sum |v_s|^2 over 40 sleepers")):
+            values = np.stack([getattr(r, f"{kind}_vibration") for r in results])
+            ds[f"{kind}_vibration"] = data_array(values, ("sample", "frequency"), units, f"{kind} {what} per unit force")
+            self._statistics(ds, f"{kind}_vibration_level", 10 * np.log10(values), f"dB re 1 {units}",
+                             f"{kind} vibration level per unit force")
+            base = getattr(uniform, f"{kind}_vibration")
+            ds[f"uniform_{kind}_vibration"] = data_array(base, ("frequency",), units,
+                                                         f"uniform track: {kind} {what} per unit force")
+            banded = band_average(f, np.stack([values.mean(axis=0), base]), lower, upper)
+            ds[f"{kind}_vibration_band_level"] = data_array(10 * np.log10(banded[0]), ("band",), f"dB re 1 {units}",
+                                                            f"one-third-octave level of the mean {kind} vibration")
+            ds[f"uniform_{kind}_vibration_band_level"] = data_array(
+                10 * np.log10(banded[1]), ("band",), f"dB re 1 {units}",
+                f"one-third-octave level of the uniform track's {kind} vibration")
+
+    def _attrs(self, plan: RandomTrackPlan, count: int) -> dict[str, Any]:
+        job, spec = plan.job, plan.job.spec
+        attrs: dict[str, Any] = {
+            "study": self.name, "rail_model": job.rail.name, "support": "discrete", "excitation": plan.excitation,
+            "num_supports": int(job.uniform_positions.size), "spacing": float(job.mean_spacing()),
+            "decay_distance": float(plan.decay_distance), "samples": int(count), "seed": int(spec.seed),
+            "sampling_method": spec.method, "plot_sample": int(plan.plot_sample), "far_field": job.far_field,
+            "solver": type(job.solver).__name__,
+        }
+        if spec.method == "table":
+            attrs["table_size"] = int(spec.table_size)
+        for variable in spec.variables:
+            attrs[f"random_{variable.name}"] = variable.label
+        if job.far_field == "periodic":
+            attrs["far_field_track"] = (f"mean uniform track: spacing {job.mean_spacing():g} m, mean support values, "
+                                        "from one mean spacing beyond each outermost random support")
+        return attrs
+
+    # -------------------------------------------------------------------------------------------
+
+    def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        """Mean vs uniform: pinned-pinned prominence, 1 kHz band levels; mean decay rates (finite only)."""
+        f = dataset["frequency"].values
+        uniform = level_db(dataset["uniform_receptance"].values)
+        mean = 10 * np.log10(dataset["receptance_mean_square"].values)
+        peak = _uniform_peak(f, uniform)
+        metrics: dict[str, float] = {"uniform_pinned_pinned_frequency": peak}
+        _, metrics["uniform_pinned_pinned_prominence"] = pinned_pinned_prominence(f, uniform, peak)
+        metrics["mean_pinned_pinned_frequency"], metrics["mean_pinned_pinned_prominence"] = (
+            pinned_pinned_prominence(f, mean, peak))
+        labels = list(dataset["band_label"].values) if "band_label" in dataset.coords else []
+        if SUMMARY_BAND in labels:
+            i = labels.index(SUMMARY_BAND)
+            metrics["mean_level_1000Hz"] = float(dataset["receptance_band_level"].values[i])
+            metrics["uniform_level_1000Hz"] = float(dataset["uniform_receptance_band_level"].values[i])
+            metrics["level_difference_1000Hz"] = metrics["mean_level_1000Hz"] - metrics["uniform_level_1000Hz"]
+            for kind in ("rail", "sleeper"):
+                if f"{kind}_vibration_band_level" in dataset:
+                    metrics[f"{kind}_vibration_difference_1000Hz"] = float(
+                        dataset[f"{kind}_vibration_band_level"].values[i]
+                        - dataset[f"uniform_{kind}_vibration_band_level"].values[i])
+        metrics["mean_decay_rate"] = float(np.nanmean(dataset["decay_rate_mean"].values))
+        metrics["uniform_mean_decay_rate"] = float(np.nanmean(dataset["uniform_decay_rate"].values))
+        return {k: v for k, v in metrics.items() if np.isfinite(v)}
+
+    @staticmethod
+    def plot(ds: xr.Dataset, path: str | Path) -> Path:
+        """Like thesis Figs 5.6-5.11: mean +- std with the uniform track; the plotted sample beside it."""
+        from railfw.plotting import DPI, new_figure
+
+        vibration = "rail_vibration" in ds
+        fig, axes = new_figure(6 if vibration else 4)
+        f = ds["frequency"].values
+        k = int(ds.attrs.get("plot_sample", 0))
+
+        def band(ax, name, uniform, ylabel, scale="linear"):
+            mean, std = ds[f"{name}_mean"].values, ds[f"{name}_std"].values
+            ax.plot(f, mean, color="k", lw=1.1, label="mean")
+            ax.plot(f, mean + std, color="k", lw=0.7, ls=":", label="mean +- std")
+            ax.plot(f, mean - std, color="k", lw=0.7, ls=":")
+            if uniform is not None:
+                ax.plot(f, uniform, color="C3", lw=0.8, ls="--", label="uniform track")
+            ax.set_yscale(scale)
+            ax.set_ylabel(ylabel, fontsize=8)
+            ax.legend(fontsize=7)
+
+        band(axes[0], "receptance_level", level_db(ds["uniform_receptance"].values), "level (dB re 1 m/N)")
+        band(axes[1], "decay_rate", ds["uniform_decay_rate"].values, "decay (dB/m)", "log")
+        band(axes[2], "receptance_phase", np.degrees(np.angle(ds["uniform_receptance"].values)), "phase (deg)")
+        axes[3].plot(f, level_db(ds["receptance"].isel(sample=k).values), color="k", lw=0.9, label=f"sample {k}")
+        axes[3].plot(f, level_db(ds["uniform_receptance"].values), color="C3", lw=0.8, ls="--", label="uniform track")
+        axes[3].set_ylabel("level (dB re 1 m/N)", fontsize=8)
+        axes[3].legend(fontsize=7)
+        if vibration:
+            for ax, kind in zip(axes[4:], ("rail", "sleeper"), strict=True):
+                band(ax, f"{kind}_vibration_level", 10 * np.log10(ds[f"uniform_{kind}_vibration"].values),
+                     f"{kind} (dB, per N^2)")
+        for ax in axes:
+            ax.grid(True, which="both", alpha=0.3)
+        axes[-1].set_xlabel("frequency (Hz)")
+        variables = "; ".join(f"{k.removeprefix('random_')}: {v}" for k, v in ds.attrs.items() if k.startswith("random_"))
+        fig.suptitle(f"{ds.attrs.get('samples')} random tracks, {ds.attrs.get('num_supports')} supports, "
+                     f"{ds.attrs.get('excitation')}; {variables}", fontsize=8)
+        path = Path(path)
+        fig.savefig(path, dpi=DPI)
+        return path
+
+
+def _sem(values: NDArray) -> NDArray:
+    """Standard error of the mean over axis 0 (zero for a single sample)."""
+    n = values.shape[0]
+    return values.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.zeros(values.shape[1:])
+
+
+def _broadcast(values, count: int):
+    """Per-support values (count 1) repeated for ``count`` supports."""
+    from railfw.interfaces import SupportValues
+
+    return SupportValues(*(np.broadcast_to(np.asarray(v).reshape(-1)[:1], (count,)).copy()
+                           for v in values.__dict__.values()))
+
