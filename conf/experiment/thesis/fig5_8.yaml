@@ -1,0 +1,25 @@
+# @package _global_
+# Thesis Fig. 5.8: random sleeper spacing on [0.3, 0.9] m and ballast factor on [0, 2] (both the
+# 2 sin^2 distribution), excitation at mid-span: mean +- std of level and decay rate, one random
+# sample beside the track with constant spacing and ballast stiffness.
+# As the thesis: Timoshenko rail of ch. 5, N = 80 supports, 100 samples, 50-1500 Hz, free far field.
+defaults:
+  - override /rail: ch5_timoshenko
+  - override /track: ch5_ballasted
+  - override /study: random_track
+track:
+  num_supports: 80
+  random:
+    spacing: [0.3, 0.9]
+    ballast_factor: [0.0, 2.0]
+study:
+  excitation: midspan
+  samples: 100
+  decay_spans: 25
+  plot_sample: 0
+frequency:
+  start: 50.0
+  stop: 1500.0
+  num: 1451
+solver:
+  far_field: free
