@@ -39,6 +39,8 @@ FAST = {
     "fig3_10": ("frequency.num=991",),
     "fig3_12": ("frequency.num=991",),
     "fig3_13": ("frequency.num=991",),
+    # random track (ch. 5): 10 Hz and 4 of the 100 samples (tests/test_random_track.py has the numbers)
+    **{f"fig5_{n}": ("frequency.num=146", "study.samples=4") for n in range(6, 12)},
 }
 
 
@@ -62,7 +64,7 @@ def test_the_issue_presets_exist():
 @pytest.mark.parametrize("name", PRESETS)
 def test_preset_composes_and_runs(name):
     cfg = railfw.compose([f"+experiment=thesis/{name}"])
-    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison")
+    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison", "random_track")
     ds = _study(name)
     validate_dataset(ds)
     assert ds.attrs["study"] == cfg.study.name and ds.sizes["frequency"] > 100
