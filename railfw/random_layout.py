@@ -30,7 +30,7 @@ from railfw.layout import is_regular, with_mean_far_field
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 from railfw.sweep import frequency_chunks
 
-__all__ = ["Variable", "RandomSpec", "random_spec", "SampleJob", "SampleResult", "solve_samples", "METHODS"]
+__all__ = ["Variable", "RandomSpec", "random_spec", "sampling_settings", "SampleJob", "SampleResult", "solve_samples", "METHODS"]
 
 METHODS = ("inverse_cdf", "table")
 #: random factor -> the SupportValues field it multiplies
@@ -157,13 +157,20 @@ def random_spec(track: Mapping[str, Any], seed: int) -> RandomSpec:
     if not variables:
         raise ConfigError("track.random.spacing", None, "no random variable set: give track.random.spacing=[lo,hi] "
                           "and/or track.random.ballast_factor (pad_factor, mass_factor)")
+    method, size = sampling_settings(node)
+    return RandomSpec(variables, method, size, int(seed))
+
+
+def sampling_settings(node: Mapping[str, Any]) -> tuple[str, int]:
+    """``track.random.method`` (default inverse_cdf) and ``track.random.table_size`` (default 100), checked."""
     method = node.get("method") or "inverse_cdf"
     if method not in METHODS:
         raise ConfigError("track.random.method", method, f"must be one of {', '.join(METHODS)}")
-    size = node.get("table_size", 100)
+    size = node.get("table_size")
+    size = 100 if size is None else size
     if isinstance(size, bool) or not isinstance(size, int) or not 2 <= size <= 10**7:
         raise ConfigError("track.random.table_size", size, "must be an integer from 2 to 10^7")
-    return RandomSpec(variables, str(method), int(size), int(seed))
+    return str(method), int(size)
 
 
 # -----------------------------------------------------------------------------------------------

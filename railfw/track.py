@@ -122,6 +122,9 @@ def check_not_random(track_node: Mapping[str, Any], reader: str = "this study") 
         if node.get(key) is not None:
             raise ConfigError(f"track.random.{key}", node.get(key),
                               f"is read only by study=random_track, not by {reader}; drop it or set study=random_track")
+    from railfw.random_layout import sampling_settings
+
+    sampling_settings(node)  # checked even where unused
 
 
 def _layout(track_node: Mapping[str, Any], kind: str, spacing: float, count: int, excitation: str,

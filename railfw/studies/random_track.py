@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw import validation
 from railfw import vehicle as vehicle_config
-from railfw.analysis import level_db
+from railfw.analysis import find_peaks, level_db
 from railfw.errors import ConfigError
 from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study
@@ -88,9 +88,9 @@ def pinned_pinned_prominence(frequency: NDArray, level: NDArray, peak: float) ->
 
 
 def _uniform_peak(frequency: NDArray, level: NDArray) -> float:
-    """The uniform track's pinned-pinned frequency: its highest level above 600 Hz (Hz), NaN if none."""
-    high = frequency >= 600.0
-    return float(frequency[high][np.argmax(level[high])]) if high.any() else float("nan")
+    """The uniform track's pinned-pinned frequency: its highest peak (>= 1 dB prominence) above 600 Hz; NaN if none."""
+    found = [i for i in find_peaks(level, 1.0) if frequency[i] >= 600.0]
+    return float(frequency[max(found, key=lambda i: level[i])]) if found else float("nan")
 
 
 class RandomTrackStudy(Study):
