@@ -32,7 +32,7 @@ __all__ = [
 ]
 
 LAYOUTS = ("uniform", "explicit", "file")
-#: optional layout-file column -> (SupportValues field, config key whose limits apply)
+#: optional layout-file column (a SupportValues field) -> the config key whose limits apply
 COLUMNS: dict[str, str] = {
     "pad_stiffness": "track.pad.stiffness",
     "pad_loss_factor": "track.pad.loss_factor",
@@ -98,7 +98,8 @@ def explicit_positions(track: Mapping[str, Any]) -> NDArray[np.float64]:
     """``track.positions``: a flat list of numbers, m from the excitation, checked by :func:`check_positions`."""
     raw = track.get("positions")
     if isinstance(raw, str | bytes) or not isinstance(raw, list | tuple):
-        raise ConfigError("track.positions", raw, "must be a list of support positions in m, e.g. [-0.9, -0.3, 0.3, 0.9]")
+        raise ConfigError("track.positions", raw,
+                          "must be a list of support positions in m, e.g. [-0.9, -0.3, 0.3, 0.9]")
     if any(isinstance(v, bool) or not isinstance(v, int | float) for v in raw):
         raise ConfigError("track.positions", list(raw), "must be a flat list of numbers (positions in m)")
     return check_positions(np.asarray(raw, dtype=float), "track.positions")
@@ -112,7 +113,8 @@ def check_column(name: str, values: NDArray, key: str, lines: list[int]) -> NDAr
             raise ConfigError(key, "<file>", f"line {lines[i]}: {name} {v} is not a finite number")
         stiffness = name.endswith("stiffness")
         if v < 0 or (stiffness and v == 0):
-            raise ConfigError(key, "<file>", f"line {lines[i]}: {name} {v:g} must be {'positive' if stiffness else 'non-negative'}")
+            sign = "positive" if stiffness else "non-negative"
+            raise ConfigError(key, "<file>", f"line {lines[i]}: {name} {v:g} must be {sign}")
         if limit.reject and not limit.reject[0] <= v <= limit.reject[1]:
             raise ConfigError(key, "<file>",
                               f"line {lines[i]}: {name} {v:g} outside the plausible range (between "
@@ -153,7 +155,8 @@ def read_layout_file(path: str | Path, key: str = "track.layout_file") -> tuple[
     data = np.asarray(table, dtype=float).reshape(len(table), len(names))
     try:
         positions = check_positions(data[:, names.index("position")], key, lines)
-        columns = {name: check_column(name, data[:, j], key, lines) for j, name in enumerate(names) if name != "position"}
+        columns = {name: check_column(name, data[:, j], key, lines)
+                   for j, name in enumerate(names) if name != "position"}
     except ConfigError as error:
         raise ConfigError(key, str(path), error.expected) from None
     return positions, columns

@@ -30,7 +30,10 @@ from railfw.layout import is_regular, with_mean_far_field
 from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
 from railfw.sweep import frequency_chunks
 
-__all__ = ["Variable", "RandomSpec", "random_spec", "sampling_settings", "SampleJob", "SampleResult", "solve_samples", "METHODS"]
+__all__ = [
+    "Variable", "RandomSpec", "random_spec", "sampling_settings", "SampleJob", "SampleResult", "solve_layout",
+    "solve_samples", "METHODS",
+]
 
 METHODS = ("inverse_cdf", "table")
 #: random factor -> the SupportValues field it multiplies
@@ -138,8 +141,8 @@ def _variable(name: str, raw: Any) -> Variable | None:
                                   f"{reject[0]:g} and {reject[1]:g} m); values are SI units")
     else:
         if lo < 0 or (name == "pad_factor" and not lo > 0):
-            raise ConfigError(key, raw, f"a {name.replace('_', ' ')} must be {'positive' if name == 'pad_factor' else 'non-negative'}"
-                              f" (its distribution reaches {lo:g})")
+            sign = "positive" if name == "pad_factor" else "non-negative"
+            raise ConfigError(key, raw, f"a {name.replace('_', ' ')} must be {sign} (its distribution reaches {lo:g})")
         for bound in (lo, hi):
             if math.isfinite(bound):
                 plausibility.check(key, bound)
@@ -257,7 +260,8 @@ def solve_layout(job: SampleJob, positions: NDArray, values: SupportValues) -> S
         first, dz, sleepers = job.vibration
         rail = rail_vibration_sum(omega, response.transfer[:, first:], dz)
         order = np.argsort(np.abs(problem.positions), kind="stable")[:sleepers]
-        chosen = SupportValues(*(np.broadcast_to(v, problem.positions.shape)[order] for v in problem.values.__dict__.values()))
+        chosen = SupportValues(*(np.broadcast_to(v, problem.positions.shape)[order]
+                                 for v in problem.values.__dict__.values()))
         ratio = problem.support_law.sleeper_transfer(omega, chosen, problem.rail.support_ports())  # (F, S, p)
         displacement = np.einsum("fsp,fsp->fs", ratio, response.port_displacement[:, order])
         sleeper = sleeper_vibration_sum(omega, displacement)

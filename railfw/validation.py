@@ -21,7 +21,7 @@ from railfw import params as p
 from railfw import registry
 from railfw.errors import ConfigError
 from railfw.frequency import FREQUENCY_KEYS
-from railfw.track import TRACK_KEYS
+from railfw.track import TRACK_KEYS, check_not_random
 from railfw.vehicle import VEHICLE_KEYS
 
 __all__ = [
@@ -158,6 +158,8 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
     for name, (keys, reader) in nodes.items():
         if keys is not None:
             _check(plain.get(name), name, keys, reader, everything)
+    if not getattr(study_cls, "reads_random_track", False) and isinstance(track, Mapping):
+        check_not_random(track, f"study={study_cls.name}")  # track.random.* would be ignored
     for name in ("solver", "tracking", "paths", "vehicle"):
         if plain.get(name) is not None and not isinstance(plain[name], Mapping):
             raise ConfigError(name, plain[name], f"must be a config node (keys: {', '.join(nodes[name][0] or ())})")

@@ -62,7 +62,8 @@ def test_file_layout_round_trip(tmp_path):
     ds = railfw.run_study(cfg)
     # the same track written back out and read in gives the same numbers
     again = _write(tmp_path / "again.csv", "ballast_stiffness,position",
-                   [f"{float(b)!r},{float(a)!r}" for a, b in zip(problem.positions, problem.values.ballast_stiffness, strict=True)])
+                   [f"{float(b)!r},{float(a)!r}"
+                    for a, b in zip(problem.positions, problem.values.ballast_stiffness, strict=True)])
     ds2 = _run("track.layout=file", f"track.layout_file={again}", "solver.far_field=free")
     np.testing.assert_array_equal(ds["receptance"].values, ds2["receptance"].values)
 
@@ -72,7 +73,8 @@ def test_irregular_layout_far_field_is_the_mean_track(tmp_path):
     rng = np.random.default_rng(5)
     z = np.sort(support_positions(20, 0.6, "midspan") + rng.uniform(-0.15, 0.15, 20))
     kb = 151e6 * rng.uniform(0.5, 1.5, 20)
-    path = _write(tmp_path / "l.csv", "position,ballast_stiffness", [f"{float(a)!r},{float(b)!r}" for a, b in zip(z, kb, strict=True)])
+    path = _write(tmp_path / "l.csv", "position,ballast_stiffness",
+                  [f"{float(a)!r},{float(b)!r}" for a, b in zip(z, kb, strict=True)])
     cfg = railfw.compose([*FAST, "track.layout=file", f"track.layout_file={path}"])
     periodic = build_track(cfg.rail, cfg.track, "midspan", "periodic")
     d = (z[-1] - z[0]) / 19
@@ -84,9 +86,9 @@ def test_irregular_layout_far_field_is_the_mean_track(tmp_path):
     left, right = z[0] - d * np.arange(extra, 0, -1), z[-1] + d * np.arange(1, extra + 1)
     mean = free.values.mean()
     long_z = np.concatenate([left, z, right])
+    pairs = zip(free.values.__dict__.values(), mean.__dict__.values(), strict=True)
     long_values = type(free.values)(*(np.concatenate([np.full(extra, m[0]), np.broadcast_to(v, z.shape),
-                                                      np.full(extra, m[0])])
-                                      for v, m in zip(free.values.__dict__.values(), mean.__dict__.values(), strict=True)))
+                                                      np.full(extra, m[0])]) for v, m in pairs))
     long = type(free)(free.rail, free.support_law, long_values, long_z, "discrete", d)
     omega = 2 * np.pi * np.array([300.0, 800.0, 1050.0, 1500.0])
     x = np.array([0.0, 3.0, 7.5])
@@ -107,7 +109,8 @@ BAD_FILES = {
     "nan": ("position", ["-0.3", "nan", "0.9"], "line 3: position nan is not a finite number"),
     "missing column": ("z,ballast_stiffness", ["-0.3,1e8", "0.3,1e8"], "missing column position"),
     "unknown column": ("position,stiffness", ["-0.3,1e8", "0.3,1e8"], "unknown column stiffness"),
-    "negative stiffness": ("position,ballast_stiffness", ["-0.3,1e8", "0.3,-1e8"], "line 3: ballast_stiffness -1e+08 must be positive"),
+    "negative stiffness": ("position,ballast_stiffness", ["-0.3,1e8", "0.3,-1e8"],
+                           "line 3: ballast_stiffness -1e+08 must be positive"),
     "stiffness nan": ("position,pad_stiffness", ["-0.3,1e8", "0.3,nan"], "line 3: pad_stiffness nan"),
     "short row": ("position,ballast_stiffness", ["-0.3,1e8", "0.3"], "line 3: 1 values for 2 columns"),
     "not a number": ("position", ["-0.3", "x"], "line 3: not a number"),
@@ -161,3 +164,22 @@ def test_random_keys_are_refused_outside_the_random_study():
     with pytest.raises(ConfigError, match="study=random_track") as info:
         _run("track.random.spacing=[0.3,0.9]")
     assert info.value.key == "track.random.spacing"
+
+
+def test_other_studies_on_irregular_layouts():
+    z = support_positions(40, 0.6, "midspan") + 0.05 * np.sin(np.arange(40))
+    layout = ("track.layout=explicit", f"track.positions={_list(z)}")
+    loaded = _run(*layout, "vehicle=single_75kN")  # the loaded track on an irregular layout
+    np.testing.assert_allclose(loaded["support_position"].values[1:-1], z, rtol=0, atol=0)  # + 2 mean-track supports
+    assert loaded.sizes["support"] == 42 and np.all(np.isfinite(loaded["receptance"].values))
+    assert loaded["pad_stiffness"].values.max() > 2 * loaded["pad_stiffness"].values.min()
+    both = railfw.run_study(railfw.compose(["study=excitation_comparison", *FAST, *layout]))
+    assert both.sizes["excitation"] == 2
+    with pytest.raises(ConfigError) as info:
+        railfw.run_study(railfw.compose(["study=preload", "vehicle=single_75kN", *layout]))
+    assert info.value.key == "track.layout"
+    for study in ("preload", "dispersion"):
+        with pytest.raises(ConfigError, match="study=random_track") as info:
+            railfw.run_study(railfw.compose([f"study={study}", "vehicle=single_75kN", "frequency.num=5",
+                                             "track.random.ballast_factor=[0.5,1.5]"]))
+        assert info.value.key == "track.random.ballast_factor"

@@ -65,8 +65,9 @@ def test_registered_and_dataset_schema():
 def test_zero_width_intervals_are_the_deterministic_track(far_field):
     ds = _run("track.random.spacing=[0.6,0.6]", "track.random.ballast_factor=[1,1]", "study.samples=2",
               f"solver.far_field={far_field}", "study.decay_spans=5")
-    single = railfw.run_study(railfw.compose(["n_jobs=1", "track.num_supports=40", "frequency.num=30", "study.tdr=false",
-                                              f"solver.far_field={far_field}", "study.decay_spans=5"]))
+    single = railfw.run_study(railfw.compose(["n_jobs=1", "track.num_supports=40", "frequency.num=30",
+                                              "study.tdr=false", f"solver.far_field={far_field}",
+                                              "study.decay_spans=5"]))
     for k in range(2):  # the layouts agree to the round-off of cumulated spacings
         a, b = ds["receptance"].isel(sample=k).values, single["receptance"].values
         assert np.max(np.abs(a - b) / np.abs(b)) <= 1e-12

@@ -34,6 +34,7 @@ from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS
 from railfw.kernels.static_beam import SupportPreloads, support_preloads
+from railfw.layout import layout_kind
 from railfw.preload import PreloadSettings, preload_settings
 from railfw.results import data_array
 from railfw.track import EXCITATIONS
@@ -90,6 +91,9 @@ class PreloadStudy(Study):
             raise ConfigError("vehicle.wheel_loads", [], "the preload study needs wheels, e.g. vehicle=single_75kN "
                               "or vehicle.wheel_positions=[0.0] vehicle.wheel_loads=[75e3]")
         settings = preload_settings(track)
+        if layout_kind(track) != "uniform":
+            raise ConfigError("track.layout", track.get("layout"), "the preload study lays out uniform supports "
+                              "(study.excitations); for an irregular layout run study=receptance with vehicle.*")
         spacing = p.positive(track, "spacing", "track")
         excitations = _names(study, "excitations", EXCITATIONS, ["sleeper"])
         classes = _names(study, "ballast_classes", tuple(BALLAST_STATIC_FACTORS), [settings.ballast])

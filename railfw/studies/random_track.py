@@ -98,7 +98,11 @@ class RandomTrackStudy(Study):
 
     name: ClassVar[str] = "random_track"
     description: ClassVar[str] = "Monte Carlo statistics over random sleeper spacing and support values (ch. 5)"
-    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "samples", "decay_spans", "plot_sample", "vibration")
+    config_keys: ClassVar[tuple[str, ...]] = (
+        "name", "excitation", "samples", "decay_spans", "plot_sample", "vibration",
+    )
+    #: reads ``track.random.*`` (other studies refuse it, :func:`railfw.validation.validate_keys`)
+    reads_random_track: ClassVar[bool] = True
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
         return self.compute(self.prepare(cfg), progress)
@@ -110,7 +114,8 @@ class RandomTrackStudy(Study):
         excitation = str(study.get("excitation"))
         kind = layout_kind(track)
         if kind != "uniform":
-            raise ConfigError("track.layout", kind, "the random_track study draws its own layouts: use track.layout=uniform")
+            raise ConfigError("track.layout", kind,
+                              "the random_track study draws its own layouts: use track.layout=uniform")
         if p.choice(track, "support", ("discrete", "continuous"), "track") != "discrete":
             raise ConfigError("track.support", track.get("support"), "a random track has discrete supports")
         if vehicle_config.wheels(cfg).loaded:
@@ -189,7 +194,8 @@ class RandomTrackStudy(Study):
                                             "support position from the excitation point")
         for field, units, name in (("pad_stiffness", "N/m", "pad stiffness"), ("sleeper_mass", "kg", "sleeper mass"),
                                    ("ballast_stiffness", "N/m", "ballast stiffness")):
-            values = np.stack([np.broadcast_to(getattr(r.values, field), (job.uniform_positions.size,)) for r in results])
+            size = job.uniform_positions.size
+            values = np.stack([np.broadcast_to(getattr(r.values, field), (size,)) for r in results])
             ds[field] = data_array(values, ("sample", "support"), units, f"{name} per support")
         self._statistics(ds, "receptance_level", level_db(alpha), "dB re 1 m/N", "point receptance level")
         square = np.abs(alpha) ** 2
@@ -235,7 +241,8 @@ class RandomTrackStudy(Study):
         for kind, units, what in (("rail", "m^3/(s^2 N^2)", "sum |v|^2 dz over 39 spans (eq. 5.8)"),
                                   ("sleeper", "m^2/(s^2 N^2)", "sum |v_s|^2 over 40 sleepers")):
             values = np.stack([getattr(r, f"{kind}_vibration") for r in results])
-            ds[f"{kind}_vibration"] = data_array(values, ("sample", "frequency"), units, f"{kind} {what} per unit force")
+            ds[f"{kind}_vibration"] = data_array(values, ("sample", "frequency"), units,
+                                                 f"{kind} {what} per unit force")
             self._statistics(ds, f"{kind}_vibration_level", 10 * np.log10(values), f"dB re 1 {units}",
                              f"{kind} vibration level per unit force")
             base = getattr(uniform, f"{kind}_vibration")
@@ -328,7 +335,8 @@ class RandomTrackStudy(Study):
         for ax in axes:
             ax.grid(True, which="both", alpha=0.3)
         axes[-1].set_xlabel("frequency (Hz)")
-        variables = "; ".join(f"{k.removeprefix('random_')}: {v}" for k, v in ds.attrs.items() if k.startswith("random_"))
+        variables = "; ".join(f"{k.removeprefix('random_')}: {v}" for k, v in ds.attrs.items()
+                              if k.startswith("random_"))
         fig.suptitle(f"{ds.attrs.get('samples')} random tracks, {ds.attrs.get('num_supports')} supports, "
                      f"{ds.attrs.get('excitation')}; {variables}", fontsize=8)
         path = Path(path)
