@@ -160,9 +160,10 @@ BAD = [
     (["track.random.ballast_factor=[0,50]"], "track.random.ballast_factor", "plausible range"),
     ([], "track.random.spacing", "no random variable set"),
     (["track.random.spacing=[0.3,0.9]", "track.random.method=lookup"], "track.random.method", "inverse_cdf, table"),
-    (["track.random.spacing=[0.3,0.9]", "study.samples=0"], "study.samples", ""),
-    (["track.random.spacing=[0.3,0.9]", "study.samples=5", "study.plot_sample=5"], "study.plot_sample", ""),
-    (["track.random.spacing=[0.3,0.9]", "track.layout=explicit", "track.positions=[-0.3,0.3]"], "track.layout", ""),
+    (["track.random.spacing=[0.3,0.9]", "study.samples=0"], "study.samples", "between 1 and 100000"),
+    (["track.random.spacing=[0.3,0.9]", "study.samples=5", "study.plot_sample=5"], "study.plot_sample", "between 0 and 4"),
+    (["track.random.spacing=[0.3,0.9]", "track.layout=explicit", "track.positions=[-0.3,0.3]"], "track.layout",
+     "draws its own layouts"),
     (["track.random.spacing=[0.3,0.9]", "track.num_supports=20", "solver.far_field=free"], "track.num_supports",
      "too few supports"),
     (["track.random.spacing=[0.3,0.9]", "vehicle=single_75kN"], "vehicle.wheel_positions", "unloaded"),
@@ -175,3 +176,15 @@ def test_bad_random_input_is_refused_before_computing(overrides, key, message):
     with pytest.raises(ConfigError, match=message) as info:
         RandomTrackStudy().prepare(cfg)
     assert info.value.key == key
+
+
+def test_plot_and_result_file_round_trip(tmp_path):
+    from railfw.plotting import plot_result
+    from railfw.results import open_result, save_result
+
+    ds = _run(*RANDOM, "study.samples=5", "study.vibration=true")
+    path = plot_result(ds, tmp_path / "result.png")
+    assert path.stat().st_size > 20_000
+    back = open_result(save_result(ds, tmp_path / "result.nc"))
+    np.testing.assert_array_equal(back["receptance"].values, ds["receptance"].values)
+    assert back.attrs["random_ballast_factor"] == "2 sin^2 on [0, 2]"
