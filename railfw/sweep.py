@@ -103,7 +103,8 @@ class _Progress:
         if bar and total and sys.stderr.isatty():
             from tqdm.auto import tqdm
 
-            self.bar = tqdm(total=total, desc=description, unit=unit[:4], leave=False)
+            short = {"frequencies": "freq"}.get(unit, unit.removesuffix("s"))
+            self.bar = tqdm(total=total, desc=description, unit=short, leave=False)
 
     def update(self, count: int) -> None:
         self.done += count

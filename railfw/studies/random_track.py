@@ -160,8 +160,8 @@ class RandomTrackStudy(Study):
         job = plan.job
         indices = np.arange(plan.samples)
         jobs = effective_jobs(plan.n_jobs)
-        mean_problem = job.problem(job.uniform_positions, job.mean_values())
-        per_sample = job.solver.estimated_seconds(mean_problem, job.positions, job.frequency.size)
+        first = job.problem(*job.layout(0))  # an irregular track: the uniform one has a fast path
+        per_sample = job.solver.estimated_seconds(first, job.positions, job.frequency.size)
         if jobs > 1 and per_sample * plan.samples < SERIAL_BELOW:
             jobs = 1
         count = min(plan.samples, jobs if jobs == 1 else 10 * jobs)  # about ten chunks per worker: progress
