@@ -2,7 +2,7 @@
 
 Thesis numbers (ch. 5.4, N = 80, 100 samples, spacing on [0.3, 0.9] m, ballast factor on [0, 2],
 1 Hz grid, free far field; measured with the fig5_8 / fig5_11 presets): uniform pinned-pinned peak
-1044 Hz, prominence 9.05 dB (peak over the level half an octave either side), mean |alpha|^2 0.37 dB;
+1044 Hz, prominence 9.05 dB (peak over the level half an octave either side), mean |alpha|^2 0.59 dB;
 1 kHz one-third-octave level of the mean |alpha|^2 1.85 dB below the uniform track, of the rail
 vibration per unit force (eq. 5.8) 1.10 dB below (thesis: about 1 dB for 1 um roughness).
 """

@@ -72,19 +72,22 @@ class RandomTrackPlan:
 
 
 def pinned_pinned_prominence(frequency: NDArray, level: NDArray, peak: float) -> tuple[float, float]:
-    """(frequency, prominence in dB) of the highest level within a third octave of ``peak`` (Hz).
+    """(frequency, prominence in dB) of the pinned-pinned peak of ``level`` near ``peak`` (Hz).
 
-    Prominence: the peak level over the mean of the levels half an octave below and above it
-    (only the side inside the grid where the other one is not); NaN if neither is.
+    The peak: the highest local maximum within a third of an octave of ``peak``, or ``peak``
+    itself where the curve has none there (a smeared-out peak). Prominence: its level over the mean
+    of the levels half an octave below and above it (only the side inside the grid where the other
+    one is not); NaN if neither is.
     """
-    window = (frequency >= peak * 2 ** (-1 / 3)) & (frequency <= peak * 2 ** (1 / 3))
-    if not window.any():
+    if not np.isfinite(peak):
         return float("nan"), float("nan")
-    i = np.flatnonzero(window)[np.argmax(level[window])]
-    top = frequency[i]
+    window = (frequency >= peak * 2 ** (-1 / 3)) & (frequency <= peak * 2 ** (1 / 3))
+    maxima = [i for i in find_peaks(level, 0.0) if window[i]]
+    top = float(frequency[max(maxima, key=lambda i: level[i])]) if maxima else float(peak)
     sides = [np.interp(f, frequency, level) for f in (top / np.sqrt(2), top * np.sqrt(2))
              if frequency[0] <= f <= frequency[-1]]
-    return float(top), float(level[i] - np.mean(sides)) if sides else float("nan")
+    height = float(np.interp(top, frequency, level))
+    return top, height - float(np.mean(sides)) if sides else float("nan")
 
 
 def _uniform_peak(frequency: NDArray, level: NDArray) -> float:
