@@ -31,7 +31,8 @@ from railfw.errors import ConfigError
 from railfw.results import open_result, save_result, validate_dataset
 from railfw.studies.comparison import ExcitationComparisonStudy
 
-PRESETS = sorted(p.stem for p in (Path(railfw.CONFIG_DIR) / "experiment" / "thesis").glob("fig*.yaml"))
+#: chapters 2 and 3 (the loaded-track presets fig4_*, fig7_* are tested in tests/test_preload_presets.py)
+PRESETS = sorted(p.stem for p in (Path(railfw.CONFIG_DIR) / "experiment" / "thesis").glob("fig[23]_*.yaml"))
 #: coarser grids for the heavier presets (the presets themselves use 1 Hz steps)
 FAST = {
     "fig2_9": ("frequency.num=3226",),  # 2 Hz
@@ -39,6 +40,8 @@ FAST = {
     "fig3_10": ("frequency.num=991",),
     "fig3_12": ("frequency.num=991",),
     "fig3_13": ("frequency.num=991",),
+    # random track (ch. 5): 10 Hz and 4 of the 100 samples (tests/test_random_track.py has the numbers)
+    **{f"fig5_{n}": ("frequency.num=146", "study.samples=4") for n in range(6, 12)},
 }
 
 
@@ -62,7 +65,7 @@ def test_the_issue_presets_exist():
 @pytest.mark.parametrize("name", PRESETS)
 def test_preset_composes_and_runs(name):
     cfg = railfw.compose([f"+experiment=thesis/{name}"])
-    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison")
+    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison", "random_track")
     ds = _study(name)
     validate_dataset(ds)
     assert ds.attrs["study"] == cfg.study.name and ds.sizes["frequency"] > 100
