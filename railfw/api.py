@@ -64,11 +64,13 @@ def _raw_value(cfg: Any, key: str) -> Any:
         return None
 
 
-def run_study(cfg: Any, progress: bool = False) -> Any:
+def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
     """Run the study selected by ``study.name`` and return its :class:`xarray.Dataset`.
 
     All inputs are validated before any computation (:func:`railfw.validation.validate`: unknown
     keys, run settings, then the study's own checks); errors name the offending config key.
+    ``study``: the instance to run instead of a new one of the registered class (the command line
+    passes the one that already prepared this configuration).
     """
     from railfw.validation import validate
 
@@ -77,7 +79,8 @@ def run_study(cfg: Any, progress: bool = False) -> Any:
     if not isinstance(study_node, Mapping) or "name" not in study_node:
         raise ConfigError("study.name", None, f"select a study; registered: {', '.join(registry.available('studies'))}")
     validate(plain)
-    study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
+    if study is None:
+        study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
     ds = study.run(plain, progress=progress)
     from railfw.provenance import stamp
 

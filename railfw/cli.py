@@ -15,7 +15,8 @@ import os
 import re
 import shutil
 import sys
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -54,8 +55,13 @@ def _resolve(cfg: Any) -> dict[str, Any]:
         raise ResolutionError(f"{key}: {reason}") from None
 
 
-def validate(plain: Mapping[str, Any]) -> None:
-    """Everything checkable before computing: required nodes, the study, its ``prepare`` step if it has one."""
+def validate(plain: Mapping[str, Any]) -> Any:
+    """Everything checkable before computing: required nodes, the study, its ``prepare`` step if it has one.
+
+    Returns the study instance. A study with ``prepare`` keeps its plan for this configuration
+    (its ``run`` prepares nothing again); the log records of ``prepare`` (e.g. warnings) are held
+    back and emitted once it succeeded, dropped (but errors) if it refused the configuration.
+    """
     from railfw.registry import load
 
     for node in REQUIRED_NODES:
@@ -65,11 +71,36 @@ def validate(plain: Mapping[str, Any]) -> None:
     study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
     prepare = getattr(study, "prepare", None)
     if prepare is not None:
-        logging.disable(logging.WARNING)  # its warnings come once, from the run itself
-        try:
-            prepare(plain)
-        finally:
-            logging.disable(logging.NOTSET)
+        with _held_log_records():
+            plan = prepare(plain)
+        study.prepare = lambda cfg: plan if cfg is plain or cfg == plain else prepare(cfg)
+    return study
+
+
+@contextmanager
+def _held_log_records() -> Iterator[None]:
+    """Hold back the records reaching the root logger's handlers in the block; emit them after it,
+    all of them if it succeeds, those above WARNING only if it raises."""
+    held: list[logging.LogRecord] = []
+
+    class _Hold(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            held.append(record)
+
+    root = logging.getLogger()
+    handlers = root.handlers[:]
+    root.handlers[:] = [_Hold()]
+    ok = False
+    try:
+        yield
+        ok = True
+    finally:
+        root.handlers[:] = handlers
+        for record in held:
+            if ok or record.levelno > logging.WARNING:
+                for handler in handlers:
+                    if record.levelno >= handler.level:
+                        handler.handle(record)
 
 
 def _discard_run_dir(output_dir: Path) -> None:
@@ -103,25 +134,62 @@ def _plot(ds: Any, result: Path, png: Path) -> Path:
     return plot_result(ds, png)
 
 
-def _compute(plain: dict[str, Any], output_dir: Path, recorder: Any | None) -> None:
-    from railfw.registry import load
+def _compute(plain: dict[str, Any], output_dir: Path, study: Any) -> tuple[dict[str, float], list[Path]]:
+    """Run the (validated) ``study``, save ``result.nc`` and ``result.png``, log the headline metrics;
+    return the metrics and the files to keep with the run (the result, its plot, Hydra's config)."""
     from railfw.results import save_result
 
-    ds = run_study(plain, progress=_progress(validation.progress_setting(plain)))
+    ds = run_study(plain, progress=_progress(validation.progress_setting(plain)), study=study)
     artifacts = [save_result(ds, output_dir / "result.nc")]
     log.info("result: %s", artifacts[0])
     artifacts.append(_plot(ds, artifacts[0], output_dir / "result.png"))
     config_file = output_dir / ".hydra" / "config.yaml"
     if config_file.exists():
         artifacts.append(config_file)
-    metrics = load("studies", str(plain["study"]["name"]))().summary(ds)
-    if recorder is not None:
-        recorder.log(metrics, artifacts)
+    metrics = study.summary(ds)
     shown = list(metrics)[:8]  # the study's order: headline figures first, then bands by frequency
     for key in shown:
         log.info("  %s = %.6g", key, metrics[key])
     if len(metrics) > len(shown):
         log.info("  ... and %d more metrics (MLflow, or the study's summary of result.nc)", len(metrics) - len(shown))
+    return metrics, artifacts
+
+
+#: the forked tracking process of a single run (None in sweeps, where the command line turns
+#: tracking off, and where fork is missing)
+_TRACKER: Any = None
+
+
+def _close_tracker() -> None:
+    global _TRACKER
+    worker, _TRACKER = _TRACKER, None
+    if worker is not None:
+        worker.close()
+
+
+def _tracked(plain: dict[str, Any], study: Any, run_name: str, output_dir: Path, tags: dict[str, str]) -> None:
+    """Compute inside an MLflow run: opened by the tracking worker meanwhile, else in-process."""
+    from railfw import tracking
+
+    worker = _TRACKER
+    if worker is None:
+        with tracking.tracked_run(plain, run_name, plain["paths"]["runs_dir"], tags=tags) as recorder:
+            recorder.log(*_compute(plain, output_dir, study))
+        return
+    runs_dir = Path(plain["paths"]["runs_dir"]).resolve()
+    tracking.check_store(tracking.resolve_uri(plain.get("tracking") or {}, runs_dir), runs_dir)  # bad store: exit 2
+    worker.open(plain, run_name, runs_dir, {**tracking.process_tags(), **tags})
+    try:
+        metrics, artifacts = _compute(plain, output_dir, study)
+    except KeyboardInterrupt:
+        raise  # _interrupted ends the run KILLED
+    except BaseException as exc:
+        try:
+            worker.end(exc)  # FAILED with the error
+        except Exception as err:  # the study's error is the one to report
+            log.error("could not end the MLflow run FAILED: %s: %s", type(err).__name__, err)
+        raise
+    worker.end(None, metrics, artifacts)  # FINISHED only now, with the results
 
 
 def _run_name(hydra_cfg: Any) -> str:
@@ -156,18 +224,18 @@ def _execute(cfg: Any) -> None:
 
     try:
         plain = _resolve(cfg)
-        validate(plain)
+        study = validate(plain)
     except RailfwError as exc:
         return fail(exc, validating=True)
+    if multirun:
+        _close_tracker()  # a sweep's jobs run in-process, as children of the sweep's run
     try:
         if validation.tracking_enabled(plain):
-            from railfw.tracking import tracked_run
-
             tags = {"railfw.output_dir": str(output_dir), "railfw.overrides": run_name}
-            with tracked_run(plain, run_name, plain["paths"]["runs_dir"], tags=tags) as recorder:
-                _compute(plain, output_dir, recorder)
+            _tracked(plain, study, run_name, output_dir, tags)
         else:
-            _compute(plain, output_dir, None)
+            _close_tracker()  # the config turned tracking off: free the worker's core at once
+            _compute(plain, output_dir, study)
     except RailfwError as exc:
         return fail(exc, validating=False)
     except Exception as exc:
@@ -185,6 +253,14 @@ def _interrupted(exc: KeyboardInterrupt) -> None:
     from railfw.signals import exit_status, ignore_interrupts
 
     ignore_interrupts()
+    worker = _TRACKER
+    if worker is not None and worker.opened and not worker.ended:
+        from railfw.tracking_worker import INTERRUPT_WAIT_S
+
+        try:
+            worker.end(exc, timeout=INTERRUPT_WAIT_S)  # KILLED, tag railfw.error=interrupted
+        except Exception as err:
+            print(f"railfw: could not mark the MLflow run KILLED: {type(err).__name__}: {err}", file=sys.stderr)
     tracking = sys.modules.get("railfw.tracking")
     if tracking is not None:
         try:
@@ -193,6 +269,29 @@ def _interrupted(exc: KeyboardInterrupt) -> None:
             print(f"railfw: could not mark the open MLflow runs KILLED: {type(err).__name__}: {err}", file=sys.stderr)
     print("railfw: interrupted", file=sys.stderr)
     raise SystemExit(exit_status(exc))
+
+
+def _override_value(argv: list[str], key: str) -> str | None:
+    """The last value the command line gives ``key`` (``key=``, ``+key=`` or ``++key=``), else None."""
+    value = None
+    for arg in argv:
+        name, sep, text = arg.lstrip("+").partition("=")
+        if sep and name == key:
+            value = text.strip().strip("'\"")
+    return value
+
+
+def _tracking_off(argv: list[str]) -> bool:
+    """The command line itself turns tracking off (then no tracking worker is started)."""
+    return (_override_value(argv, "tracking.enabled") or "").lower() == "false"
+
+
+def _sqlite_likely(argv: list[str]) -> bool:
+    """The run will most likely use the embedded sqlite store (a hint: the worker imports it early)."""
+    uri = _override_value(argv, "tracking.uri")
+    if uri is None:
+        uri = os.environ.get("MLFLOW_TRACKING_URI", "")
+    return uri.lower() in ("", "null", "none") or uri.startswith("sqlite:")
 
 
 def _refuse(exc: Exception) -> None:
@@ -208,12 +307,16 @@ def main() -> None:
     from railfw.signals import interrupts_raise
 
     reaper.start()
-    global _PLOTTER
+    global _PLOTTER, _TRACKER
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if not multirun:
         from railfw.plot_worker import PlotWorker
 
         _PLOTTER = PlotWorker.start()  # loads matplotlib on the other core meanwhile
+        if not _tracking_off(sys.argv[1:]):  # forked second: it closes the plot worker's pipe ends it inherits
+            from railfw.tracking_worker import TrackingWorker
+
+            _TRACKER = TrackingWorker.start(_sqlite_likely(sys.argv[1:]))  # imports MLflow meanwhile
     with interrupts_raise():
         try:
             try:
@@ -240,6 +343,7 @@ def main() -> None:
         finally:
             if _PLOTTER is not None:  # never asked to plot (an error, --cfg, ...)
                 _PLOTTER.close()
+            _close_tracker()  # never asked for a run: ends at once
     from railfw.jobstatus import SWEEP_FAILURES
 
     if SWEEP_FAILURES:

@@ -13,6 +13,7 @@ nothing is logged as a success unless the result was computed and saved.
 
 from __future__ import annotations
 
+import fcntl
 import logging
 import os
 import socket
@@ -28,8 +29,10 @@ from railfw.locking import file_lock
 from railfw.signals import interrupts_deferred
 
 __all__ = [
-    "StoreError", "resolve_uri", "prepare_store", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
-    "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV", "LOCK_FILE",
+    "StoreError", "resolve_uri", "check_store", "prepare_store", "open_run", "log_results", "outcome", "terminate",
+    "end_run", "tracked_run",
+    "start_sweep", "finish_sweep", "end_interrupted", "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV",
+    "LOCK_FILE",
 ]
 
 log = logging.getLogger(__name__)
@@ -90,21 +93,50 @@ def _damaged(db: Path, detail: str) -> StoreError:
                       "to start a fresh store")
 
 
-def prepare_store(uri: str, experiment: str, runs_dir: str | Path) -> str:
+def _store_dir(runs_dir: str | Path) -> Path:
+    """The runs directory (created if missing), absolute; ConfigError if it is not writable."""
+    directory = Path(runs_dir).resolve()
+    directory.mkdir(parents=True, exist_ok=True)
+    if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
+        raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
+    return directory
+
+
+def check_store(uri: str, runs_dir: str | Path) -> None:
+    """The quick checks of :func:`prepare_store`, without importing MLflow (milliseconds).
+
+    For a sqlite store: the runs directory is writable, and the file is sqlite without the
+    ``_alembic_tmp_*`` traces of an interrupted migration. The file is read only while the store
+    lock is free: a process migrating the store right now holds it (its temporary tables are no
+    damage), and :func:`prepare_store` checks again under the lock anyway.
+    """
+    db = _sqlite_path(uri)
+    if db is None:
+        return
+    fd = os.open(_store_dir(runs_dir) / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return
+        if leftovers := _leftover_tables(db):
+            raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals: bool = True) -> str:
     """Create or migrate the store, make sure ``experiment`` exists, mark stale runs; return its id.
 
     For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``, with
-    SIGINT/SIGTERM held back until it is done (an interrupted migration would damage the store).
+    SIGINT/SIGTERM held back until it is done (an interrupted migration would damage the store);
+    ``defer_signals=False`` for a process that ignores them anyway (the tracking worker).
     """
     db = _sqlite_path(uri)
     lock: Any = nullcontext()
     if db is not None:
-        directory = Path(runs_dir).resolve()
-        directory.mkdir(parents=True, exist_ok=True)
-        if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
-            raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
-        lock = file_lock(directory / LOCK_FILE)
-    with interrupts_deferred(), lock:
+        lock = file_lock(_store_dir(runs_dir) / LOCK_FILE)
+    with interrupts_deferred() if defer_signals else nullcontext(), lock:
         if db is not None and (leftovers := _leftover_tables(db)):
             raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
         client = _client(uri)
@@ -181,28 +213,20 @@ def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, str]:
     return flat
 
 
-def _end(client: Any, run_id: str, exc: BaseException | None) -> None:
-    _ACTIVE.pop(run_id, None)
-    if exc is None:
-        client.set_terminated(run_id, status="FINISHED")
-        return
-    killed = isinstance(exc, KeyboardInterrupt)
-    client.set_tag(run_id, "railfw.error", "interrupted" if killed else f"{type(exc).__name__}: {exc}"[:5000])
-    client.set_terminated(run_id, status="KILLED" if killed else "FAILED")
+def open_run(
+    config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None,
+    defer_signals: bool = True,
+) -> tuple[Any, str]:
+    """Prepare the store and open a run with its tags and params; return ``(client, run_id)``.
 
-
-@contextmanager
-def tracked_run(
-    config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None
-) -> Iterator[Any]:
-    """An MLflow run around a study: params first; FAILED with the error if the body raises, KILLED if interrupted.
-
-    Yields an object with ``log(metrics, artifacts)``; only the caller's successful completion
-    marks the run FINISHED.
+    Tags: ``railfw.study``, this process's (:func:`process_tags`), then ``tags`` (which may
+    replace them: the command line's tracking worker passes its parent's), and the sweep's parent
+    run from :data:`PARENT_RUN_ENV`. Params: the flattened config without ``hydra`` and ``paths``.
+    If logging the params fails the run is ended FAILED and the error raised.
     """
     tracking = config.get("tracking", {})
     uri = resolve_uri(tracking, runs_dir)
-    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir)
+    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir, defer_signals)
     parent = os.environ.get(PARENT_RUN_ENV)
     run_tags = {"railfw.study": str(config.get("study", {}).get("name")), **process_tags(), **(tags or {})}
     if parent:
@@ -217,12 +241,66 @@ def tracked_run(
         items = [Param(k, v) for k, v in params.items()]
         for start in range(0, len(items), 100):  # MLflow's batch limit
             client.log_batch(run_id, params=items[start : start + 100])
-        log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
+    except BaseException as exc:
+        end_run(client, run_id, exc)
+        raise
+    log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
+    return client, run_id
+
+
+def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifacts: list[Path],
+                timestamp_ms: int | None = None) -> None:
+    """Log scalar ``metrics`` (step 0, at ``timestamp_ms``, default now) and copy ``artifacts`` into the run."""
+    from mlflow.entities import Metric
+
+    now = int(time.time() * 1000) if timestamp_ms is None else timestamp_ms
+    batch = [Metric(k, float(v), now, 0) for k, v in metrics.items()]
+    for start in range(0, len(batch), 500):
+        client.log_batch(run_id, metrics=batch[start : start + 500])
+    for path in artifacts:
+        client.log_artifact(run_id, str(path))
+
+
+def outcome(exc: BaseException | None) -> tuple[str, str | None]:
+    """The end status of a run whose body raised ``exc`` and its ``railfw.error`` tag: FINISHED
+    (no tag) if None, KILLED (``interrupted``) for a KeyboardInterrupt, else FAILED with the
+    error's type and message."""
+    if exc is None:
+        return "FINISHED", None
+    if isinstance(exc, KeyboardInterrupt):
+        return "KILLED", "interrupted"
+    return "FAILED", f"{type(exc).__name__}: {exc}"[:5000]
+
+
+def terminate(client: Any, run_id: str, status: str, error: str | None = None) -> None:
+    """End a run with ``status``, tagging ``railfw.error`` first if given."""
+    _ACTIVE.pop(run_id, None)
+    if error is not None:
+        client.set_tag(run_id, "railfw.error", error)
+    client.set_terminated(run_id, status=status)
+
+
+def end_run(client: Any, run_id: str, exc: BaseException | None) -> None:
+    """End a run as its body ended: see :func:`outcome`."""
+    terminate(client, run_id, *outcome(exc))
+
+
+@contextmanager
+def tracked_run(
+    config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None
+) -> Iterator[Any]:
+    """An MLflow run around a study: params first; FAILED with the error if the body raises, KILLED if interrupted.
+
+    Yields an object with ``log(metrics, artifacts)``; only the caller's successful completion
+    marks the run FINISHED.
+    """
+    client, run_id = open_run(config, run_name, runs_dir, tags)
+    try:
         yield _Recorder(client, run_id)
     except BaseException as exc:
-        _end(client, run_id, exc)
+        end_run(client, run_id, exc)
         raise
-    _end(client, run_id, None)
+    end_run(client, run_id, None)
 
 
 class _Recorder:
@@ -231,14 +309,7 @@ class _Recorder:
         self.run_id = run_id
 
     def log(self, metrics: Mapping[str, float], artifacts: list[Path]) -> None:
-        from mlflow.entities import Metric
-
-        now = int(time.time() * 1000)
-        batch = [Metric(k, float(v), now, 0) for k, v in metrics.items()]
-        for start in range(0, len(batch), 500):
-            self.client.log_batch(self.run_id, metrics=batch[start : start + 500])
-        for path in artifacts:
-            self.client.log_artifact(self.run_id, str(path))
+        log_results(self.client, self.run_id, metrics, artifacts)
 
 
 def start_sweep(config: Any) -> tuple[str, str] | None:
@@ -283,4 +354,4 @@ def end_interrupted() -> None:
             if child.info.status == "RUNNING":
                 client.set_tag(child.info.run_id, "railfw.error", "interrupted")
                 client.set_terminated(child.info.run_id, status="KILLED")
-        _end(client, run_id, KeyboardInterrupt())
+        end_run(client, run_id, KeyboardInterrupt())
