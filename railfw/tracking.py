@@ -29,10 +29,9 @@ from railfw.locking import file_lock
 from railfw.signals import interrupts_deferred
 
 __all__ = [
-    "StoreError", "resolve_uri", "check_store", "prepare_store", "open_run", "log_results", "outcome", "terminate",
-    "end_run", "tracked_run",
-    "start_sweep", "finish_sweep", "end_interrupted", "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV",
-    "LOCK_FILE",
+    "StoreError", "resolve_uri", "import_mlflow", "check_store", "prepare_store", "open_run", "log_results",
+    "outcome", "terminate", "end_run", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
+    "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV", "LOCK_FILE",
 ]
 
 log = logging.getLogger(__name__)
@@ -62,6 +61,20 @@ def _artifact_root(uri: str, runs_dir: str | Path) -> str | None:
     if uri.startswith("sqlite:"):
         return (Path(runs_dir).resolve() / "mlartifacts").as_uri()
     return None  # a server decides where artifacts go
+
+
+def import_mlflow(sqlite: bool = True) -> None:
+    """Import what opening, logging and ending a run needs (about 2 s of CPU, most of a run's
+    tracking cost); ``sqlite``: the embedded store's modules too. Errors are left to the real use."""
+    try:
+        from mlflow.entities import Metric, Param  # noqa: F401
+        from mlflow.tracking import MlflowClient  # noqa: F401
+
+        if sqlite:
+            from mlflow.store.artifact.local_artifact_repo import LocalArtifactRepository  # noqa: F401
+            from mlflow.store.tracking.sqlalchemy_store import SqlAlchemyStore  # noqa: F401
+    except Exception:  # noqa: BLE001 - reported by the call that needs the module
+        pass
 
 
 def _client(uri: str) -> Any:

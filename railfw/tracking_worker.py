@@ -2,8 +2,8 @@
 
 Importing MLflow's client and sqlite store costs a single run about 2 s of CPU, opening the
 store a little more; done in the main process it adds up with the computation. The command line
-forks this worker at start-up (:meth:`TrackingWorker.start`); the child imports MLflow on the
-second core, then serves two requests, each answered once:
+forks this worker at start-up (:meth:`TrackingWorker.start`); the child imports MLflow
+(:func:`railfw.tracking.import_mlflow`) on the second core, then serves two requests, each answered once:
 
 1. ``open`` (sent when the configuration is valid): prepare the store under its lock, mark stale
    runs, create the run with the main process's tags (its pid: a ``kill -9`` of the main process
@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from railfw.errors import RailfwError
+from railfw.tracking import PARENT_RUN_ENV
 
 __all__ = ["TrackingWorker", "TrackingError"]
 
@@ -78,7 +79,8 @@ class TrackingWorker:
 
     def open(self, config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str]) -> None:
         """Ask for the run (returns at once); ``tags`` include this process's :func:`~railfw.tracking.process_tags`."""
-        message = ("open", dict(config), run_name, str(Path(runs_dir).resolve()), dict(tags))
+        env = {k: v for k, v in os.environ.items() if k.startswith("MLFLOW_") or k == PARENT_RUN_ENV}  # as of now
+        message = ("open", dict(config), run_name, str(Path(runs_dir).resolve()), dict(tags), env)
         threading.Thread(target=self._listen, name="railfw-tracking-replies", daemon=True).start()
         # a large config must not block this process while the worker is still importing
         self._sender = threading.Thread(target=_send, args=(self._request, message), daemon=True)
@@ -223,19 +225,6 @@ def _close_inherited(keep: tuple[int, ...]) -> None:  # pragma: no cover - child
                 os.close(fd)
 
 
-def _warm_up(sqlite_likely: bool) -> None:  # pragma: no cover - child process
-    """Import what opening, logging and ending a run needs (about 2 s of CPU)."""
-    try:
-        from mlflow.entities import Metric, Param  # noqa: F401
-        from mlflow.tracking import MlflowClient  # noqa: F401
-
-        if sqlite_likely:
-            from mlflow.store.artifact.local_artifact_repo import LocalArtifactRepository  # noqa: F401
-            from mlflow.store.tracking.sqlalchemy_store import SqlAlchemyStore  # noqa: F401
-    except Exception:  # noqa: BLE001 - the real use below reports any real problem
-        pass
-
-
 def _serve(request: int, reply: int, sqlite_likely: bool) -> None:  # pragma: no cover - child process
     for sig in (signal.SIGINT, signal.SIGTERM):  # the main process says how the run ends
         signal.signal(sig, signal.SIG_IGN)
@@ -251,14 +240,16 @@ def _serve(request: int, reply: int, sqlite_likely: bool) -> None:  # pragma: no
         railfw_log.propagate = False
         logging.getLogger("alembic").setLevel(logging.WARNING)
         os.environ.setdefault("MLFLOW_LOGGING_LEVEL", "WARNING")  # no store-creation notices; warnings show
-        _warm_up(sqlite_likely)
         from railfw import tracking
+
+        tracking.import_mlflow(sqlite_likely)
 
         client = run_id = None
         while (message := _receive(request)) is not None:
             try:
                 if message[0] == "open":
-                    _, config, run_name, runs_dir, tags = message
+                    _, config, run_name, runs_dir, tags, env = message
+                    os.environ.update(env)  # e.g. a server's credentials, set after the fork
                     client, run_id = tracking.open_run(config, run_name, runs_dir, tags, defer_signals=False)
                     _send(reply, ("opened", run_id))
                     continue
