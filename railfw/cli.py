@@ -310,6 +310,7 @@ def main() -> None:
     global _PLOTTER, _TRACKER
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if not multirun:
+        import railfw.results  # noqa: F401 - xarray and pandas, which every process below needs: imported once
         from railfw.plot_worker import PlotWorker
 
         _PLOTTER = PlotWorker.start()  # loads matplotlib on the other core meanwhile

@@ -8,7 +8,8 @@ store at once; a store left half-migrated is reported, never reused. A sweep get
 every job is a child run tagged with its overrides. Runs carry the pid, process start time and
 host of their process: a run found RUNNING whose process is gone is marked KILLED at the next
 start. A run whose study raises is ended FAILED with the error as a tag, an interrupted one KILLED;
-nothing is logged as a success unless the result was computed and saved.
+nothing is logged as a success unless the result was computed and saved. A single command-line
+run does all of this in a forked helper (:mod:`railfw.tracking_worker`) while it computes.
 """
 
 from __future__ import annotations
