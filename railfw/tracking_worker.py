@@ -130,15 +130,16 @@ class TrackingWorker:
             raise failure
 
     def close(self) -> None:
-        """End the worker (at once unless it was asked to end a run: that answer is awaited by :meth:`end`)."""
+        """End the worker: at once if it was never asked to end a run or has not answered
+        (given up on, or an interrupt cut the wait short), else reap it as it exits."""
         for fd in (self._request, self._reply):
             if fd >= 0:
                 with contextlib.suppress(OSError):
                     os.close(fd)
         self._request = self._reply = -1
-        if self.pid and not self.ended:
+        if self.pid and (not self.ended or self._pending):
             with contextlib.suppress(ProcessLookupError):
-                os.kill(self.pid, signal.SIGKILL)  # never asked for a run: nothing of value in flight
+                os.kill(self.pid, signal.SIGKILL)  # a run it leaves RUNNING is marked stale at the next start
         if self.pid:
             with contextlib.suppress(ChildProcessError):
                 os.waitpid(self.pid, 0)
