@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from railfw.errors import ConfigError
 
@@ -99,13 +98,37 @@ class PreloadPad:
         object.__setattr__(self, "loads", loads)
         object.__setattr__(self, "static_stiffness", stiff)
         object.__setattr__(self, "dynamic_ratio", ratio)
-        pchip = PchipInterpolator(loads, stiff, extrapolate=False)
-        end_slope = max(float(pchip.derivative()(loads[-1])), 0.0)
-        object.__setattr__(self, "_pchip", pchip)
-        object.__setattr__(self, "_end_slope", end_slope)
-        # deflection at each table point: u_p(F_0) = F_0/k_0, then Gauss-Legendre per piece
-        pieces = self._piece_integral(loads[:-1], loads[1:])
-        object.__setattr__(self, "_u_nodes", loads[0] / stiff[0] + np.concatenate([[0.0], np.cumsum(pieces)]))
+
+    @property
+    def _pchip(self):
+        """The monotone interpolant of the table, built on first use (scipy.interpolate costs 0.8 s to
+        import, which an unloaded run that only validates the pad never needs)."""
+        cached = self.__dict__.get("_pchip_cache")
+        if cached is None:
+            from scipy.interpolate import PchipInterpolator
+
+            cached = PchipInterpolator(self.loads, self.static_stiffness, extrapolate=False)
+            object.__setattr__(self, "_pchip_cache", cached)
+        return cached
+
+    @property
+    def _u_nodes(self) -> NDArray:
+        """Pad compression at each table load, m: u_p(F_0) = F_0/k_0, then Gauss-Legendre per piece."""
+        cached = self.__dict__.get("_u_nodes_cache")
+        if cached is None:
+            pieces = self._piece_integral(self.loads[:-1], self.loads[1:])
+            cached = self.loads[0] / self.static_stiffness[0] + np.concatenate([[0.0], np.cumsum(pieces)])
+            object.__setattr__(self, "_u_nodes_cache", cached)
+        return cached
+
+    @property
+    def _end_slope(self) -> float:
+        """Slope of the static stiffness at the table's last load (N/m per N), >= 0: linear extrapolation."""
+        cached = self.__dict__.get("_end_slope_cache")
+        if cached is None:
+            cached = max(float(self._pchip.derivative()(self.loads[-1])), 0.0)
+            object.__setattr__(self, "_end_slope_cache", cached)
+        return cached
 
     def _piece_integral(self, lo: NDArray, hi: NDArray) -> NDArray:
         """integral_lo^hi dF / k_s(F) with lo, hi inside one PCHIP piece (16-point Gauss)."""
@@ -244,6 +267,8 @@ class SeriesFoundation:
         object.__setattr__(self, "lift_off_deflection", float(u[0]))
         object.__setattr__(self, "_u_grid", u)
         object.__setattr__(self, "_end", (float(u[-1]), float(grid[-1]), float(k[-1])))
+        from scipy.interpolate import CubicHermiteSpline
+
         object.__setattr__(self, "_inverse", CubicHermiteSpline(u, grid, k, extrapolate=False))
         object.__setattr__(self, "_inverse_slope", self._inverse.derivative())
 

@@ -27,8 +27,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_bvp
-from scipy.optimize import minimize_scalar
 
 from railfw.errors import ConfigError, ModelDomainError
 from railfw.kernels.preload_laws import SeriesFoundation, initial_preloads
@@ -205,6 +203,8 @@ def solve_static_beam(
     # initial guess: Winkler solution with a tiny offset off the wheels so u''' takes each side
     eps = 1e-9 * np.array([1.0] + [0.0] * 39 + [-1.0])
     guess = np.stack([winkler_deflection(z0 + eps, zw, pw, k_lin, ei, n) / scale[n] for n in range(4)], axis=1)
+    from scipy.integrate import solve_bvp  # lazy: unloaded runs never import it
+
     sol = solve_bvp(fun, bc, t0, guess.reshape(4 * nseg, -1), fun_jac=fun_jac, tol=tol, max_nodes=max_nodes)
     if not sol.success:
         raise ModelDomainError(f"static beam on the non-linear foundation did not converge: {sol.message}")
@@ -301,6 +301,8 @@ def equivalent_linear_modulus(
         k = np.exp(logk)
         u = winkler_deflection(z, zw, pw, k, bending_stiffness)
         return float(np.sum(w * (k * u - foundation.load(u) / d) ** 2))
+
+    from scipy.optimize import minimize_scalar
 
     res = minimize_scalar(objective, bounds=(np.log(1e5), np.log(1e10)), method="bounded", options={"xatol": 1e-7})
     return float(np.exp(res.x))
