@@ -1,4 +1,4 @@
-"""Interfaces of the plugin kinds: rail models, support laws, studies.
+"""Interfaces of the plugin kinds: rail models, support laws, wheel models, studies.
 
 Conventions (docs/theory/conventions.md): SI units; harmonic time dependence exp(+i omega t); hysteretic
 damping as complex stiffness K (1 + i eta); receptance = displacement / force (m/N). Arrays
@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "GreenFunction", "SectionMatrices", "SupportPort", "RailModel", "SupportLaw", "SupportValues", "Study", "Output",
+    "WheelModel",
 ]
 
 
@@ -233,6 +234,34 @@ class SupportLaw(ABC):
     def sleeper_transfer(self, omega: NDArray, values: SupportValues, ports: tuple[SupportPort, ...]) -> NDArray:
         """Sleeper displacement per port displacement, shape (F, N, p) (eq. 2.19); zeros if no sleeper."""
         return np.zeros((np.size(omega), values.count, len(ports)), dtype=complex)
+
+
+class WheelModel(ABC):
+    """A wheel as seen from the rail: its point receptance at the contact (thesis 6.2.3; docs/theory/wheels.md).
+
+    Constructed from its parameters (the ``vehicle.wheel.*`` keys, without ``model``), validated
+    in the constructor (:class:`~railfw.errors.ConfigError` naming the full key); nothing is
+    computed there. Instances must be picklable (solves run in worker processes). The contact
+    spring is not part of the wheel: it is added by the vehicle (``vehicle.contact.*``).
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    reference: ClassVar[str] = ""
+    #: keys this model reads below ``vehicle.wheel`` (besides ``model``)
+    parameter_names: ClassVar[tuple[str, ...]]
+    #: keys it accepts and deliberately leaves unused, so that presets written for another model still apply
+    ignored_parameter_names: ClassVar[tuple[str, ...]] = ()
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.params = dict(params)
+
+    @abstractmethod
+    def receptance(self, omega: NDArray) -> NDArray:
+        """Point receptance alpha_W (F,) complex, m/N, at the contact, along the rail's excitation direction."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.params})"
 
 
 class Study(ABC):

@@ -81,6 +81,12 @@ LIMITS: dict[str, Limit] = {
     "frequency.num": Limit("", (1, 1_000_000), None),
     # studies
     "study.decay_spans": Limit("", (1, 10_000), (1, 200)),
+    # vehicle: wheels and wheel/rail contact (thesis 6.2.3)
+    "vehicle.wheel.mass": Limit("kg", (1.0, 1e5), (100.0, 3000.0)),
+    "vehicle.wheel.modal_stiffness": Limit("N/m", (1e6, 1e13), (1e8, 1e11)),
+    "vehicle.contact.stiffness": Limit("N/m", (1e6, 1e12), (1e8, 1e10)),
+    "vehicle.contact.reference_stiffness": Limit("N/m", (1e6, 1e12), (1e8, 1e10)),
+    "vehicle.contact.reference_load": Limit("N", (100.0, 1e6), (10e3, 300e3)),
 }
 
 

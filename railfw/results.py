@@ -74,12 +74,13 @@ def config_hash(config: Mapping[str, Any]) -> str:
 
     Hashed: ``rail``, ``track``, ``study``, ``frequency``, ``solver``, ``seed``. Not hashed:
     ``paths``, ``tracking``, ``n_jobs``, ``progress``, ``hydra`` -- runs differing only there share
-    a hash. ``vehicle`` is hashed when it holds wheels (an unloaded run keeps its earlier hash). The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
+    a hash. ``vehicle`` is hashed when it holds wheel positions (a run without wheels keeps its
+    earlier hash). The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
     """
     hashed = ("rail", "track", "study", "frequency", "solver", "seed")
     relevant = {key: config[key] for key in hashed if key in config}
     vehicle = config.get("vehicle")
-    if isinstance(vehicle, Mapping) and any(vehicle.get(k) for k in vehicle):
+    if isinstance(vehicle, Mapping) and vehicle.get("wheel_positions"):
         relevant["vehicle"] = vehicle
     text = json.dumps(relevant, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]

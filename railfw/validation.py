@@ -2,7 +2,8 @@
 
 :func:`validate` is what :func:`railfw.run_study` (and so the CLI) calls on the plain, resolved
 config. Every key must be read by something: the fixed top-level keys and the fixed ``solver``,
-``tracking``, ``paths`` and ``vehicle`` (:data:`railfw.vehicle.VEHICLE_KEYS`) keys below;
+``tracking``, ``paths`` and ``vehicle`` (:func:`railfw.vehicle.vehicle_keys`: :data:`~railfw.vehicle.VEHICLE_KEYS`
+and the chosen wheel model's ``wheel.*`` keys) keys below;
 ``rail.*`` by the rail model (``parameter_names``);
 ``track.*`` by the track builder (:data:`railfw.track.TRACK_KEYS`) and the support law
 (``parameter_names``); ``study.*`` by the study (``config_keys``); ``frequency.*``
@@ -22,7 +23,7 @@ from railfw import registry
 from railfw.errors import ConfigError
 from railfw.frequency import FREQUENCY_KEYS
 from railfw.track import TRACK_KEYS
-from railfw.vehicle import VEHICLE_KEYS
+from railfw.vehicle import vehicle_keys
 
 __all__ = [
     "TOP_LEVEL_KEYS", "REQUIRED_NODES", "SOLVER_KEYS", "TRACKING_KEYS", "PATHS_KEYS", "PROGRESS_SETTINGS",
@@ -135,7 +136,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         "solver": (SOLVER_KEYS, "solver"),
         "tracking": (TRACKING_KEYS, "tracking option"),
         "paths": (PATHS_KEYS, "path option"),
-        "vehicle": (VEHICLE_KEYS, "vehicle option"),
+        "vehicle": (vehicle_keys(plain.get("vehicle")), "vehicle option or wheel model"),
         "frequency": (FREQUENCY_KEYS, "frequency option"),
         "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
     }

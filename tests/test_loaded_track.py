@@ -67,7 +67,8 @@ def test_loaded_receptance_records_the_preloads_and_stiffens_the_track():
 
 
 def test_loaded_excitation_comparison_keeps_each_layout():
-    ds = _run("vehicle=wagon", "study=excitation_comparison", "track.preload.method=equivalent_linear")
+    ds = _run("vehicle=wagon", "vehicle.wheel.model=none", "study=excitation_comparison",
+              "track.preload.method=equivalent_linear")  # preload only (track type II)
     validate_dataset(ds)
     assert ds["pad_preload"].dims == ("excitation", "support")
     assert ds["support_position"].dims == ("excitation", "support")

@@ -18,7 +18,8 @@ def _plain(*overrides):
 
 def test_default_is_no_vehicle():
     cfg = _plain()
-    assert cfg["vehicle"] == {"wheel_positions": [], "wheel_loads": []}
+    assert cfg["vehicle"]["wheel_positions"] == [] and cfg["vehicle"]["wheel_loads"] == []
+    assert cfg["vehicle"]["wheel"]["model"] == "simple"  # applies once wheel positions are given
     assert not wheels(cfg).loaded
     assert not wheels({}).loaded  # a config without the node is unloaded too
 
@@ -40,7 +41,7 @@ def test_vehicle_keys_are_declared():
 
 
 @pytest.mark.parametrize(("node", "key", "match"), [
-    ({"wheel_positions": [0.0], "wheel_loads": []}, "vehicle.wheel_loads", "one per"),
+    ({"wheel_positions": [0.0, 1.8], "wheel_loads": [1e4]}, "vehicle.wheel_loads", "one per"),
     ({"wheel_positions": [0.0], "wheel_loads": [0.0]}, "vehicle.wheel_loads", "> 0"),
     ({"wheel_positions": [0.0], "wheel_loads": [-75e3]}, "vehicle.wheel_loads", "> 0"),
     ({"wheel_positions": [0.0], "wheel_loads": [75.0]}, "vehicle.wheel_loads", "plausible"),  # kN for N

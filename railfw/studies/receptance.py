@@ -9,6 +9,10 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 - ``vehicle.*`` and ``track.preload.*``: with static wheel loads the track is the loaded one (each
   support's pad and ballast stiffness at its preload, :mod:`railfw.preload`); the Dataset then
   records the loads (attributes) and the per-support preloads and stiffnesses (dim ``support``)
+- ``vehicle.wheel.*``, ``vehicle.contact.*``: the wheels off z = 0 stand on the rail as passive
+  impedances (eq. 6.23-6.35, 7.7-7.11); the Dataset's receptances are then those with the wheels,
+  beside ``receptance_unloaded`` (the same track without them), ``receptance_ratio``,
+  ``interaction_force`` (dims ``wheel``, ``frequency``), ``wheel_receptance`` and ``contact_receptance``
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ from __future__ import annotations
 import functools
 import logging
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -43,6 +47,7 @@ from railfw.solvers import (
     solver_for,
 )
 from railfw.solvers.chunks import solve_chunk_many
+from railfw.studies.wheels import add_wheels, wheel_metrics
 from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
@@ -147,12 +152,18 @@ def solve_tracks(
     parts = map_chunks(
         functools.partial(solve_chunk_many, resolved), frequency, chunks, jobs, progress, description=label,
     )
+    if len(parts) == 1:
+        return list(parts[0])
+    return [_join([part[k] for part in parts]) for k in range(len(resolved))]
+
+
+def _join(parts: list[TrackResponse]) -> TrackResponse:
+    """One response from responses to consecutive frequency chunks."""
     fields = ("point", "transfer", "port_displacement")
-    return [
-        parts[0][k] if len(parts) == 1
-        else TrackResponse(*(np.concatenate([getattr(part[k], f) for part in parts]) for f in fields))
-        for k in range(len(resolved))
-    ]
+    joined = [np.concatenate([getattr(part, f) for part in parts]) for f in fields]
+    attached = None if parts[0].attachment_displacement is None else \
+        np.concatenate([part.attachment_displacement for part in parts])
+    return TrackResponse(*joined, attachment_displacement=attached)
 
 
 def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
@@ -184,6 +195,8 @@ class ReceptancePlan:
     preload: Any = None
     preload_settings: Any = None
     wheels: Any = None
+    #: the same track without its passive wheels (None: no passive wheels)
+    bare: TrackProblem | None = None
 
 
 def _nearest_support(problem: TrackProblem) -> int:
@@ -251,8 +264,12 @@ class ReceptanceStudy(Study):
 
         settings = preload_settings(cfg["track"])  # checked on unloaded runs too
         state = None
-        if wheels.loaded:
+        if wheels.preloads:
             problem, state = loaded_problem(problem, wheels, settings)
+        attached = vehicle_config.attachments(wheels, problem)
+        bare = None
+        if attached is not None:
+            bare, problem = problem, replace(problem, attachments=attached)
         frequency = frequency_axis(cfg["frequency"])
         n_jobs = validation.n_jobs(cfg)
         solver = solver_options(cfg)
@@ -272,7 +289,7 @@ class ReceptanceStudy(Study):
         far_field = solver["far_field"] if problem.support == "discrete" else "none"
         return ReceptancePlan(
             problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field,
-            state, settings, wheels if wheels.loaded else None,
+            state, settings, wheels if wheels.positions.size else None, bare,
         )
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
@@ -282,12 +299,17 @@ class ReceptanceStudy(Study):
 
     def compute_many(self, plans: list[ReceptancePlan], progress: bool = False) -> list[xr.Dataset]:
         """Solve several prepared plans sharing one frequency axis and ``n_jobs`` in one frequency map."""
-        cases = [(plan.problem, plan.positions, plan.solver, np.array([_nearest_support(plan.problem)]))
-                 for plan in plans]
-        responses = solve_tracks(cases, plans[0].frequency, plans[0].n_jobs, progress)
-        return [self._finish(plan, response) for plan, response in zip(plans, responses, strict=True)]
+        cases = [(problem, plan.positions, plan.solver, np.array([_nearest_support(problem)]))
+                 for plan in plans for problem in (plan.problem, plan.bare) if problem is not None]
+        responses = iter(solve_tracks(cases, plans[0].frequency, plans[0].n_jobs, progress))
+        out = []
+        for plan in plans:
+            response = next(responses)
+            bare = next(responses) if plan.bare is not None else None
+            out.append(self._finish(plan, response, bare))
+        return out
 
-    def _finish(self, plan: ReceptancePlan, response: TrackResponse) -> xr.Dataset:
+    def _finish(self, plan: ReceptancePlan, response: TrackResponse, bare: TrackResponse | None = None) -> xr.Dataset:
         problem = plan.problem
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
@@ -303,6 +325,8 @@ class ReceptanceStudy(Study):
         )
         if plan.preload is not None:
             self._add_preload(ds, plan)
+        if plan.wheels is not None:
+            add_wheels(ds, plan, response, bare)
         return ds
 
     @staticmethod
@@ -319,8 +343,6 @@ class ReceptanceStudy(Study):
         ds["ballast_stiffness"] = data_array(np.broadcast_to(values.ballast_stiffness, (values.count,)),
                                              ("support",), "N/m", "dynamic ballast stiffness at the preload")
         ds.attrs.update(
-            wheel_positions=[float(z) for z in plan.wheels.positions],
-            wheel_loads=[float(f) for f in plan.wheels.loads],
             preload_method=plan.preload_settings.method,
             preload_domain_length=float(plan.preload_settings.domain_length),
             preload_ballast=plan.preload_settings.ballast,
@@ -478,4 +500,5 @@ class ReceptanceStudy(Study):
         if "tdr" in dataset:
             for label, value in zip(dataset["band_label"].values, dataset["tdr"].values, strict=True):
                 metrics[f"tdr_{label}Hz"] = float(value)
+        metrics.update(wheel_metrics(dataset))
         return {name: value for name, value in metrics.items() if np.isfinite(value)}

@@ -9,6 +9,8 @@ defaults:
 vehicle:
   wheel_positions: [0.0]
   wheel_loads: [75.0e3]
+  wheel:
+    model: none          # preload only (track type II): the wheel is a static load here
 track:
   preload:
     method: exact
