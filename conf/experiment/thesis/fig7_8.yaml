@@ -1,0 +1,38 @@
+# @package _global_
+# Thesis Fig. 7.8(b): decay rate over one wagon length (19.8 m) to the right of the excitation at the
+# wheel z_L2 above a sleeper, chapter 5/7 track (N = 100, free far field), three groups of four 75 kN
+# wheels. This run (track type IV) gives decay_rate (preloaded foundation and wheel/rail
+# interactions) and decay_rate_unloaded (preloaded foundation only); vehicle.preload=false gives the
+# wheels-only and the unloaded, wheel-free curves. All four:
+#   railfw -m +experiment=thesis/fig7_8 vehicle.preload=true,false
+# The wheels add several dB/m between ~350 and 850 Hz (metric max_decay_rate_increase). (a), decay to
+# the left: transfer_receptance at -19.8 m (study.positions). Simple wheel, K_H = 1.14e9 N/m
+# (Table 8.1); equivalent linear preload (eq. 7.4-7.6).
+defaults:
+  - override /rail: uic60_timoshenko
+  - override /track: ch5_ballasted
+track:
+  num_supports: 100
+  preload:
+    method: equivalent_linear
+vehicle:
+  wheel_positions: [-19.8, -18.0, -14.4, -12.6, 0.0, 1.8, 5.4, 7.2, 19.8, 21.6, 25.2, 27.0]
+  wheel_loads: [75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3]
+  preload: true
+  wheel:
+    model: simple
+    mass: 600.0
+    modal_stiffness: 4.39e9
+  contact:
+    stiffness: 1.14e9
+study:
+  excitation: sleeper
+  positions: [-19.8, 1.8, 5.4, 7.2]
+  decay_spans: 33             # 19.8 m
+  tdr: false
+frequency:
+  start: 100.0
+  stop: 5000.0
+  num: 4901
+solver:
+  far_field: free
