@@ -52,7 +52,12 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
         ax_cross.set_ylabel("|cross receptance|")
         ax_cross.legend(fontsize=7, ncol=2)
         ax_cross.grid(True, which="both", alpha=0.3)
-    ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance", color="k")
+    wheels = "receptance_unloaded" in ds
+    ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance" + (", with wheels" if wheels else ""),
+                  color="k")
+    if wheels:
+        ax_mag.loglog(f, np.abs(ds["receptance_unloaded"].values), label="point receptance, without wheels",
+                      color="0.5", ls=":")
     for name in ("foot_response", "sleeper_receptance"):
         if name in ds:
             ax_mag.loglog(f, np.abs(ds[name].values), label=name.replace("_", " "), lw=0.9)
@@ -69,6 +74,8 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
     ax_phase.set_ylim(-185, 5)
     ax_phase.grid(True, which="both", alpha=0.3)
     ax_decay.semilogx(f, ds["decay_rate"].values, color="k", label=ds["decay_rate"].attrs["long_name"])
+    if "decay_rate_unloaded" in ds:
+        ax_decay.semilogx(f, ds["decay_rate_unloaded"].values, color="0.5", ls=":", label="without wheels")
     if "tdr" in ds:
         ax_decay.step(ds["band"].values, ds["tdr"].values, where="mid", color="C3", label="TDR, one-third octaves")
     ax_decay.set_yscale("log")

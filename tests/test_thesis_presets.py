@@ -39,6 +39,17 @@ FAST = {
     "fig3_10": ("frequency.num=991",),
     "fig3_12": ("frequency.num=991",),
     "fig3_13": ("frequency.num=991",),
+    # wheels (chapters 6-7): 10-20 Hz steps
+    "fig6_6": ("frequency.num=496",),
+    "fig6_7": ("frequency.num=496",),
+    "fig6_8": ("frequency.num=496",),
+    "fig6_11": ("frequency.num=496",),
+    "fig6_12": ("frequency.num=496",),
+    "fig6_16": ("frequency.num=496",),
+    "fig6_18": ("frequency.num=496",),
+    "fig6_20": ("frequency.num=391",),
+    "fig7_6": ("frequency.num=246",),
+    "fig7_8": ("frequency.num=246",),
 }
 
 
@@ -62,7 +73,7 @@ def test_the_issue_presets_exist():
 @pytest.mark.parametrize("name", PRESETS)
 def test_preset_composes_and_runs(name):
     cfg = railfw.compose([f"+experiment=thesis/{name}"])
-    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison")
+    assert cfg.study.name in ("dispersion", "receptance", "excitation_comparison", "roughness_response")
     ds = _study(name)
     validate_dataset(ds)
     assert ds.attrs["study"] == cfg.study.name and ds.sizes["frequency"] > 100
