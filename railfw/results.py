@@ -110,10 +110,12 @@ def data_checksum(values: Any) -> str:
 
 
 def _plain(value: Any) -> Any:
+    """JSON-able form of an attribute; a one-element sequence is its element (NetCDF reads it back as a scalar)."""
     if isinstance(value, np.ndarray):
-        return [_plain(v) for v in value.tolist()]
+        value = value.tolist()
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        items = [_plain(v) for v in value]
+        return items[0] if len(items) == 1 else items
     if isinstance(value, np.generic):
         return value.item()
     return value

@@ -196,9 +196,9 @@ class RoughnessResponseStudy(Study):
         for ax in (ax_r, ax_f, ax_u):
             ax.legend(fontsize=7)
             ax.grid(True, which="both", alpha=0.3)
-        wheels = len(ds.attrs.get("wheel_positions", []))
+        passive = ds.sizes.get("wheel", 0)
         fig.suptitle(f"roughness response: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} support, "
-                     f"{ds.attrs.get('wheel_model')} wheel, {wheels} wheel(s) listed", fontsize=9)
+                     f"{ds.attrs.get('wheel_model')} wheel, {passive} other wheel(s) on the rail", fontsize=9)
         path = Path(path)
         fig.savefig(path, dpi=DPI)
         return path
