@@ -4,3 +4,4 @@ excitation: midspan      # midspan | sleeper
 positions: [0.9, 1.8, 3.6]  # extra transfer-receptance positions, m from the excitation
 decay_spans: 25          # thesis decay rate: level drop over decay_spans * spacing, per metre
 tdr: true                # one-third-octave track decay rate at the 29 EN 15461 positions
+without_wheels: true     # with passive wheels (vehicle.*): also solve the track without them (receptance_unloaded, ...)

@@ -12,7 +12,8 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 - ``vehicle.wheel.*``, ``vehicle.contact.*``: the wheels off z = 0 stand on the rail as passive
   impedances (eq. 6.23-6.35, 7.7-7.11); the Dataset's receptances are then those with the wheels,
   beside ``receptance_unloaded`` (the same track without them), ``receptance_ratio``,
-  ``interaction_force`` (dims ``wheel``, ``frequency``), ``wheel_receptance`` and ``contact_receptance``
+  ``interaction_force`` (dims ``wheel``, ``frequency``), ``wheel_receptance`` and ``contact_receptance``;
+  ``study.without_wheels=false`` skips the wheel-free track (and the variables comparing with it)
 """
 
 from __future__ import annotations
@@ -248,7 +249,7 @@ class ReceptanceStudy(Study):
 
     name: ClassVar[str] = "receptance"
     description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
-    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions", "decay_spans", "tdr")
+    config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions", "decay_spans", "tdr", "without_wheels")
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
         return self.compute(self.prepare(cfg), progress)
@@ -270,6 +271,8 @@ class ReceptanceStudy(Study):
         bare = None
         if attached is not None:
             bare, problem = problem, replace(problem, attachments=attached)
+            if not p.boolean(study, "without_wheels", "study", default=True):
+                bare = None
         frequency = frequency_axis(cfg["frequency"])
         n_jobs = validation.n_jobs(cfg)
         solver = solver_options(cfg)

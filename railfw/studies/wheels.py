@@ -32,28 +32,29 @@ def vehicle_attrs(wheels: Any) -> dict[str, Any]:
 
 
 def add_wheels(ds: xr.Dataset, plan: Any, response: TrackResponse, bare: TrackResponse | None) -> None:
-    """Vehicle attributes, and with passive wheels (``bare``: the response without them) their variables."""
+    """Vehicle attributes and, with passive wheels, their variables (``bare``: the response without them, or None)."""
     ds.attrs.update(vehicle_attrs(plan.wheels))
     attached = plan.problem.attachments
-    if bare is None or attached is None:
+    if attached is None:
         return
     if response.attachment_displacement is None:
         raise RuntimeError(f"{type(plan.solver).__name__} returned no displacements at the wheels")
     frequency, positions = plan.frequency, plan.positions
     omega = 2 * np.pi * frequency
-    units, name = ds["receptance"].attrs["units"], ds["receptance"].attrs["long_name"]
-    point = bare.point[:, 0]
-    ds["receptance_unloaded"] = data_array(point, ("frequency",), units, f"{name}, the same track without wheels")
-    ds["transfer_receptance_unloaded"] = data_array(
-        bare.transfer.T, ("position", "frequency"), units, f"transfer {name}, the same track without wheels")
-    index = int(np.argmin(np.abs(positions - plan.decay_distance)))
-    ds["decay_rate_unloaded"] = data_array(
-        level_decay_rate(point, bare.transfer[:, index], plan.decay_distance), ("frequency",), "dB/m",
-        f"decay rate over {plan.decay_distance:g} m, the same track without wheels")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = response.point[:, 0] / point
-    ds["receptance_ratio"] = data_array(ratio, ("frequency",), "1",
-                                        "point receptance with the wheels / without them (eq. 6.13)")
+    if bare is not None:
+        units, name = ds["receptance"].attrs["units"], ds["receptance"].attrs["long_name"]
+        point = bare.point[:, 0]
+        ds["receptance_unloaded"] = data_array(point, ("frequency",), units, f"{name}, the same track without wheels")
+        ds["transfer_receptance_unloaded"] = data_array(
+            bare.transfer.T, ("position", "frequency"), units, f"transfer {name}, the same track without wheels")
+        index = int(np.argmin(np.abs(positions - plan.decay_distance)))
+        ds["decay_rate_unloaded"] = data_array(
+            level_decay_rate(point, bare.transfer[:, index], plan.decay_distance), ("frequency",), "dB/m",
+            f"decay rate over {plan.decay_distance:g} m, the same track without wheels")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = response.point[:, 0] / point
+        ds["receptance_ratio"] = data_array(ratio, ("frequency",), "1",
+                                            "point receptance with the wheels / without them (eq. 6.13)")
     z = attached.dynamic_stiffness(omega)  # (F, W, 1, 1)
     force = -np.einsum("fwij,fwj->fwi", z, response.attachment_displacement)[:, :, 0]  # (F, W)
     ds.coords["wheel_position"] = data_array(attached.positions, ("wheel",), "m",
