@@ -69,7 +69,7 @@ def test_the_excited_wheel_is_not_a_passive_wheel():
 def test_discrete_midspan_wheel_cancels_the_pinned_pinned_peak():
     """Chapter 6 discrete track, excitation and wheel at mid-span, wheel 1.8 m away (Fig. 6.11(a), 6.12(a))."""
     ds = _run("+experiment=thesis/fig6_12", "study=receptance", "study.excitation=midspan", "frequency.start=800",
-              "frequency.stop=1400", "frequency.num=601")
+              "frequency.stop=1400", "frequency.num=601", "solver.name=dense")
     f = ds["frequency"].values
     bare, wheel = np.abs(ds["receptance_unloaded"].values), np.abs(ds["receptance"].values)
     pp = f[np.argmax(bare)]
@@ -84,8 +84,13 @@ def test_discrete_midspan_wheel_cancels_the_pinned_pinned_peak():
 
 
 def test_chapter7_wheels_raise_the_decay_rate():
-    """Fig. 7.8(b): decay over 19.8 m, 12 wheels; several dB/m more between about 350 and 850 Hz."""
-    grid = ("frequency.start=100", "frequency.stop=2000", "frequency.num=191")
+    """Fig. 7.8(b): decay over 19.8 m, 12 wheels; several dB/m more between about 350 and 850 Hz.
+
+    Measured (10 Hz steps): the wheels add at most 3.7 dB/m at 620 Hz on the preloaded track (mean
+    1.8 over 350-850 Hz) and 4.2 dB/m at 570 Hz on the unloaded one (mean 2.0); the preload alone adds
+    at most 2.4 dB/m at 330 Hz. Thesis: up to about 6 / 8 dB/m and 3 dB/m near 400 Hz.
+    """
+    grid = ("frequency.start=100", "frequency.stop=2000", "frequency.num=191", "solver.name=dense")
     loaded = _run("+experiment=thesis/fig7_8", *grid)
     unloaded = _run("+experiment=thesis/fig7_8", "vehicle.preload=false", *grid)
     f = loaded["frequency"].values
@@ -94,7 +99,7 @@ def test_chapter7_wheels_raise_the_decay_rate():
         increase = ds["decay_rate"].values - ds["decay_rate_unloaded"].values
         assert increase[band].max() > 3.0
         assert np.mean(increase[band]) > 1.0
-        assert np.all(np.abs(increase[f <= 200]) < 1.0)  # little effect at low frequency
+        assert np.all(np.abs(increase[f >= 1500]) < 0.3)  # and little from 1.5 kHz on
     # the preload alone raises the decay rate below the pinned-pinned frequency (thesis: up to ~3 dB/m near 400 Hz)
     preload_gain = loaded["decay_rate_unloaded"].values - unloaded["decay_rate_unloaded"].values
     assert preload_gain[(f >= 300) & (f <= 600)].max() > 1.0
@@ -116,7 +121,7 @@ def test_roughness_response_sees_the_other_wheels():
 @pytest.mark.parametrize(("overrides", "count"), [
     (("rail=uic60_double", "track=ch2_ballasted", "track.support=continuous", "vehicle.wheel_positions=[-1.8,1.8]"), 2),
     (("rail=uic60_lateral", "track=ch3_lateral", "track.support=continuous", "vehicle.wheel_positions=[-1.8,1.8]"), 2),
-    (("vehicle=wagon", "track.num_supports=60"), 4),  # loaded discrete track, periodic far field
+    (("vehicle=wagon", "track.num_supports=80", "solver.name=dense", "solver.far_field=free"), 4),  # loaded, discrete
 ])
 def test_wheels_on_other_rails_and_tracks(overrides, count):
     ds = _run(*overrides, "frequency.start=100", "frequency.stop=2000", "frequency.num=96", "study.tdr=false")

@@ -127,7 +127,11 @@ def solve_tracks(
     :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated below :data:`SERIAL_BELOW` s stay
     in this process, runs estimated above :data:`LONG_RUN_WARNING` s log a WARNING first.
     """
-    resolved = tuple((solver or solver_for(problem), problem, positions, supports)
+    # with attachments a chunk returns the whole response (the attachment displacements too); the
+    # requested supports are picked out at the end
+    picks = [supports if problem.attachments is not None and problem.support == "discrete" else None
+             for problem, _, _, supports in cases]
+    resolved = tuple((solver or solver_for(problem), problem, positions, None if problem.attachments else supports)
                      for problem, positions, solver, supports in cases)
 
     def seconds(chunks: list[slice]) -> float:
@@ -153,9 +157,9 @@ def solve_tracks(
     parts = map_chunks(
         functools.partial(solve_chunk_many, resolved), frequency, chunks, jobs, progress, description=label,
     )
-    if len(parts) == 1:
-        return list(parts[0])
-    return [_join([part[k] for part in parts]) for k in range(len(resolved))]
+    joined = list(parts[0]) if len(parts) == 1 else [_join([part[k] for part in parts]) for k in range(len(resolved))]
+    return [response if pick is None else replace(response, port_displacement=response.port_displacement[:, pick])
+            for response, pick in zip(joined, picks, strict=True)]
 
 
 def _join(parts: list[TrackResponse]) -> TrackResponse:
