@@ -27,4 +27,5 @@ frequency:
   stop: 5000.0
   num: 4951
 solver:
+  name: dense          # the thesis's Green's function superposition of supports and wheels
   far_field: free

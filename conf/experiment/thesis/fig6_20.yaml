@@ -37,4 +37,5 @@ frequency:
   stop: 4000.0
   num: 3901
 solver:
+  name: dense          # the thesis's Green's function superposition of supports and wheels
   far_field: free
