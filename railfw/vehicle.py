@@ -176,7 +176,8 @@ def _contact(node: Mapping[str, Any]) -> Contact:
         stiffness = p.positive(contact, "stiffness", prefix)
     filled = {"reference_stiffness": HERTZ_REFERENCE_STIFFNESS, "reference_load": HERTZ_REFERENCE_LOAD,
               **{k: v for k, v in contact.items() if v is not None}}
-    return Contact(stiffness, p.positive(filled, "reference_stiffness", prefix), p.positive(filled, "reference_load", prefix))
+    return Contact(stiffness, p.positive(filled, "reference_stiffness", prefix),
+                   p.positive(filled, "reference_load", prefix))
 
 
 def _wheel_model(node: Mapping[str, Any]) -> WheelModel | None:
@@ -200,7 +201,8 @@ def wheels(cfg: Mapping[str, Any]) -> Wheels:
     loads = _numbers(node, "wheel_loads", "N")
     if loads and len(loads) != len(positions):
         raise ConfigError("vehicle.wheel_loads", loads,
-                          f"{len(positions)} loads in N, one per vehicle.wheel_positions (or none: passive wheels only)")
+                          f"{len(positions)} loads in N, one per vehicle.wheel_positions "
+                          "(or none: passive wheels only)")
     for load in loads:
         if load <= 0:
             raise ConfigError("vehicle.wheel_loads", loads, "static wheel loads in N, all > 0")

@@ -175,7 +175,8 @@ def test_the_vehicle_presets_and_track_types():
 def test_the_modal_preset_keys_are_accepted_for_every_model():
     for model in ("simple", "rigid", "none"):
         validation.validate_keys(_plain(f"vehicle.wheel.model={model}"))
-    validation.validate_keys(_plain("vehicle.wheel.model=modal", "vehicle.wheel.modes=[{frequency:0,modal_mass:600,damping:0}]"))
+    validation.validate_keys(_plain("vehicle.wheel.model=modal",
+                                    "vehicle.wheel.modes=[{frequency:0,modal_mass:600,damping:0}]"))
     assert "wheel.mass" in vehicle_keys({"wheel": {"model": "rigid"}})
     assert "wheel.modes" in vehicle_keys({"wheel": {"model": "simple"}})  # declared as ignored by simple
     assert "wheel.modal_stiffness" not in vehicle_keys({"wheel": {"model": "modal"}}) or \

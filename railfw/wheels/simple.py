@@ -15,7 +15,10 @@ __all__ = ["SimpleWheel"]
 
 
 class SimpleWheel(WheelModel):
-    """alpha_W = 1/K_M - 1/(M_w omega^2): ``vehicle.wheel.mass`` M_w (kg), ``vehicle.wheel.modal_stiffness`` K_M (N/m)."""
+    """alpha_W = 1/K_M - 1/(M_w omega^2) (eq. 6.9).
+
+    ``vehicle.wheel.mass`` M_w (kg), ``vehicle.wheel.modal_stiffness`` K_M (N/m).
+    """
 
     name: ClassVar[str] = "simple"
     description: ClassVar[str] = "unsprung mass M_w on a modal spring K_M (eq. 6.9; 600 kg, 4.39e9 N/m: zero at 430 Hz)"
