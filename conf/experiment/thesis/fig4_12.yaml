@@ -20,6 +20,8 @@ defaults:
 vehicle:
   wheel_positions: [0.0]
   wheel_loads: [125.0e3]
+  wheel:
+    model: none          # preload only (track type II): the wheels are static loads here
 track:
   num_supports: 40
   preload:

@@ -9,6 +9,8 @@ defaults:
 vehicle:
   wheel_positions: [0.0]
   wheel_loads: [75.0e3]
+  wheel:
+    model: none          # preload only (track type II): the wheels are static loads here
 track:
   preload:
     method: exact

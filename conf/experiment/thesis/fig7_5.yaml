@@ -10,6 +10,8 @@ defaults:
 vehicle:
   wheel_positions: [-3.6, -1.8, 1.8, 3.6]
   wheel_loads: [75.0e3, 75.0e3, 75.0e3, 75.0e3]
+  wheel:
+    model: none          # preload only (track type II): the wheels are static loads here
 track:
   preload:
     method: equivalent_linear
