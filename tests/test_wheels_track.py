@@ -128,3 +128,19 @@ def test_wheels_on_other_rails_and_tracks(overrides, count):
     ratio = np.abs(ds["receptance_ratio"].values)
     assert np.all(np.isfinite(ratio)) and ratio.max() > 1.01  # the wheels change the receptance
     assert ds["interaction_force"].sizes["wheel"] == count
+
+
+def test_wave_and_dense_solvers_agree_with_wheels():
+    grid = ("frequency.start=800", "frequency.stop=1400", "frequency.num=31", "study=receptance",
+            "study.excitation=midspan", "vehicle.wheel_positions=[-1.8,1.8,3.64]")
+    dense = _run("+experiment=thesis/fig6_12", *grid, "solver.name=dense")
+    wave = _run("+experiment=thesis/fig6_12", *grid, "solver.name=wave")
+    for name in ("receptance", "interaction_force", "receptance_unloaded", "transfer_receptance"):
+        np.testing.assert_allclose(wave[name].values, dense[name].values, rtol=1e-8, atol=1e-20)
+
+
+def test_default_track_with_a_passive_wheel():
+    """``railfw vehicle.wheel_positions=[1.8]``: the default track (periodic far field, wave solver)."""
+    ds = _run("vehicle.wheel_positions=[1.8]", "frequency.num=146")
+    assert ds.attrs["solver"] == "WaveScatteringSolver" and ds.attrs["far_field"] == "periodic"
+    assert np.abs(ds["receptance_ratio"].values).max() > 1.05 and "tdr" in ds
