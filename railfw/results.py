@@ -74,12 +74,13 @@ def config_hash(config: Mapping[str, Any]) -> str:
 
     Hashed: ``rail``, ``track``, ``study``, ``frequency``, ``solver``, ``seed``. Not hashed:
     ``paths``, ``tracking``, ``n_jobs``, ``progress``, ``hydra`` -- runs differing only there share
-    a hash. ``vehicle`` is hashed when it holds wheels (an unloaded run keeps its earlier hash). The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
+    a hash. ``vehicle`` is hashed when it holds wheel positions (a run without wheels keeps its
+    earlier hash). The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
     """
     hashed = ("rail", "track", "study", "frequency", "solver", "seed")
     relevant = {key: config[key] for key in hashed if key in config}
     vehicle = config.get("vehicle")
-    if isinstance(vehicle, Mapping) and any(vehicle.get(k) for k in vehicle):
+    if isinstance(vehicle, Mapping) and vehicle.get("wheel_positions"):
         relevant["vehicle"] = vehicle
     text = json.dumps(relevant, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -109,10 +110,12 @@ def data_checksum(values: Any) -> str:
 
 
 def _plain(value: Any) -> Any:
+    """JSON-able form of an attribute; a one-element sequence is its element (NetCDF reads it back as a scalar)."""
     if isinstance(value, np.ndarray):
-        return [_plain(v) for v in value.tolist()]
+        value = value.tolist()
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        items = [_plain(v) for v in value]
+        return items[0] if len(items) == 1 else items
     if isinstance(value, np.generic):
         return value.item()
     return value

@@ -32,7 +32,7 @@ def _run(name: str, *extra: str):
 
 
 def test_every_loaded_track_preset_exists_and_declares_its_figure():
-    names = {p.stem for p in THESIS.glob("fig[47]_*.yaml")}
+    names = {p.stem for p in THESIS.glob("fig[47]_*.yaml")} - {"fig7_6", "fig7_8"}  # those two: with wheels
     assert names == set(STATIC) | set(DYNAMIC)
     for name in names:
         text = (THESIS / f"{name}.yaml").read_text()
@@ -170,7 +170,8 @@ def test_ch7_preload_raises_the_decay_rate_near_400_hz():
     decay over one wagon length (19.8 m); unloaded: 68.8 / 151 MN/m everywhere.
     """
     loaded = railfw.run_study(railfw.compose([*CH7, f"vehicle.wheel_positions={CH7_WHEELS}",
-                                              f"vehicle.wheel_loads={[75e3] * 12}"]))
+                                              f"vehicle.wheel_loads={[75e3] * 12}",
+                                              "vehicle.wheel.model=none"]))  # preload only (type II)
     unloaded = railfw.run_study(railfw.compose(CH7))
     f = loaded["frequency"].values
     diff = loaded["decay_rate"].values - unloaded["decay_rate"].values
