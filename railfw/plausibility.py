@@ -85,6 +85,7 @@ LIMITS: dict[str, Limit] = {
     "frequency.num": Limit("", (1, 1_000_000), None),
     # studies
     "study.decay_spans": Limit("", (1, 10_000), (1, 200)),
+    "study.roughness": Limit("m", (1e-12, 1e-2), (1e-8, 1e-4)),
     # vehicle: wheels and wheel/rail contact (thesis 6.2.3)
     "vehicle.wheel.mass": Limit("kg", (1.0, 1e5), (100.0, 3000.0)),
     "vehicle.wheel.modal_stiffness": Limit("N/m", (1e6, 1e13), (1e8, 1e11)),

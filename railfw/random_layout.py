@@ -27,7 +27,7 @@ from railfw.interfaces import SupportLaw, SupportValues
 from railfw.kernels import random_track as rt
 from railfw.kernels.vibration import rail_vibration_sum, sleeper_vibration_sum
 from railfw.layout import is_regular, with_mean_far_field
-from railfw.solvers.base import TrackProblem, TrackResponse, TrackSolver
+from railfw.solvers.base import Attachments, TrackProblem, TrackResponse, TrackSolver
 from railfw.sweep import frequency_chunks
 
 __all__ = [
@@ -188,7 +188,9 @@ class SampleJob:
     ``base``: per-support values (count N, uniform) the factors multiply; ``uniform_positions``:
     the layout of the non-random spacing; ``positions``: response points (m) solved besides the
     point receptance, ``decay_index`` the one of the decay rate; ``vibration``: (first index of
-    the eq. 5.8 points in ``positions``, their dz, indices of the sleepers) or None.
+    the eq. 5.8 points in ``positions``, their dz, indices of the sleepers) or None;
+    ``attachments``: passive wheels standing on the rail of every sample (and of the uniform
+    track) at fixed positions from the excitation point, or None.
     """
 
     spec: RandomSpec
@@ -204,6 +206,7 @@ class SampleJob:
     positions: NDArray
     decay_index: int
     vibration: tuple[int, float, int] | None = None
+    attachments: Attachments | None = None
 
     def mean_values(self) -> SupportValues:
         """The mean track's support values (count 1)."""
@@ -229,15 +232,15 @@ class SampleJob:
         return positions, SupportValues(**fields)
 
     def problem(self, positions: NDArray, values: SupportValues) -> TrackProblem:
-        """The track problem of a layout; an irregular one gets the mean track as periodic far field."""
+        """The track problem of a layout, with the passive wheels; an irregular one gets the mean track as far field."""
         if self.far_field == "periodic" and not is_regular(positions, values):
             positions, values = with_mean_far_field(positions, values, self.mean_spacing(), self.mean_values())
-        return TrackProblem(self.rail, self.law, values, positions, "discrete", self.mean_spacing())
+        return TrackProblem(self.rail, self.law, values, positions, "discrete", self.mean_spacing(), self.attachments)
 
 
 @dataclass(frozen=True)
 class SampleResult:
-    """One sample's outputs (per unit force): point receptance, decay-point transfer, vibration sums."""
+    """One sample's outputs per unit force: point receptance (with the passive wheels), decay-point transfer, sums."""
 
     positions: NDArray
     values: SupportValues

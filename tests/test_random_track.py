@@ -4,7 +4,8 @@ Thesis numbers (ch. 5.4, N = 80, 100 samples, spacing on [0.3, 0.9] m, ballast f
 1 Hz grid, free far field; measured with the fig5_8 / fig5_11 presets): uniform pinned-pinned peak
 1044 Hz, prominence 9.05 dB (peak over the level half an octave either side), mean |alpha|^2 0.59 dB;
 1 kHz one-third-octave level of the mean |alpha|^2 1.85 dB below the uniform track, of the rail
-vibration per unit force (eq. 5.8) 1.10 dB below (thesis: about 1 dB for 1 um roughness).
+vibration per unit force (eq. 5.8) 1.10 dB below, for 1 um roughness (the simple wheel, K_H = 1.14e9 N/m)
+1.31 dB below (thesis: about 1 dB); the roughness tests are in tests/test_random_track_wheels.py.
 """
 
 from __future__ import annotations
@@ -42,7 +43,9 @@ def test_registered_and_dataset_schema():
                  "receptance_mean_square_sem", "receptance_phase_mean", "receptance_phase_std", "decay_rate_mean",
                  "decay_rate_std", "decay_rate_sem", "uniform_receptance", "uniform_decay_rate",
                  "receptance_level_running_mean", "rail_vibration_level_mean", "sleeper_vibration_level_std",
-                 "uniform_rail_vibration", "rail_vibration_band_level"):
+                 "uniform_rail_vibration", "rail_vibration_band_level", "contact_force", "uniform_contact_force",
+                 "rail_roughness_vibration", "sleeper_roughness_vibration_level_sem",
+                 "uniform_rail_roughness_vibration_band_level"):
         assert name in ds, name
     level = 20 * np.log10(np.abs(ds["receptance"].values))
     np.testing.assert_allclose(ds["receptance_level_mean"], level.mean(axis=0), rtol=1e-13)
@@ -58,7 +61,8 @@ def test_registered_and_dataset_schema():
     assert np.all(np.isfinite(ds["rail_vibration"])) and np.all(ds["sleeper_vibration"] > 0)
     metrics = RandomTrackStudy().summary(ds)
     assert {"mean_pinned_pinned_prominence", "uniform_pinned_pinned_prominence", "mean_level_1000Hz",
-            "uniform_level_1000Hz", "rail_vibration_difference_1000Hz"} <= set(metrics)
+            "uniform_level_1000Hz", "rail_vibration_difference_1000Hz",
+            "rail_roughness_vibration_difference_1000Hz"} <= set(metrics)
 
 
 @pytest.mark.parametrize("far_field", ["free", "periodic"])
@@ -141,7 +145,8 @@ def test_thesis_fig5_11_full():
     assert m["uniform_pinned_pinned_prominence"] == pytest.approx(9.05, abs=0.1)
     assert m["mean_pinned_pinned_prominence"] < 1.0
     assert m["level_difference_1000Hz"] == pytest.approx(-1.85, abs=0.1)
-    assert m["rail_vibration_difference_1000Hz"] == pytest.approx(-1.1, abs=0.1)  # thesis: about 1 dB lower
+    assert m["rail_vibration_difference_1000Hz"] == pytest.approx(-1.1, abs=0.1)  # per unit force
+    assert m["rail_roughness_vibration_difference_1000Hz"] == pytest.approx(-1.31, abs=0.1)  # thesis: about 1 dB lower
     # 100 samples are enough: the running mean level moves less than 0.5 dB over the last half
     running = ds["receptance_level_running_mean"].values
     assert np.max(np.abs(running[-1] - running[49])) < 0.5
@@ -161,7 +166,8 @@ BAD = [
     ([], "track.random.spacing", "no random variable set"),
     (["track.random.spacing=[0.3,0.9]", "track.random.method=lookup"], "track.random.method", "inverse_cdf, table"),
     (["track.random.spacing=[0.3,0.9]", "study.samples=0"], "study.samples", "between 1 and 100000"),
-    (["track.random.spacing=[0.3,0.9]", "study.samples=5", "study.plot_sample=5"], "study.plot_sample", "between 0 and 4"),
+    (["track.random.spacing=[0.3,0.9]", "study.samples=5", "study.plot_sample=5"], "study.plot_sample",
+     "between 0 and 4"),
     (["track.random.spacing=[0.3,0.9]", "track.layout=explicit", "track.positions=[-0.3,0.3]"], "track.layout",
      "draws its own layouts"),
     (["track.random.spacing=[0.3,0.9]", "track.num_supports=20", "solver.far_field=free"], "track.num_supports",

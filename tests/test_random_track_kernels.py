@@ -7,7 +7,8 @@ import pytest
 from scipy import integrate, stats
 
 from railfw.kernels import random_track as rt
-from railfw.kernels.vibration import contact_force, rail_vibration_sum, sleeper_vibration_sum, vibration_positions
+from railfw.kernels.vibration import rail_vibration_sum, roughness_vibration, sleeper_vibration_sum, vibration_positions
+from railfw.kernels.wheels import roughness_contact_force
 from railfw.track import support_positions
 
 
@@ -94,5 +95,10 @@ def test_vibration_sums():
     np.testing.assert_allclose(rail_vibration_sum(omega, u, 0.15), omega**2 * 2e-18 * 157 * 0.15, rtol=1e-14)
     us = np.array([[1e-9, 2e-9j], [0, 1e-10]])
     np.testing.assert_allclose(sleeper_vibration_sum(omega, us), omega**2 * np.array([5e-18, 1e-20]), rtol=1e-14)
-    # eq. 5.7: 1 um on a total receptance of 1e-9 m/N is a 1 kN force (opposite sign)
-    assert contact_force(1e-6, [2e-10], [5e-10], [3e-10])[0] == pytest.approx(-1000.0)
+    # eq. 5.7: 1 um on a total receptance of 1e-9 m/N is a 1 kN force (opposite sign), so a sum per
+    # unit force of 2 (m^3/s^2 per N^2) becomes 2e6 m^3/s^2; per sample rows broadcast against F
+    force = roughness_contact_force([2e-10], [5e-10], [3e-10])
+    assert force[0] == pytest.approx(-1e9)
+    assert roughness_vibration([2.0], force, 1e-6)[0] == pytest.approx(2e6, rel=1e-14)
+    rows = roughness_vibration(np.array([[1.0, 2.0], [3.0, 4.0]]), np.array([1e6, 2e6j]), 1e-6)
+    np.testing.assert_allclose(rows, [[1.0, 8.0], [3.0, 16.0]], rtol=1e-14)

@@ -7,3 +7,5 @@ samples: 100             # random tracks (thesis: 100)
 decay_spans: 25          # decay rate: level drop over decay_spans mean spans, per metre
 plot_sample: 0           # the sample plotted beside the uniform track
 vibration: false         # also sum |v|^2 dz over 39 spans and sum |v_s|^2 over 40 sleepers per unit force (eq. 5.8)
+roughness: 1.0e-6        # m, roughness amplitude r: contact force -r/(alpha_W + alpha_C + alpha_R) per sample (eq. 5.7)
+                         # with the excited wheel of vehicle.wheel.*, vehicle.contact.*; null: per unit force only

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["vibration_positions", "rail_vibration_sum", "sleeper_vibration_sum", "contact_force"]
+__all__ = ["vibration_positions", "rail_vibration_sum", "sleeper_vibration_sum", "roughness_vibration"]
 
 
 def vibration_positions(spacing: float, spans: int = 39, per_span: int = 4) -> NDArray[np.float64]:
@@ -40,10 +40,14 @@ def sleeper_vibration_sum(omega: ArrayLike, displacement: ArrayLike) -> NDArray[
     return (np.abs(np.asarray(displacement)) ** 2).sum(axis=1) * w**2
 
 
-def contact_force(roughness: float, wheel: ArrayLike, contact: ArrayLike, rail: ArrayLike) -> NDArray[np.complex128]:
-    """F = -r / (alpha_W + alpha_C + alpha_R), N, for a roughness (relative displacement) r in m (eq. 5.7).
+def roughness_vibration(
+    per_unit_force: ArrayLike, force_per_roughness: ArrayLike, roughness: float
+) -> NDArray[np.float64]:
+    """A squared-velocity sum for a roughness amplitude r (m): the sum per unit force times |F/r|^2 r^2 (eq. 5.7-5.8).
 
-    ``wheel``, ``contact``, ``rail``: point receptances (F,) m/N at the contact.
+    ``per_unit_force`` (..., F) of :func:`rail_vibration_sum` or :func:`sleeper_vibration_sum`
+    (per N^2); ``force_per_roughness`` F / r (..., F) in N/m, broadcasting against it. Returns the
+    sum in m^3/s^2 (rail) or m^2/s^2 (sleepers).
     """
-    total = np.asarray(wheel, dtype=complex) + np.asarray(contact, dtype=complex) + np.asarray(rail, dtype=complex)
-    return -float(roughness) / total
+    scale = np.abs(np.asarray(force_per_roughness, dtype=complex)) ** 2 * float(roughness) ** 2
+    return np.asarray(per_unit_force, dtype=float) * scale

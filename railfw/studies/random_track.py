@@ -9,6 +9,12 @@ Config (besides ``rail``, ``track`` with ``track.random.*``, ``frequency``, ``n_
 - ``study.plot_sample``: the sample drawn beside the uniform track (the thesis's "specific sample")
 - ``study.vibration``: also the summed rail and sleeper vibration per unit contact force (eq. 5.8:
   39 mean spans at d / 4, the 40 sleepers nearest the force)
+- ``study.roughness``: roughness amplitude r (m, thesis 1e-6) or null: each sample's contact force
+  per unit roughness -1/(alpha_W + alpha_C + alpha_R) (eq. 5.7) with that sample's point
+  receptance alpha_R and the excited wheel of ``vehicle.wheel.*`` / ``vehicle.contact.*`` (the
+  wheel at z = 0, else an unloaded one there), and with ``study.vibration`` the sums for r
+- ``vehicle.wheel_positions`` without preloading loads: passive wheels (z != 0) stand on the rail
+  of every sample and of the uniform track (eq. 6.23-6.35); preloading loads are refused
 
 ``track.num_supports`` supports (thesis N = 80) are random; with the periodic far field the mean
 uniform track continues beyond them (docs/theory/random_track.md#far-field). The uniform track
@@ -21,7 +27,7 @@ from __future__ import annotations
 import functools
 import logging
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -35,15 +41,18 @@ from railfw import vehicle as vehicle_config
 from railfw.analysis import find_peaks, level_db
 from railfw.errors import ConfigError
 from railfw.frequency import frequency_axis, warn_outside_validity
-from railfw.interfaces import Study
+from railfw.interfaces import Study, WheelModel
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import level_decay_rate
-from railfw.kernels.vibration import vibration_positions
+from railfw.kernels.vibration import roughness_vibration, vibration_positions
+from railfw.kernels.wheels import roughness_contact_force
 from railfw.layout import layout_kind
-from railfw.random_layout import SampleJob, SampleResult, random_spec, solve_layout, solve_samples
+from railfw.random_layout import RandomSpec, SampleJob, SampleResult, random_spec, solve_layout, solve_samples
 from railfw.results import data_array
-from railfw.solvers import solver_for
+from railfw.solvers import TrackProblem, solver_for
+from railfw.solvers.base import Attachments
 from railfw.studies.receptance import ReceptanceStudy, solver_options
+from railfw.studies.wheels import vehicle_attrs
 from railfw.sweep import effective_jobs, map_chunks
 from railfw.track import build_track, support_positions
 
@@ -69,6 +78,12 @@ class RandomTrackPlan:
     excitation: str
     decay_distance: float
     plot_sample: int
+    #: roughness amplitude r (m) or None; the excited wheel's model and contact stiffness K_H (N/m)
+    roughness: float | None = None
+    wheel: WheelModel | None = None
+    contact_stiffness: float = float("nan")
+    #: the validated vehicle (attributes), None without wheel positions
+    wheels: Any = None
 
 
 def pinned_pinned_prominence(frequency: NDArray, level: NDArray, peak: float) -> tuple[float, float]:
@@ -102,7 +117,7 @@ class RandomTrackStudy(Study):
     name: ClassVar[str] = "random_track"
     description: ClassVar[str] = "Monte Carlo statistics over random sleeper spacing and support values (ch. 5)"
     config_keys: ClassVar[tuple[str, ...]] = (
-        "name", "excitation", "samples", "decay_spans", "plot_sample", "vibration",
+        "name", "excitation", "samples", "decay_spans", "plot_sample", "vibration", "roughness",
     )
     #: reads ``track.random.*`` (other studies refuse it, :func:`railfw.validation.validate_keys`)
     reads_random_track: ClassVar[bool] = True
@@ -121,13 +136,17 @@ class RandomTrackStudy(Study):
                               "the random_track study draws its own layouts: use track.layout=uniform")
         if p.choice(track, "support", ("discrete", "continuous"), "track") != "discrete":
             raise ConfigError("track.support", track.get("support"), "a random track has discrete supports")
-        if vehicle_config.wheels(cfg).loaded:
+        wheels = vehicle_config.wheels(cfg)
+        if wheels.preloads:
             raise ConfigError("vehicle.wheel_positions", cfg["vehicle"].get("wheel_positions"),
-                              "the random_track study models the unloaded track; use vehicle=none")
+                              "the random_track study models the unloaded track: give the wheels without "
+                              "loads (vehicle.wheel_loads=[]) or vehicle.preload=false, or use vehicle=none")
         spec = random_spec(track, validation.seed(cfg))
         solver = solver_options(cfg)
         base = build_track(cfg["rail"], {k: v for k, v in track.items() if k != "random"}, excitation,
                            solver["far_field"])
+        attached = self._attachments(wheels, base, spec)
+        roughness, contact_stiffness = self._roughness(study, wheels)
         samples = p.integer(study, "samples", "study", low=1, high=100_000)
         plot_sample = p.integer({"plot_sample": 0, **study}, "plot_sample", "study", low=0, high=samples - 1)
         spans = p.integer(study, "decay_spans", "study")
@@ -147,14 +166,46 @@ class RandomTrackStudy(Study):
                 raise ConfigError("track.num_supports", int(uniform.size),
                                   f"study.vibration sums over the {VIBRATION_SLEEPERS} sleepers nearest the force: "
                                   f"needs at least {VIBRATION_SLEEPERS} supports")
-        chosen = solver_for(base, **solver)
+        chosen = solver_for(replace(base, attachments=attached), **solver)
         job = SampleJob(spec, base.rail, base.support_law, base.values, base.spacing, uniform, excitation,
-                        solver["far_field"], chosen, frequency, np.concatenate(positions), 0, vib)
+                        solver["far_field"], chosen, frequency, np.concatenate(positions), 0, vib, attached)
         if solver["far_field"] == "free":
             reach = {"study.decay_spans": np.array([decay_distance])}
             ReceptanceStudy._check_coverage(job.problem(uniform, job.mean_values()), reach)
         warn_outside_validity(base.rail, frequency)
-        return RandomTrackPlan(job, samples, n_jobs, excitation, decay_distance, plot_sample)
+        return RandomTrackPlan(job, samples, n_jobs, excitation, decay_distance, plot_sample, roughness,
+                               wheels.model if roughness is not None else None, contact_stiffness,
+                               wheels if wheels.positions.size else None)
+
+    @staticmethod
+    def _attachments(wheels: vehicle_config.Wheels, base: TrackProblem, spec: RandomSpec) -> Attachments | None:
+        """The passive wheels on every sample; refused where a sample's supports may not reach them."""
+        attached = vehicle_config.attachments(wheels, base)  # checks them on the uniform layout
+        if attached is None:
+            return None
+        spacing = spec.get("spacing")
+        shortest = base.spacing if spacing is None else float(spacing.distribution.support()[0])
+        reach = (base.positions.size - 1) / 2 * shortest  # the outermost support of any sample is this far out
+        if np.max(np.abs(attached.positions)) > reach:
+            raise ConfigError("vehicle.wheel_positions", wheels.positions.tolist(),
+                              f"passive wheels within {reach:g} m of the excitation, where every random track "
+                              f"has supports ({base.positions.size - 1} spans of at least {shortest:g} m); "
+                              "raise track.num_supports")
+        return attached
+
+    @staticmethod
+    def _roughness(study: Mapping[str, Any], wheels: vehicle_config.Wheels) -> tuple[float | None, float]:
+        """``study.roughness`` (m, or None) and the excited wheel's contact stiffness K_H (N/m)."""
+        if study.get("roughness") is None:
+            return None, float("nan")
+        roughness = p.positive(study, "roughness", "study")
+        if wheels.model is None:
+            raise ConfigError("vehicle.wheel.model", vehicle_config.NO_WHEEL_MODEL,
+                              "study.roughness needs the excited wheel's model (e.g. simple, modal, rigid), "
+                              "or set study.roughness=null (vibration per unit contact force only)")
+        excited = np.flatnonzero(wheels.excited)
+        load = wheels.load_of(excited) if excited.size else np.array([np.nan])
+        return roughness, float(wheels.contact.stiffness_at(load)[0])
 
     # -------------------------------------------------------------------------------------------
 
@@ -224,10 +275,34 @@ class RandomTrackStudy(Study):
                                                  "one-third-octave level of the mean |receptance|^2")
         ds["uniform_receptance_band_level"] = data_array(10 * np.log10(banded[1, keep]), ("band",), "dB re 1 m^2/N^2",
                                                          "one-third-octave level of the uniform track's |receptance|^2")
+        force = uniform_force = None
+        if plan.roughness is not None:
+            force, uniform_force = self._add_contact_force(ds, plan, alpha, uniform.point)
         if job.vibration is not None:
             self._add_vibration(ds, results, uniform, lower[keep], upper[keep])
+            if force is not None:
+                self._add_vibration(ds, results, uniform, lower[keep], upper[keep], plan.roughness,
+                                    force, uniform_force)
         ds.attrs.update(self._attrs(plan, count))
         return ds
+
+    @staticmethod
+    def _add_contact_force(ds: xr.Dataset, plan: RandomTrackPlan, alpha: NDArray,
+                           uniform: NDArray) -> tuple[NDArray, NDArray]:
+        """Contact force per unit roughness of each sample and of the uniform track (eq. 5.7); returns both."""
+        omega = 2 * np.pi * plan.job.frequency
+        wheel = np.asarray(plan.wheel.receptance(omega), dtype=complex)
+        contact = 1.0 / plan.contact_stiffness
+        force = roughness_contact_force(wheel, contact, alpha)  # (S, F)
+        uniform_force = roughness_contact_force(wheel, contact, uniform)
+        ds["contact_force"] = data_array(force, ("sample", "frequency"), "N/m",
+                                         "contact force per unit roughness F/r of each random track (eq. 5.7)")
+        ds["uniform_contact_force"] = data_array(uniform_force, ("frequency",), "N/m",
+                                                 "contact force per unit roughness F/r, uniform track (eq. 5.7)")
+        ds["wheel_receptance"] = data_array(wheel, ("frequency",), "m/N",
+                                            f"excited wheel's point receptance alpha_W ({plan.wheel.name} wheel)")
+        ds["contact_receptance"] = data_array(contact, (), "m/N", "contact spring receptance alpha_C = 1/K_H")
+        return force, uniform_force
 
     @staticmethod
     def _statistics(ds: xr.Dataset, name: str, values: NDArray, units: str, what: str) -> None:
@@ -239,24 +314,32 @@ class RandomTrackStudy(Study):
                                        f"Monte Carlo standard error of the mean {what}")
 
     def _add_vibration(self, ds: xr.Dataset, results: list[SampleResult], uniform: SampleResult,
-                       lower: NDArray, upper: NDArray) -> None:
+                       lower: NDArray, upper: NDArray, roughness: float | None = None,
+                       force: NDArray | None = None, uniform_force: NDArray | None = None) -> None:
+        """``<kind>_vibration`` per unit contact force (eq. 5.8) or, with ``roughness`` (m) and the contact
+        forces per unit roughness, ``<kind>_roughness_vibration`` for that roughness (eq. 5.7-5.8)."""
         f = ds["frequency"].values
+        per = "per unit force" if roughness is None else f"for {roughness:g} m roughness"
+        infix = "" if roughness is None else "_roughness"
         for kind, units, what in (("rail", "m^3/(s^2 N^2)", "sum |v|^2 dz over 39 spans (eq. 5.8)"),
                                   ("sleeper", "m^2/(s^2 N^2)", "sum |v_s|^2 over 40 sleepers")):
             values = np.stack([getattr(r, f"{kind}_vibration") for r in results])
-            ds[f"{kind}_vibration"] = data_array(values, ("sample", "frequency"), units,
-                                                 f"{kind} {what} per unit force")
-            self._statistics(ds, f"{kind}_vibration_level", 10 * np.log10(values), f"dB re 1 {units}",
-                             f"{kind} vibration level per unit force")
             base = getattr(uniform, f"{kind}_vibration")
-            ds[f"uniform_{kind}_vibration"] = data_array(base, ("frequency",), units,
-                                                         f"uniform track: {kind} {what} per unit force")
+            if roughness is not None:
+                values = roughness_vibration(values, force, roughness)
+                base = roughness_vibration(base, uniform_force, roughness)
+                units = units.replace("/(s^2 N^2)", "/s^2")
+            name = f"{kind}{infix}_vibration"
+            ds[name] = data_array(values, ("sample", "frequency"), units, f"{kind} {what} {per}")
+            self._statistics(ds, f"{name}_level", 10 * np.log10(values), f"dB re 1 {units}",
+                             f"{kind} vibration level {per}")
+            ds[f"uniform_{name}"] = data_array(base, ("frequency",), units, f"uniform track: {kind} {what} {per}")
             banded = band_average(f, np.stack([values.mean(axis=0), base]), lower, upper)
-            ds[f"{kind}_vibration_band_level"] = data_array(10 * np.log10(banded[0]), ("band",), f"dB re 1 {units}",
-                                                            f"one-third-octave level of the mean {kind} vibration")
-            ds[f"uniform_{kind}_vibration_band_level"] = data_array(
+            ds[f"{name}_band_level"] = data_array(10 * np.log10(banded[0]), ("band",), f"dB re 1 {units}",
+                                                  f"one-third-octave level of the mean {kind} vibration {per}")
+            ds[f"uniform_{name}_band_level"] = data_array(
                 10 * np.log10(banded[1]), ("band",), f"dB re 1 {units}",
-                f"one-third-octave level of the uniform track's {kind} vibration")
+                f"one-third-octave level of the uniform track's {kind} vibration {per}")
 
     def _attrs(self, plan: RandomTrackPlan, count: int) -> dict[str, Any]:
         job, spec = plan.job, plan.job.spec
@@ -271,6 +354,11 @@ class RandomTrackStudy(Study):
             attrs["table_size"] = int(spec.table_size)
         for variable in spec.variables:
             attrs[f"random_{variable.name}"] = variable.label
+        if plan.roughness is not None:
+            attrs.update(roughness=float(plan.roughness), contact_stiffness=float(plan.contact_stiffness),
+                         excited_wheel_model=plan.wheel.name)
+        if plan.wheels is not None:
+            attrs.update(vehicle_attrs(plan.wheels))
         if job.far_field == "periodic":
             attrs["far_field_track"] = (f"mean uniform track: spacing {job.mean_spacing():g} m, mean support values, "
                                         "from one mean spacing beyond each outermost random support")
@@ -294,7 +382,7 @@ class RandomTrackStudy(Study):
             metrics["mean_level_1000Hz"] = float(dataset["receptance_band_level"].values[i])
             metrics["uniform_level_1000Hz"] = float(dataset["uniform_receptance_band_level"].values[i])
             metrics["level_difference_1000Hz"] = metrics["mean_level_1000Hz"] - metrics["uniform_level_1000Hz"]
-            for kind in ("rail", "sleeper"):
+            for kind in ("rail", "sleeper", "rail_roughness", "sleeper_roughness"):
                 if f"{kind}_vibration_band_level" in dataset:
                     metrics[f"{kind}_vibration_difference_1000Hz"] = float(
                         dataset[f"{kind}_vibration_band_level"].values[i]
@@ -332,9 +420,11 @@ class RandomTrackStudy(Study):
         axes[3].set_ylabel("level (dB re 1 m/N)", fontsize=8)
         axes[3].legend(fontsize=7)
         if vibration:
+            rough = "rail_roughness_vibration" in ds  # the thesis's Fig. 5.11: for the roughness
             for ax, kind in zip(axes[4:], ("rail", "sleeper"), strict=True):
-                band(ax, f"{kind}_vibration_level", 10 * np.log10(ds[f"uniform_{kind}_vibration"].values),
-                     f"{kind} (dB, per N^2)")
+                name = f"{kind}_roughness_vibration" if rough else f"{kind}_vibration"
+                band(ax, f"{name}_level", 10 * np.log10(ds[f"uniform_{name}"].values),
+                     f"{kind} (dB, {ds.attrs.get('roughness', 0):g} m roughness)" if rough else f"{kind} (dB, per N^2)")
         for ax in axes:
             ax.grid(True, which="both", alpha=0.3)
         axes[-1].set_xlabel("frequency (Hz)")
