@@ -91,7 +91,11 @@ def check_positions(positions: NDArray, key: str, lines: list[int] | None = None
 
 
 def _shown(positions: Any, lines: list[int] | None) -> Any:
-    return "<file>" if lines else (list(positions) if not isinstance(positions, str) else positions)
+    if lines:
+        return "<file>"
+    if isinstance(positions, str):
+        return positions
+    return [float(x) for x in np.asarray(positions, dtype=float).ravel()]  # plain floats in messages
 
 
 def explicit_positions(track: Mapping[str, Any]) -> NDArray[np.float64]:

@@ -37,7 +37,16 @@ import numpy as np
 
 from railfw import params as p
 from railfw.errors import ConfigError
-from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS, PAD_DYNAMIC_RATIO, PreloadPad, initial_preloads
+from railfw.kernels.preload_laws import (
+    BALLAST_STATIC_FACTORS,
+    CLIP_LOAD,
+    PAD_DYNAMIC_RATIO,
+    RAIL_WEIGHT,
+    SLEEPER_WEIGHT,
+    HertzBallast,
+    PreloadPad,
+    initial_preloads,
+)
 from railfw.kernels.static_beam import SupportPreloads
 from railfw.solvers.base import TrackProblem
 from railfw.supports.preloaded import PreloadedPadSleeperBallast
@@ -53,6 +62,8 @@ PRELOAD_KEYS: tuple[str, ...] = (
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
     "preload.foundation",
+    "preload.ballast_static_coefficient", "preload.ballast_dynamic_coefficient",
+    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight",
 )
 METHODS: tuple[str, ...] = ("exact", "equivalent_linear")
 #: ``track.preload.foundation``: the loaded track itself or a uniform one (thesis ch. 4.5.2)
@@ -70,10 +81,25 @@ class PreloadSettings:
     ballast: str
     pad: PreloadPad
     foundation: str = "varying"
+    #: Hertz coefficients a of k_b = a F^(1/3), N^(2/3)/m: static (None: the ``ballast`` class) and dynamic
+    static_coefficient: float | None = None
+    dynamic_coefficient: float | None = None
+    #: clip load, rail weight per span, half-sleeper weight (N, eq. 4.10)
+    clip_load: float = CLIP_LOAD
+    rail_weight: float = RAIL_WEIGHT
+    sleeper_weight: float = SLEEPER_WEIGHT
 
     def law(self, ballast: str | None = None) -> PreloadedPadSleeperBallast:
-        """The preloaded support law with these settings (``ballast`` overrides the class)."""
-        return PreloadedPadSleeperBallast(pad=self.pad, static_ballast=ballast or self.ballast)
+        """The preloaded support law with these settings (``ballast`` overrides the class; an explicit
+        ``static_coefficient`` overrides both)."""
+        static: str | HertzBallast = ballast or self.ballast
+        if self.static_coefficient is not None:
+            static = HertzBallast(self.static_coefficient)
+        dynamic = HertzBallast(self.dynamic_coefficient) if self.dynamic_coefficient is not None else None
+        return PreloadedPadSleeperBallast(
+            pad=self.pad, static_ballast=static, dynamic_ballast=dynamic,
+            clip_load=self.clip_load, rail_weight=self.rail_weight, sleeper_weight=self.sleeper_weight,
+        )
 
 
 def _pad_file(path: Any, ratio: float) -> PreloadPad:
@@ -140,7 +166,19 @@ def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
     ballast = p.choice(filled, "ballast", tuple(BALLAST_STATIC_FACTORS), "track.preload")
     ratio = p.positive(filled, "pad_dynamic_ratio", "track.preload", low=1.0, high=20.0)
     foundation = p.choice(filled, "foundation", FOUNDATIONS, "track.preload")
-    return PreloadSettings(method, length, ballast, _pad(node, ratio), foundation)
+    coefficients = {
+        key: p.positive(filled, key, "track.preload", low=1e5, high=1e8, unit="N^(2/3)/m") if key in filled else None
+        for key in ("ballast_static_coefficient", "ballast_dynamic_coefficient")
+    }
+    weights = {
+        key: p.non_negative(filled, key, "track.preload", high=1e5, unit="N") if key in filled else default
+        for key, default in (("clip_load", CLIP_LOAD), ("rail_weight", RAIL_WEIGHT), ("sleeper_weight", SLEEPER_WEIGHT))
+    }
+    return PreloadSettings(
+        method, length, ballast, _pad(node, ratio), foundation,
+        coefficients["ballast_static_coefficient"], coefficients["ballast_dynamic_coefficient"],
+        weights["clip_load"], weights["rail_weight"], weights["sleeper_weight"],
+    )
 
 
 def _uniform(values, state: SupportPreloads, law, index: int | None) -> tuple[Any, SupportPreloads]:
@@ -158,6 +196,22 @@ def _uniform(values, state: SupportPreloads, law, index: int | None) -> tuple[An
     return law.preloaded_values(values, pad, ballast), uniform
 
 
+def _warn_replaced(problem: TrackProblem, law: PreloadedPadSleeperBallast) -> None:
+    """WARNING when ``track.pad.stiffness`` / ``track.ballast.stiffness`` differ from the preload laws'
+    unloaded values: on a loaded track the laws set every support's stiffness, the config values are unused."""
+    unloaded = law.unloaded_stiffnesses()
+    for key, given, law_value, how in (
+        ("track.pad.stiffness", problem.values.pad_stiffness, unloaded[0],
+         "track.preload.pad_table / pad_table_file / pad_dynamic_ratio"),
+        ("track.ballast.stiffness", problem.values.ballast_stiffness, unloaded[1],
+         "track.preload.ballast_dynamic_coefficient"),
+    ):
+        value = float(np.mean(given))
+        if abs(value - law_value) > 0.01 * law_value:
+            log.warning("loaded track: %s=%.4g N/m is not used; each support's stiffness follows the preload law "
+                        "(unloaded %.4g N/m); change it with %s", key, value, law_value, how)
+
+
 def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSettings) -> tuple[TrackProblem, SupportPreloads]:
     """``problem`` with every support's pad and ballast stiffness at its static preload.
 
@@ -170,6 +224,7 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     support nearest the wheel nearest the excitation point (the state records those preloads).
     """
     law = settings.law()
+    _warn_replaced(problem, law)
     if problem.support != "discrete":
         values, state = law.uniform_loaded_values(
             problem.values, wheels.positions, wheels.loads, problem.spacing, 0.0, settings.domain_length,

@@ -46,6 +46,8 @@ TRACK_KEYS: tuple[str, ...] = (
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
     "preload.foundation",
+    "preload.ballast_static_coefficient", "preload.ballast_dynamic_coefficient",
+    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight",
     # irregular layouts (railfw.layout)
     "layout", "positions", "layout_file",
     # random track: read by the random_track study (railfw.random_layout)

@@ -16,6 +16,11 @@ preload:                   # static wheel loads (vehicle.*): preload-dependent p
   pad_table: null          # null: Table 4.1; else {loads: [N...], static_stiffness: [N/m...]}
   pad_table_file: null     # or a CSV file: columns preload (N), static stiffness (N/m)
   foundation: varying      # varying (each support at its preload) | uniform_soft (unloaded) | uniform_stiff (as under the wheel)
+  ballast_static_coefficient: null   # N^(2/3)/m, a of k_b = a F^(1/3) for the static law (null: the ballast class)
+  ballast_dynamic_coefficient: null  # N^(2/3)/m, the dynamic law (null: 1.3 x 210e6 / 11000^(1/3))
+  clip_load: null          # N per pad (null: 20e3, eq. 4.10)
+  rail_weight: null        # N of rail per span (null: 360)
+  sleeper_weight: null     # N per half sleeper (null: 1500)
 layout: uniform            # uniform | explicit (track.positions) | file (track.layout_file: CSV, docs/theory/random_track.md)
 positions: null            # explicit layout: support positions, m from the excitation (sorted)
 layout_file: null          # file layout: CSV with columns position [, pad_stiffness, pad_loss_factor, sleeper_mass, ...]

@@ -248,6 +248,24 @@ def _flag_roundoff(ds: xr.Dataset, plan: ReceptancePlan, lost: NDArray) -> None:
         )
 
 
+def preload_metrics(dataset: xr.Dataset) -> dict[str, float]:
+    """Preload figures of a loaded track for tracking: the most loaded support (under a wheel)."""
+    if "pad_preload" not in dataset:
+        return {}
+    pad = np.asarray(dataset["pad_preload"].values, dtype=float)
+    top = int(np.argmax(pad))
+    metrics = {
+        "pad_preload_under_wheel": float(pad[top]),
+        "ballast_preload_under_wheel": float(dataset["ballast_preload"].values[top]),
+        "pad_stiffness_under_wheel": float(dataset["pad_stiffness"].values[top]),
+        "ballast_stiffness_under_wheel": float(dataset["ballast_stiffness"].values[top]),
+    }
+    for name in ("load_balance", "preload_equivalent_modulus"):
+        if name in dataset.attrs:
+            metrics[name] = float(dataset.attrs[name])
+    return metrics
+
+
 class ReceptanceStudy(Study):
     """Point receptance, transfer receptances and decay rates of a rail on its supports."""
 
@@ -510,4 +528,5 @@ class ReceptanceStudy(Study):
             for label, value in zip(dataset["band_label"].values, dataset["tdr"].values, strict=True):
                 metrics[f"tdr_{label}Hz"] = float(value)
         metrics.update(wheel_metrics(dataset))
+        metrics.update(preload_metrics(dataset))
         return {name: value for name, value in metrics.items() if np.isfinite(value)}
