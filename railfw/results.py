@@ -74,13 +74,19 @@ def config_hash(config: Mapping[str, Any]) -> str:
 
     Hashed: ``rail``, ``track``, ``study``, ``frequency``, ``solver``, ``seed``. Not hashed:
     ``paths``, ``tracking``, ``n_jobs``, ``progress``, ``hydra`` -- runs differing only there share
-    a hash. ``vehicle`` is hashed when it holds wheel positions (a run without wheels keeps its
-    earlier hash). The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
+    a hash. ``vehicle`` is hashed when it holds wheel positions or when the study reads the wheel and
+    contact of an excited wheel (``roughness_response``, ``random_track`` with ``study.roughness``,
+    ``train_noise``); other runs without wheels keep their earlier hash. The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
     """
     hashed = ("rail", "track", "study", "frequency", "solver", "seed")
     relevant = {key: config[key] for key in hashed if key in config}
     vehicle = config.get("vehicle")
-    if isinstance(vehicle, Mapping) and vehicle.get("wheel_positions"):
+    study = config.get("study")
+    study = study if isinstance(study, Mapping) else {}
+    reads_wheel = study.get("name") in ("roughness_response", "train_noise") or (
+        study.get("name") == "random_track" and study.get("roughness") is not None
+    )
+    if isinstance(vehicle, Mapping) and (vehicle.get("wheel_positions") or reads_wheel):
         relevant["vehicle"] = vehicle
     text = json.dumps(relevant, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]

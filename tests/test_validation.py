@@ -265,3 +265,12 @@ def test_config_hash_ignores_the_runs_dir_environment(monkeypatch):
 def test_results_record_the_source_revision():
     ds = railfw.run_study(railfw.compose(SMALL))
     assert re.match(r"^(git \S+|railfw \S+)$", ds.attrs["source_revision"])
+
+
+def test_config_hash_covers_the_excited_wheel_of_roughness_studies():
+    rough = resolved_config(railfw.compose(["study=roughness_response"]))
+    heavier = {**rough, "vehicle": {**rough["vehicle"], "wheel": {**rough["vehicle"]["wheel"], "mass": 900.0}}}
+    assert config_hash(heavier) != config_hash(rough)
+    plain = resolved_config(railfw.compose())  # no wheels: the wheel model does not change the numbers
+    other = {**plain, "vehicle": {**plain["vehicle"], "wheel": {**plain["vehicle"]["wheel"], "mass": 900.0}}}
+    assert config_hash(other) == config_hash(plain)
