@@ -98,6 +98,9 @@ class RailModel(ABC):
     #: shear properties of a shear-rigid beam), so that presets of a richer model still apply
     ignored_parameter_names: ClassVar[tuple[str, ...]] = ()
     valid_frequency_range: ClassVar[tuple[float, float]] = (0.0, np.inf)
+    #: direction of the excitation and the support ports: "vertical" or "lateral" (a lateral rail
+    #: takes only the relative stiffening of the vertical preload laws, docs/theory/preload.md)
+    direction: ClassVar[str] = "vertical"
 
     def __init__(self, params: Mapping[str, Any]) -> None:
         self.params = dict(params)

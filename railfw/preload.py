@@ -181,7 +181,7 @@ def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
     )
 
 
-def _uniform(values, state: SupportPreloads, law, index: int | None) -> tuple[Any, SupportPreloads]:
+def _uniform(values, state: SupportPreloads, law, index: int | None, relative: bool = False) -> tuple[Any, SupportPreloads]:
     """Every support at the preloads of support ``index`` of ``state`` (None: unloaded)."""
     f = law.foundation
     if index is None:
@@ -193,7 +193,7 @@ def _uniform(values, state: SupportPreloads, law, index: int | None) -> tuple[An
     n = state.pad_preload.size
     uniform = replace(state, foundation_load=np.full(n, load), pad_preload=np.full(n, pad[0]),
                       ballast_preload=np.full(n, ballast[0]))
-    return law.preloaded_values(values, pad, ballast), uniform
+    return law.preloaded_values(values, pad, ballast, relative), uniform
 
 
 def _warn_replaced(problem: TrackProblem, law: PreloadedPadSleeperBallast) -> None:
@@ -224,24 +224,27 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     support nearest the wheel nearest the excitation point (the state records those preloads).
     """
     law = settings.law()
-    _warn_replaced(problem, law)
+    relative = getattr(problem.rail, "direction", "vertical") == "lateral"
+    if not relative:
+        _warn_replaced(problem, law)
     if problem.support != "discrete":
         values, state = law.uniform_loaded_values(
             problem.values, wheels.positions, wheels.loads, problem.spacing, 0.0, settings.domain_length,
+            relative=relative,
         )
         if settings.foundation == "uniform_soft":
-            values, state = _uniform(problem.values, state, law, None)
+            values, state = _uniform(problem.values, state, law, None, relative)
         return replace(problem, values=values), state
     check_on_track(wheels, problem.positions, problem.spacing)
     values, state = law.loaded_values(
         problem.values, problem.positions, wheels.positions, wheels.loads, problem.spacing,
-        settings.method, settings.domain_length,
+        settings.method, settings.domain_length, relative=relative,
     )
     if settings.foundation == "uniform_stiff":
         wheel = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]
-        values, state = _uniform(problem.values, state, law, int(np.argmin(np.abs(problem.positions - wheel))))
+        values, state = _uniform(problem.values, state, law, int(np.argmin(np.abs(problem.positions - wheel))), relative)
     elif settings.foundation == "uniform_soft":
-        values, state = _uniform(problem.values, state, law, None)
+        values, state = _uniform(problem.values, state, law, None, relative)
     outer = np.abs(state.foundation_load[[0, -1]]).max()
     if settings.foundation == "varying" and outer > 0.01 * wheels.loads.max():
         log.warning("loaded track: the outer supports carry %.3g N; the periodic far field continues them "

@@ -78,3 +78,18 @@ def test_a_loaded_receptance_run_logs_the_preload_under_the_wheel():
     assert metrics["pad_preload_under_wheel"] == pytest.approx(float(ds["pad_preload"].max()), rel=1e-12)
     assert 30e3 < metrics["pad_preload_under_wheel"] < 75e3  # a 75 kN wheel spreads over a few supports
     assert metrics["pad_stiffness_under_wheel"] > 2 * float(ds["pad_stiffness"].min())
+
+
+def test_a_lateral_rail_takes_the_relative_stiffening_of_the_vertical_laws():
+    overrides = ["rail=uic60_lateral", "track=ch3_lateral", "frequency.num=8", "frequency.stop=1000",
+                 "study.tdr=false", "n_jobs=1", "track.num_supports=60"]
+    unloaded = railfw.compose(overrides)
+    pad0 = float(unloaded.track.pad.stiffness)
+    ds = railfw.run_study(railfw.compose([*overrides, "vehicle=single_75kN", "vehicle.wheel.model=none"]))
+    law = PreloadedPadSleeperBallast()
+    kp0 = law.unloaded_stiffnesses()[0]
+    top = int(np.argmax(ds["pad_preload"].values))
+    expected = pad0 * float(law.pad.dynamic_stiffness(ds["pad_preload"].values[top])) / kp0
+    assert float(ds["pad_stiffness"].values[top]) == pytest.approx(expected, rel=1e-10)
+    far = int(np.argmax(np.abs(ds["support_position"].values)))
+    assert float(ds["pad_stiffness"].values[far]) == pytest.approx(pad0, rel=1e-3)  # unloaded: the lateral value

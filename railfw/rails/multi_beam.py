@@ -110,6 +110,7 @@ class MultiBeamRail(RailModel):
     name: ClassVar[str] = "multi_beam"
     description: ClassVar[str] = "multiple beam model, lateral: head/foot Timoshenko beams + web beams (ch. 3)"
     reference: ClassVar[str] = "Wu, thesis ch. 3 and App. B, C"
+    direction: ClassVar[str] = "lateral"
     dof_names: ClassVar[tuple[str, ...]] = ("v_h", "psi_h", "theta_h", "v_f", "psi_f", "theta_f")
     parameter_names: ClassVar[tuple[str, ...]] = (
         "E", "G", "density", "loss_factor",

@@ -90,12 +90,15 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
         return float(kp), float(kb)
 
     def preloaded_values(
-        self, values: SupportValues, pad_preload: ArrayLike, ballast_preload: ArrayLike,
+        self, values: SupportValues, pad_preload: ArrayLike, ballast_preload: ArrayLike, relative: bool = False,
     ) -> SupportValues:
         """``values`` with the pad and ballast stiffnesses of the given per-support preloads.
 
         Loss factors and sleeper masses are kept; the pad rotational stiffness (b^2 K_p / 12,
-        App. A) is scaled with the pad stiffness.
+        App. A) is scaled with the pad stiffness. ``relative``: the laws give only the stiffening
+        k(P)/k(unloaded), applied to the configured values (a lateral rail: the laws are vertical
+        data, the lateral pad and ballast stiffen by the same factor -- an assumption, see
+        docs/theory/preload.md).
         """
         pad = np.asarray(pad_preload, dtype=float)
         ballast = np.asarray(ballast_preload, dtype=float)
@@ -103,6 +106,10 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
             expected = f"one pad and one ballast preload per support ({values.count})"
             raise ConfigError("track.preload", pad.shape, expected)
         kp, kb = self.stiffnesses(pad, ballast)
+        if relative:
+            kp0, kb0 = self.unloaded_stiffnesses()
+            kp = np.broadcast_to(values.pad_stiffness, kp.shape) * (kp / kp0)
+            kb = np.broadcast_to(values.ballast_stiffness, kb.shape) * (kb / kb0)
         base = np.broadcast_to(values.pad_stiffness, kp.shape)
         ratio = np.divide(kp, base, out=np.ones_like(kp), where=base > 0)
         return replace(
@@ -122,8 +129,10 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
         method: Literal["exact", "equivalent_linear"] = "exact",
         domain_length: float = 8.0,
         bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+        relative: bool = False,
     ) -> tuple[SupportValues, SupportPreloads]:
-        """Support values of the track under static wheel loads, with the static solution.
+        """Support values of the track under static wheel loads, with the static solution (``relative``:
+        see :meth:`preloaded_values`).
 
         Positions in m on one axis (e.g. from the excitation point), loads in N; see
         :func:`railfw.kernels.static_beam.support_preloads` for ``method`` and ``domain_length``.
@@ -132,7 +141,7 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
             wheel_positions, wheel_loads, support_positions, self.foundation, spacing, method,
             domain_length, bending_stiffness,
         )
-        return self.preloaded_values(values, state.pad_preload, state.ballast_preload), state
+        return self.preloaded_values(values, state.pad_preload, state.ballast_preload, relative), state
 
     def uniform_loaded_values(
         self,
@@ -143,6 +152,7 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
         at: float = 0.0,
         domain_length: float = 8.0,
         bending_stiffness: float = RAIL_BENDING_STIFFNESS,
+        relative: bool = False,
     ) -> tuple[SupportValues, SupportPreloads]:
         """Every support at the preload under the wheel nearest ``at`` (m): the loaded continuous foundation.
 
@@ -153,4 +163,6 @@ class PreloadedPadSleeperBallast(PadSleeperBallast):
             wheel_positions, wheel_loads, self.foundation, spacing, at, domain_length, bending_stiffness,
         )
         ones = np.ones(values.count)
-        return self.preloaded_values(values, state.pad_preload[0] * ones, state.ballast_preload[0] * ones), state
+        return self.preloaded_values(
+            values, state.pad_preload[0] * ones, state.ballast_preload[0] * ones, relative
+        ), state
