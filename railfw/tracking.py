@@ -369,3 +369,16 @@ def end_interrupted() -> None:
                 client.set_tag(child.info.run_id, "railfw.error", "interrupted")
                 client.set_terminated(child.info.run_id, status="KILLED")
         end_run(client, run_id, KeyboardInterrupt())
+
+
+def finished_runs(uri: str, experiment: str) -> list[dict[str, Any]]:
+    """Params and metrics of the FINISHED runs of ``experiment`` (newest first): ``{"params", "metrics", "run_id",
+    "start_time"}`` per run; an unknown experiment gives []."""
+    client = _client(uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return []
+    runs = client.search_runs([found.experiment_id], filter_string="attributes.status = 'FINISHED'",
+                              max_results=50_000, order_by=["attributes.start_time DESC"])
+    return [{"params": dict(r.data.params), "metrics": dict(r.data.metrics), "run_id": r.info.run_id,
+             "start_time": r.info.start_time} for r in runs]

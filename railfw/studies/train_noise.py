@@ -1,0 +1,418 @@
+"""Train noise: a train on the loaded track, every wheel excited by its own roughness (thesis ch. 8.2-8.4).
+
+Each wheel j is excited by an uncorrelated roughness; its contact force per unit roughness is
+F_j = -1/(alpha_W + alpha_C + alpha_R,j) (eq. 8.6), alpha_R,j the rail's point receptance at z_j
+of the loaded track with the other wheels on it (eq. 8.4-8.5); the track's mean-square responses
+to the wheels add (ch. 8.2). Responses within one wagon length centred on the central group of
+wheels (Fig. 8.2): sum |v|^2 dz of the rail head and foot (dz = d / ``per_span``), sum |v_s|^2 of
+the sleepers (eq. 2.18b); band means times the roughness spectrum and the radiation models give
+the sound power of rail and sleepers (eq. 8.7-8.8). docs/theory/train_noise.md.
+
+Config: ``rail``, ``track`` (``track.preload.*``; ``track.support=continuous``: the thesis's model
+C), ``frequency``, ``solver`` (discrete: ``far_field=free``, the thesis's N supports), ``n_jobs``,
+``vehicle.preload``, ``vehicle.wheel.*``, ``vehicle.contact.*`` (``vehicle.wheel_positions`` and
+``wheel_loads`` stay empty: the study places the train), and ``study.*``:
+
+- ``excitation``: ``midspan`` | ``sleeper`` (where the wheels stand; thesis B / A)
+- ``groups``, ``group``, ``wagon_length``, ``wheel_load``: the train (groups of wheels at ``group``
+  m from each group centre, one wagon length apart; static load per wheel, N)
+- ``passive_wheels``: the other wheels stand on the rail (track types III, IV) or not (I, II)
+- ``per_span``: rail points per span in the window sums
+- ``speed`` (m/s), ``roughness`` (:func:`railfw.roughness.combined.roughness_from_config`),
+  ``radiation.rail`` / ``radiation.sleeper`` (``railfw.radiation`` plugins), ``foot_share``
+  (share of the rail's radiation carried by the foot's velocity), ``bands`` ([first, last]
+  nominal one-third-octave centres, Hz)
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw import validation
+from railfw import vehicle as vehicle_config
+from railfw.errors import ConfigError
+from railfw.frequency import frequency_axis, warn_outside_validity
+from railfw.interfaces import RadiationModel, Study, WheelModel
+from railfw.kernels.bands import MIN_BAND_POINTS, band_counts, nominal_label, third_octave_bands
+from railfw.kernels.train_noise import (
+    band_mean,
+    band_power,
+    mirror_cases,
+    train_positions,
+    window_points,
+    window_sleepers,
+)
+from railfw.kernels.weighting import a_weighted_total, power_level
+from railfw.kernels.wheels import roughness_contact_force
+from railfw.plugin_nodes import build_plugin
+from railfw.results import data_array
+from railfw.roughness.combined import Roughness, check_speed, roughness_from_config
+from railfw.solvers import solver_for
+from railfw.studies.receptance import solver_options
+from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
+from railfw.tables import number_list
+from railfw.track import build_track
+from railfw.train_cases import CaseResult, TrainCase, solve_cases
+
+__all__ = ["TrainNoiseStudy", "TrainNoisePlan", "COMPONENTS"]
+
+log = logging.getLogger(__name__)
+
+#: components of the sound power
+COMPONENTS = ("rail_head", "rail_foot", "rail", "sleeper")
+#: estimated serial run time (s) below which the cases are solved in this process (pool start-up)
+SERIAL_BELOW = 1.0
+#: rail output names -> velocity component (double beam: head and foot; single beam: the rail head)
+_FOOT_OUTPUT = "foot_response"
+
+
+@dataclass(frozen=True)
+class TrainNoisePlan:
+    """A validated train_noise computation."""
+
+    cases: tuple[TrainCase, ...]
+    #: index of each case's wheel and its multiplicity (mirror image counted)
+    case_wheels: NDArray
+    case_weights: NDArray
+    #: every wheel: its position (m, from the central group's centre) and the case that gives it
+    wheel_positions: NDArray
+    wheel_case: NDArray
+    frequency: NDArray
+    n_jobs: int
+    wheel: WheelModel
+    contact_stiffness: float
+    components: tuple[str, ...]
+    roughness: Roughness
+    speed: float
+    rail_radiation: RadiationModel
+    sleeper_radiation: RadiationModel
+    foot_share: float
+    bands: tuple[NDArray, NDArray, NDArray]
+    attrs: dict[str, Any]
+
+
+def _radiation(node: Any, key: str, component: str) -> RadiationModel:
+    model = build_plugin("radiation", node, key, RadiationModel)
+    if component not in model.applies_to:
+        raise ConfigError(f"{key}.model", node.get("model"), f"this radiation model does not describe the {component}")
+    tabulated_for = getattr(model, "component", component)
+    if tabulated_for != component:
+        raise ConfigError(f"{key}.component", tabulated_for, f"the table must be for the {component}")
+    return model
+
+
+class TrainNoiseStudy(Study):
+    """Rolling noise of a train: A-weighted sound power of rail and sleepers over a wagon length (ch. 8)."""
+
+    name: ClassVar[str] = "train_noise"
+    description: ClassVar[str] = "train on the track: summed rail/sleeper vibration and sound power (eq. 8.4-8.8)"
+    config_keys: ClassVar[tuple[str, ...]] = (
+        "name", "excitation", "groups", "group", "wagon_length", "wheel_load", "passive_wheels", "per_span",
+        "speed", "roughness", "radiation", "foot_share", "bands",
+    )
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
+        return self.compute(self.prepare(cfg), progress)
+
+    # ------------------------------------------------------------------ validation and cases
+    def prepare(self, cfg: Mapping[str, Any]) -> TrainNoisePlan:
+        """Validate the configuration and assemble every wheel's track; computes nothing."""
+        validation.validate_keys(cfg)
+        study = cfg["study"]
+        excitation = str(study.get("excitation"))
+        options = solver_options(cfg)
+        problem = build_track(cfg["rail"], cfg["track"], excitation, options["far_field"])
+        if problem.support == "discrete" and options["far_field"] != "free":
+            raise ConfigError("solver.far_field", options["far_field"],
+                              "the train_noise study sums the response of the N modelled supports: "
+                              "use solver.far_field=free (the thesis's finite track)")
+        vehicle = cfg.get("vehicle") or {}
+        for key in ("wheel_positions", "wheel_loads"):
+            if vehicle.get(key):
+                raise ConfigError(f"vehicle.{key}", vehicle.get(key),
+                                  "the train_noise study places the train itself (study.groups, study.group, "
+                                  "study.wagon_length, study.wheel_load): leave it empty (vehicle=none)")
+        groups = p.integer(study, "groups", "study", low=1, high=15)
+        if groups % 2 == 0:
+            raise ConfigError("study.groups", groups, "an odd number of groups (the window is centred on the middle one)")
+        group = number_list(study, "group", "study", minimum=1)
+        wagon = p.positive(study, "wagon_length", "study", low=2.0, high=100.0, unit="m")
+        if np.ptp(group) >= wagon:
+            raise ConfigError("study.group", group.tolist(), "the group must be shorter than study.wagon_length")
+        load = study.get("wheel_load")
+        positions = train_positions(groups, group, wagon)
+        node = {**vehicle, "wheel_positions": positions.tolist(),
+                "wheel_loads": [] if load is None else [float(load)] * positions.size}
+        if load is not None:
+            p.positive(study, "wheel_load", "study", low=1e3, high=5e5, unit="N")
+        wheels = vehicle_config.wheels({**cfg, "vehicle": node})
+        if wheels.model is None:
+            raise ConfigError("vehicle.wheel.model", vehicle_config.NO_WHEEL_MODEL,
+                              "every excited wheel needs a wheel model (eq. 8.6); without passive wheels "
+                              "(track types I, II) set study.passive_wheels=false instead")
+        passive = p.boolean(study, "passive_wheels", "study", default=True)
+        per_span = p.integer(study, "per_span", "study", low=1, high=20)
+        speed = check_speed(study.get("speed"), "study.speed")
+        roughness = roughness_from_config(study.get("roughness"), "study.roughness")
+        radiation = study.get("radiation") or {}
+        if not isinstance(radiation, Mapping):
+            raise ConfigError("study.radiation", radiation, "a node with rail and sleeper radiation models")
+        unknown = set(radiation) - {"rail", "sleeper"}
+        if unknown:
+            raise ConfigError(f"study.radiation.{sorted(unknown)[0]}", radiation[sorted(unknown)[0]],
+                              "study.radiation has rail and sleeper only")
+        rail_radiation = _radiation(radiation.get("rail"), "study.radiation.rail", "rail")
+        sleeper_radiation = _radiation(radiation.get("sleeper"), "study.radiation.sleeper", "sleeper")
+        foot_share = p.fraction(study, "foot_share", "study", high=1.0)
+        bands = self._bands(study, cfg["frequency"])
+        frequency = frequency_axis(cfg["frequency"])
+        centre, lower, upper = bands
+        if frequency[0] > lower[0] * 1.0001 or frequency[-1] < upper[-1] / 1.0001:
+            raise ConfigError("frequency.start", float(frequency[0]),
+                              f"the frequency grid ({frequency[0]:g}-{frequency[-1]:g} Hz) must cover the bands "
+                              f"of study.bands ({lower[0]:.4g}-{upper[-1]:.4g} Hz)")
+        counts = band_counts(frequency, lower, upper)
+        if counts.min() < MIN_BAND_POINTS:
+            log.warning("train_noise: %d band(s) hold fewer than %d frequencies; raise frequency.num (now %d)",
+                        int(np.count_nonzero(counts < MIN_BAND_POINTS)), MIN_BAND_POINTS, frequency.size)
+
+        from railfw.preload import loaded_problem, preload_settings
+
+        settings = preload_settings(cfg["track"])
+        if problem.support == "discrete":
+            vehicle_config.check_on_track(wheels, problem.positions, problem.spacing)
+        if wheels.preloads:
+            if problem.support == "discrete":
+                problem, _ = loaded_problem(problem, wheels, settings)
+            else:  # the uniform foundation at the preload under the wheel nearest the centre (ch. 8.4.2)
+                near = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]
+                shifted = replace(wheels, positions=wheels.positions - near)
+                problem, _ = loaded_problem(problem, shifted, settings)
+        points, point_weights = window_points(wagon, problem.spacing, per_span)
+        sleeper_index, sleeper_weights = window_sleepers(problem.positions, wagon)
+        solve, multiplicity = mirror_cases(wheels.positions, wheels.loads if wheels.loaded else
+                                           np.zeros(wheels.positions.size))
+        if problem.support == "discrete" and not self._symmetric(problem):
+            solve, multiplicity = np.arange(wheels.positions.size), np.ones(wheels.positions.size)
+        cases = []
+        chosen = None
+        for j in solve:
+            z = float(wheels.positions[j])
+            case_problem = replace(problem, positions=problem.positions - z)
+            if passive:
+                moved = replace(wheels, positions=wheels.positions - z)
+                case_problem = replace(case_problem, attachments=vehicle_config.attachments(moved, case_problem))
+            chosen = chosen or solver_for(case_problem, **options)
+            sleepers = sleeper_index if problem.support == "discrete" else problem.positions[sleeper_index] - z
+            cases.append(TrainCase(chosen, case_problem, points - z, point_weights, sleepers, sleeper_weights))
+        wheel_case = self._wheel_case(wheels.positions, solve)
+        outputs = [out.name for out in problem.rail.outputs()]
+        components = ("rail_head", "rail_foot") if _FOOT_OUTPUT in outputs else ("rail_head",)
+        warn_outside_validity(problem.rail, frequency)
+        excited_load = wheels.load_of(np.array([0]))
+        attrs = {
+            "rail_model": problem.rail.name, "support": problem.support, "excitation": excitation,
+            "num_supports": int(problem.positions.size) if problem.support == "discrete" else 0,
+            "spacing": float(problem.spacing), "solver": type(chosen).__name__, "groups": groups,
+            "wagon_length": wagon, "wheel_load": float(load) if load is not None else 0.0,
+            "preload": "true" if wheels.preloads else "false", "passive_wheels": "true" if passive else "false",
+            "wheel_model": wheels.model.name, "speed": speed, "foot_share": foot_share,
+            "track_type": {(False, False): "I", (True, False): "II", (False, True): "III",
+                           (True, True): "IV"}[(wheels.preloads, passive)],
+            "window_rail_points": int(points.size), "window_sleepers": float(sleeper_weights.sum()),
+            "cases_solved": len(cases),
+        }
+        return TrainNoisePlan(
+            tuple(cases), solve, multiplicity, wheels.positions, wheel_case, frequency, validation.n_jobs(cfg),
+            wheels.model, float(wheels.contact.stiffness_at(excited_load)[0]), components, roughness, speed,
+            rail_radiation, sleeper_radiation, foot_share, bands, attrs,
+        )
+
+    @staticmethod
+    def _bands(study: Mapping[str, Any], frequency: Mapping[str, Any]) -> tuple[NDArray, NDArray, NDArray]:
+        edges = number_list(study, "bands", "study", minimum=2)
+        if edges.size != 2 or not 10.0 <= edges[0] < edges[1] <= 20000.0:
+            raise ConfigError("study.bands", edges.tolist(), "[first, last] nominal band centres in Hz, 10-20000")
+        return third_octave_bands(float(edges[0]), float(edges[1]))
+
+    @staticmethod
+    def _symmetric(problem) -> bool:
+        from railfw.solvers.discrete import mirror_index
+
+        mirror = mirror_index(np.asarray(problem.positions, dtype=float))
+        if mirror is None:
+            return False
+        values = problem.values
+        return all(np.allclose(np.broadcast_to(v, (values.count,)), np.broadcast_to(v, (values.count,))[mirror],
+                               rtol=1e-12, atol=0) for v in values.__dict__.values())
+
+    @staticmethod
+    def _wheel_case(positions: NDArray, solve: NDArray) -> NDArray:
+        """For every wheel the case index giving its response (itself, or its mirror image)."""
+        out = np.empty(positions.size, dtype=int)
+        solved = positions[solve]
+        for i, z in enumerate(positions):
+            hit = np.flatnonzero(np.abs(solved - z) < 1e-9)
+            out[i] = hit[0] if hit.size else int(np.flatnonzero(np.abs(solved + z) < 1e-9)[0])
+        return out
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, plan: TrainNoisePlan, progress: bool = False) -> list[CaseResult]:
+        """Every case on the plan's frequencies, in one parallel frequency map (railfw.sweep)."""
+        frequency = plan.frequency
+        jobs = effective_jobs(plan.n_jobs)
+        cost = sum(c.solver.estimated_seconds(c.problem, c.rail_points, frequency.size) for c in plan.cases)
+        if cost < SERIAL_BELOW:
+            jobs = 1
+        per_frequency = sum(c.solver.bytes_per_frequency(c.problem, c.rail_points.size) for c in plan.cases)
+        chunks = frequency_chunks(frequency.size, per_frequency, (10 if cost > 10 * jobs else 1) * jobs)
+        label = f"train: {len(plan.cases)} wheel cases"
+        parts = map_chunks(functools.partial(solve_cases, plan.cases), frequency, chunks, jobs, progress,
+                           description=label)
+        return [CaseResult(*(np.concatenate([getattr(part[k], f) for part in parts])
+                             for f in ("point", "rail", "sleeper"))) for k in range(len(plan.cases))]
+
+    def compute(self, plan: TrainNoisePlan, progress: bool = False) -> xr.Dataset:
+        """Solve every wheel's case and build the Dataset."""
+        return self.dataset(plan, self.solve(plan, progress))
+
+    def dataset(self, plan: TrainNoisePlan, results: list[CaseResult]) -> xr.Dataset:
+        frequency = plan.frequency
+        omega = 2 * np.pi * frequency
+        wheel = np.asarray(plan.wheel.receptance(omega), dtype=complex)
+        contact = 1.0 / plan.contact_stiffness
+        rail = np.stack([r.point for r in results])  # (cases, F)
+        force = roughness_contact_force(wheel[None, :], contact, rail)  # (cases, F), N/m
+        scale = np.abs(force) ** 2 * omega[None, :] ** 2
+        n_out = len(plan.components)
+        rail_case = np.stack([r.rail[:, :n_out].T for r in results]) * scale[:, None, :]  # (cases, C, F)
+        sleeper_case = np.stack([r.sleeper for r in results]) * scale  # (cases, F)
+        weights = plan.case_weights
+        rail_total = np.einsum("c,cmf->mf", weights, rail_case)
+        sleeper_total = weights @ sleeper_case
+        idx = plan.wheel_case
+        centre, lower, upper = plan.bands
+        ds = xr.Dataset(coords={
+            "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
+            "wheel_position": data_array(plan.wheel_positions, ("wheel",), "m",
+                                         "wheel position from the centre of the central group"),
+            "rail_component": data_array(list(plan.components), ("rail_component",), "1", "rail velocity component"),
+        })
+        ds["receptance"] = data_array(rail[idx], ("wheel", "frequency"), "m/N",
+                                      "rail point receptance at each wheel with the other wheels on the rail (eq. 8.4)")
+        ds["wheel_receptance"] = data_array(wheel, ("frequency",), "m/N",
+                                            f"wheel point receptance alpha_W ({plan.wheel.name} wheel)")
+        ds["contact_receptance"] = data_array(contact, (), "m/N", "contact spring receptance alpha_C = 1/K_H")
+        ds["receptance_sum"] = data_array(wheel[None, :] + contact + rail[idx], ("wheel", "frequency"), "m/N",
+                                          "alpha_W + alpha_C + alpha_R at each wheel (Fig. 8.4)")
+        ds["contact_force"] = data_array(force[idx], ("wheel", "frequency"), "N/m",
+                                         "contact force per unit roughness at each wheel (eq. 8.6, Fig. 8.5)")
+        ds["wheel_rail_velocity_sum"] = data_array(
+            rail_case[idx], ("wheel", "rail_component", "frequency"), "m/s^2",
+            "sum |v|^2 dz of the rail over the window per unit roughness of one wheel")
+        ds["wheel_sleeper_velocity_sum"] = data_array(
+            sleeper_case[idx], ("wheel", "frequency"), "1/s^2",
+            "sum |v_s|^2 of the window's sleepers per unit roughness of one wheel")
+        ds["rail_velocity_sum"] = data_array(
+            rail_total, ("rail_component", "frequency"), "m/s^2",
+            "sum |v|^2 dz of the rail over a wagon length, all wheels, per unit roughness (Fig. 8.6)")
+        ds["sleeper_velocity_sum"] = data_array(
+            sleeper_total, ("frequency",), "1/s^2",
+            "sum |v_s|^2 over the sleepers of a wagon length, all wheels, per unit roughness (eq. 2.18b, Fig. 8.6)")
+        self._add_noise(ds, plan, rail_total, sleeper_total, centre, lower, upper)
+        ds.attrs.update(study=self.name, **plan.attrs,
+                        contact_stiffness=plan.contact_stiffness,
+                        roughness_wheel=repr(plan.roughness.wheel), roughness_rail=repr(plan.roughness.rail),
+                        rail_radiation=plan.rail_radiation.name, sleeper_radiation=plan.sleeper_radiation.name)
+        return ds
+
+    @staticmethod
+    def _add_noise(ds, plan, rail_total, sleeper_total, centre, lower, upper) -> None:
+        frequency = plan.frequency
+        rail_band = band_mean(frequency, rail_total, lower, upper)  # (C, B)
+        sleeper_band = band_mean(frequency, sleeper_total, lower, upper)  # (B,)
+        r_b = plan.roughness.amplitude(centre, plan.speed, "study.speed")
+        p_rail = plan.rail_radiation.sound_power_per_velocity(centre)
+        p_sleeper = plan.sleeper_radiation.sound_power_per_velocity(centre)
+        shares = (1.0 - plan.foot_share, plan.foot_share) if rail_band.shape[0] == 2 else (1.0,)
+        head = band_power(rail_band[0], r_b, p_rail) * shares[0]
+        foot = band_power(rail_band[1], r_b, p_rail) * shares[1] if rail_band.shape[0] == 2 else np.zeros_like(head)
+        sleeper = band_power(sleeper_band, r_b, p_sleeper)
+        power = np.stack([head, foot, head + foot, sleeper])
+        ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
+        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
+        ds.coords["component"] = data_array(list(COMPONENTS), ("component",), "1", "radiating component")
+        ds["roughness_level"] = data_array(plan.roughness.levels(centre, plan.speed, "study.speed"), ("band",),
+                                           "dB re 1 um", "combined wheel and rail roughness band level at f = v/lambda")
+        ds["rail_radiation"] = data_array(p_rail, ("band",), "W/(m/s)^2/m",
+                                          f"rail sound power per metre per unit mean-square velocity "
+                                          f"({plan.rail_radiation.name})")
+        ds["sleeper_radiation"] = data_array(p_sleeper, ("band",), "W/(m/s)^2",
+                                             f"sound power per sleeper per unit mean-square velocity "
+                                             f"({plan.sleeper_radiation.name})")
+        ds["sound_power"] = data_array(power, ("component", "band"), "W",
+                                       "sound power over a wagon length, one-third-octave bands (Fig. 8.15)")
+        level = power_level(power)
+        ds["sound_power_level"] = data_array(level, ("component", "band"), "dB re 1e-12 W",
+                                             "sound power level over a wagon length")
+        ds["sound_power_level_a"] = data_array(a_weighted_total(level, centre), ("component",),
+                                               "dB(A) re 1e-12 W", "A-weighted sound power level (Table 8.2)")
+
+    # ------------------------------------------------------------------ tracking and plots
+    def summary(self, dataset: xr.Dataset) -> dict[str, float]:
+        """A-weighted sound power levels of rail head, foot, rail and sleepers, dB(A) re 1e-12 W."""
+        values = dataset["sound_power_level_a"]
+        metrics = {f"sound_power_level_a_{c}": float(v)
+                   for c, v in zip(values["component"].values, values.values, strict=True)}
+        return {k: v for k, v in metrics.items() if np.isfinite(v)}
+
+    @staticmethod
+    def plot(ds: xr.Dataset, path: str | Path) -> Path:
+        """Figs 8.3-8.6 and 8.15: receptance, receptance sum, contact force, velocity sums, band sound power."""
+        from railfw.plotting import DPI, new_figure
+
+        fig, axes = new_figure(5)
+        f = ds["frequency"].values
+        z = ds["wheel_position"].values
+        ref = int(np.argmin(np.where(z > 0, z, np.inf))) if np.any(z > 0) else 0
+        label = f"wheel at {z[ref]:g} m"
+        axes[0].loglog(f, np.abs(ds["receptance"].values[ref]), color="k", label=label)
+        axes[0].set_ylabel("|alpha_R| (m/N)")
+        axes[1].loglog(f, np.abs(ds["receptance_sum"].values[ref]), color="k", label="sum")
+        axes[1].loglog(f, np.abs(ds["wheel_receptance"].values), ls="--", label="wheel")
+        axes[1].loglog(f, np.full(f.shape, float(ds["contact_receptance"].values)), ls="-.", label="contact")
+        axes[1].loglog(f, np.abs(ds["receptance"].values[ref]), ls=":", label="rail")
+        axes[1].set_ylabel("|receptance| (m/N)")
+        axes[2].semilogx(f, 20 * np.log10(np.abs(ds["contact_force"].values[ref]) * 1e-6), color="k", label=label)
+        axes[2].set_ylabel("|F| for 1 um (dB re 1 N)")
+        for name, values in zip(ds["rail_component"].values, ds["rail_velocity_sum"].values, strict=True):
+            axes[3].semilogx(f, 10 * np.log10(values * 1e-12), label=str(name).replace("_", " "))
+        axes[3].semilogx(f, 10 * np.log10(ds["sleeper_velocity_sum"].values * 1e-12), label="sleepers")
+        axes[3].set_ylabel("sum |v|^2 dz, |v_s|^2, 1 um (dB)")
+        axes[3].set_xlabel("frequency (Hz)")
+        x = np.arange(ds.sizes["band"])
+        for c, level in zip(ds["component"].values, ds["sound_power_level"].values, strict=True):
+            if c in ("rail", "sleeper"):
+                axes[4].plot(x, level, marker="o", label=f"{c} {float(ds['sound_power_level_a'].sel(component=c)):.1f} dB(A)")
+        axes[4].set_xticks(x[::3], ds["band_label"].values[::3])
+        axes[4].set_ylabel("L_W (dB re 1e-12 W)")
+        axes[4].set_xlabel("one-third-octave band (Hz)")
+        for ax in axes:
+            ax.legend(fontsize=7)
+            ax.grid(True, which="both", alpha=0.3)
+        fig.suptitle(f"train noise: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} "
+                     f"({ds.attrs.get('excitation')}), track type {ds.attrs.get('track_type')}, "
+                     f"{ds.attrs.get('wheel_load', 0) / 1e3:g} kN", fontsize=9)
+        path = Path(path)
+        fig.savefig(path, dpi=DPI)
+        return path
