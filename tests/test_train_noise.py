@@ -160,3 +160,32 @@ def test_table_printer():
     assert cells == {("medium", "A*", "IV"): (114.0, 99.0)}  # the newest (first) run wins
     text = format_table(cells)
     assert "114.0 (99.0)" in text and "114.6 (100.3)" in text and len(THESIS_TABLE_8_2) == 42
+
+
+@pytest.mark.parametrize(("preset", "extra", "cases"), [
+    ("fig8_15", [], 6), ("fig8_3", ["vehicle.preload=false", "study.passive_wheels=false"], 6),
+    ("fig8_7", ["+tab8_2/position=C"], 6), ("fig8_11", ["track/preload=stiff_pad"], 6),
+    ("tab8_2", ["+track/preload=medium_pad", "+tab8_2/position=A_125kN", "+tab8_2/type=II"], 6),
+])
+def test_thesis_presets_validate(preset, extra, cases):
+    """The chapter 8 presets compose and validate (prepare computes nothing): the thesis's N and train."""
+    import railfw
+
+    cfg = OmegaConf.to_container(railfw.compose([f"+experiment=thesis/{preset}", *extra]), resolve=True)
+    plan = TrainNoiseStudy().prepare(cfg)
+    assert plan.attrs["cases_solved"] == cases and plan.wheel_positions.size == 12
+    if plan.attrs["support"] == "discrete":
+        assert plan.attrs["num_supports"] == (121 if plan.attrs["excitation"] == "sleeper" else 120)
+    assert plan.attrs["window_rail_points"] == 133 and plan.attrs["window_sleepers"] == pytest.approx(33.0)
+
+
+def test_validated_result_file(discrete, tmp_path):
+    from railfw.results import open_result, save_result, validate_dataset
+
+    _, _, ds = discrete
+    validate_dataset(ds)
+    path = save_result(ds, tmp_path / "result.nc")
+    back = open_result(path)
+    np.testing.assert_allclose(back["sound_power_level_a"].values, ds["sound_power_level_a"].values)
+    TrainNoiseStudy.plot(ds, tmp_path / "plot.png")
+    assert (tmp_path / "plot.png").stat().st_size > 10_000

@@ -1,0 +1,8 @@
+# @package _global_
+# Thesis Fig. 8.3: rail point receptance at a central wheel (z = 1.8 m from the group centre, all
+# wheels at mid-span) of the four track models; Dataset variable receptance (dim wheel). The run of
+# thesis/fig8_15 (its header: train, track, simplifications); the four models as one multirun:
+#   railfw -m +experiment=thesis/fig8_3 vehicle.preload=false,true study.passive_wheels=false,true
+defaults:
+  - /experiment/thesis/fig8_15
+  - _self_
