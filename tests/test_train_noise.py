@@ -141,6 +141,7 @@ def test_stiffer_pad_lowers_rail_raises_sleeper():
     ("vehicle.wheel_positions=[0.0]", "vehicle.wheel_positions"),
     ("vehicle.wheel.model=none", "vehicle.wheel.model"),
     ("study.bands=[20,1000]", "frequency.start"),
+    ("study.bands=[200,2000]", "frequency.stop"),
     ("study.radiation.rail.model=sleeper_piston", "study.radiation.rail.model"),
 ])
 def test_bad_config_names_the_key(override, key):

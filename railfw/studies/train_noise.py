@@ -178,7 +178,8 @@ class TrainNoiseStudy(Study):
         frequency = frequency_axis(cfg["frequency"])
         centre, lower, upper = bands
         if frequency[0] > lower[0] * 1.0001 or frequency[-1] < upper[-1] / 1.0001:
-            raise ConfigError("frequency.start", float(frequency[0]),
+            key = "frequency.start" if frequency[0] > lower[0] * 1.0001 else "frequency.stop"
+            raise ConfigError(key, float(frequency[0] if key.endswith("start") else frequency[-1]),
                               f"the frequency grid ({frequency[0]:g}-{frequency[-1]:g} Hz) must cover the bands "
                               f"of study.bands ({lower[0]:.4g}-{upper[-1]:.4g} Hz)")
         counts = band_counts(frequency, lower, upper)
@@ -399,14 +400,13 @@ class TrainNoiseStudy(Study):
             axes[3].semilogx(f, 10 * np.log10(values * 1e-12), label=str(name).replace("_", " "))
         axes[3].semilogx(f, 10 * np.log10(ds["sleeper_velocity_sum"].values * 1e-12), label="sleepers")
         axes[3].set_ylabel("sum |v|^2 dz, |v_s|^2, 1 um (dB)")
-        axes[3].set_xlabel("frequency (Hz)")
-        x = np.arange(ds.sizes["band"])
+        centre = ds["band"].values
         for c, level in zip(ds["component"].values, ds["sound_power_level"].values, strict=True):
             if c in ("rail", "sleeper"):
-                axes[4].plot(x, level, marker="o", label=f"{c} {float(ds['sound_power_level_a'].sel(component=c)):.1f} dB(A)")
-        axes[4].set_xticks(x[::3], ds["band_label"].values[::3])
+                total = float(ds["sound_power_level_a"].sel(component=c))
+                axes[4].semilogx(centre, level, marker="o", label=f"{c}: {total:.1f} dB(A)")
         axes[4].set_ylabel("L_W (dB re 1e-12 W)")
-        axes[4].set_xlabel("one-third-octave band (Hz)")
+        axes[4].set_xlabel("one-third-octave band centre (Hz)")
         for ax in axes:
             ax.legend(fontsize=7)
             ax.grid(True, which="both", alpha=0.3)
