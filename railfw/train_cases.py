@@ -21,9 +21,12 @@ from numpy.typing import NDArray
 from railfw.interfaces import SupportValues
 from railfw.solvers.base import TrackProblem, TrackSolver
 from railfw.solvers.continuous import foundation_stiffness
-from railfw.solvers.discrete import PointSet, attachment_set, observe
+from railfw.solvers.discrete import PointSet, _green_at, attachment_set
 
-__all__ = ["TrainCase", "CaseResult", "solve_case", "solve_cases"]
+__all__ = ["TrainCase", "CaseResult", "solve_case", "solve_cases", "observe"]
+
+#: frequencies per block of the observation sums (bounds the (F, P, N, o, p) Green's function array)
+OBSERVE_BLOCK = 32
 
 
 @dataclass(frozen=True)
@@ -52,6 +55,24 @@ class CaseResult:
     sleeper: NDArray
 
 
+def observe(green, at: NDArray, outputs: NDArray, force: NDArray, sets: list[PointSet],
+            taken: list[NDArray]) -> NDArray:
+    """Outputs (F, P, o) at ``at``: C^T g(x) f - sum_t C^T g(x - z_t) V_t (Z_t y_t) (eq. 2.42, 8.4).
+
+    As :func:`railfw.solvers.discrete.observe`, with the sum over the points as one batched
+    matrix product per output (BLAS) instead of a five-index contraction.
+    """
+    result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
+    num_f, num_p, num_o = result.shape
+    for s, forces in zip(sets, taken, strict=True):
+        flat = forces.reshape(num_f, -1, 1)  # (F, N p, 1)
+        g = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, N, o, p)
+        for k in range(num_o):
+            block = np.ascontiguousarray(g[:, :, :, k, :]).reshape(num_f, num_p, -1)
+            result[..., k] -= np.matmul(block, flat)[..., 0]
+    return result
+
+
 def _sleeper_displacement(case: TrainCase, omega: NDArray, ports_at: NDArray) -> NDArray:
     """Sleeper displacement (F, S) from the rail's port displacements there (F, S, p), eq. 2.18b / 2.19."""
     problem = case.problem
@@ -67,6 +88,15 @@ def _sleeper_displacement(case: TrainCase, omega: NDArray, ports_at: NDArray) ->
 
 def solve_case(case: TrainCase, frequency: NDArray) -> CaseResult:
     """Solve wheel j's track at ``frequency`` (Hz) and sum its squared rail and sleeper displacements."""
+    frequency = np.asarray(frequency, dtype=float)
+    if frequency.size > OBSERVE_BLOCK:
+        parts = [_solve_block(case, frequency[i : i + OBSERVE_BLOCK])
+                 for i in range(0, frequency.size, OBSERVE_BLOCK)]
+        return CaseResult(*(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "rail", "sleeper")))
+    return _solve_block(case, frequency)
+
+
+def _solve_block(case: TrainCase, frequency: NDArray) -> CaseResult:
     omega = 2 * np.pi * np.asarray(frequency, dtype=float)
     problem = case.problem
     rail = problem.rail
