@@ -166,6 +166,7 @@ def test_table_printer():
 @pytest.mark.parametrize(("preset", "extra", "cases"), [
     ("fig8_15", [], 6), ("fig8_3", ["vehicle.preload=false", "study.passive_wheels=false"], 6),
     ("fig8_7", ["+tab8_2/position=C"], 6), ("fig8_11", ["track/preload=stiff_pad"], 6),
+    ("fig8_8", ["+tab8_2/position=A"], 6), ("fig8_12", ["track/preload=medium_pad"], 6),
     ("tab8_2", ["+track/preload=medium_pad", "+tab8_2/position=A_125kN", "+tab8_2/type=II"], 6),
 ])
 def test_thesis_presets_validate(preset, extra, cases):
