@@ -218,7 +218,7 @@ class RandomTrackStudy(Study):
         per_sample = job.solver.estimated_seconds(first, job.positions, job.frequency.size)
         if jobs > 1 and per_sample * plan.samples < SERIAL_BELOW:
             jobs = 1
-        count = min(plan.samples, jobs if jobs == 1 else 10 * jobs)  # about ten chunks per worker: progress
+        count = min(plan.samples, jobs if jobs == 1 else 4 * jobs)  # four chunks per worker: progress steps, little overhead
         bounds = [i * plan.samples // count for i in range(count + 1)]
         chunks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
         label = f"random track: {job.rail.name} on {job.uniform_positions.size} supports"
