@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import jvp, yvp
 
 __all__ = [
     "AIR_DENSITY", "SOUND_SPEED", "cylinder_efficiency", "rail_power_per_velocity", "piston_cutoff",
@@ -31,6 +30,8 @@ def cylinder_efficiency(ka: ArrayLike, order: int) -> NDArray[np.float64]:
     x = np.asarray(ka, dtype=float)
     if np.any(x <= 0) or np.any(~np.isfinite(x)):
         raise ValueError("ka must be finite and > 0")
+    from scipy.special import jvp, yvp  # lazy: scipy.special costs 0.25 s of import
+
     return 2.0 / (np.pi * x * (jvp(order, x) ** 2 + yvp(order, x) ** 2))
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import j1
 
 __all__ = [
     "REFERENCE_ROUGHNESS", "wavelength_of", "frequency_of", "interpolate_levels", "combine_levels",
@@ -54,6 +53,8 @@ def _disk(x: NDArray) -> NDArray:
     x = np.asarray(x, dtype=float)
     small = np.abs(x) < 1e-6
     safe = np.where(small, 1.0, x)
+    from scipy.special import j1  # lazy: scipy.special costs 0.25 s of import
+
     return np.where(small, 1.0 - x**2 / 4.0, (2.0 * j1(safe) / safe) ** 2)
 
 
