@@ -97,8 +97,21 @@ def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) 
 def _title(ds: xr.Dataset) -> str:
     attrs = ds.attrs
     n = attrs.get("num_supports")
-    supports = f"{n} discrete supports" if attrs.get("support") == "discrete" else "continuous support"
-    return f"{attrs.get('rail_model')} rail, {supports}, excitation {attrs.get('excitation')}"
+    discrete = attrs.get("support") == "discrete"
+    supports = f"{n} discrete supports" if discrete else "continuous support"
+    title = f"{attrs.get('rail_model')} rail, {supports}"
+    if discrete:
+        title += f", excitation {attrs.get('excitation')}"
+    positions = np.atleast_1d(np.asarray(attrs.get("wheel_positions", []), dtype=float))
+    loads = np.atleast_1d(np.asarray(attrs.get("wheel_loads", []), dtype=float))
+    if positions.size:
+        where = ", ".join(f"{z:g}" for z in positions)
+        title += f"; wheels at {where} m"
+        if loads.size and str(attrs.get("wheel_preload", "true")) == "true":
+            title += f", loads {', '.join(f'{p / 1e3:g}' for p in loads)} kN"
+        if attrs.get("wheel_model") not in (None, "none"):
+            title += f" ({attrs.get('wheel_model')} wheel)"
+    return title
 
 
 def plot_result(ds: xr.Dataset, path: str | Path) -> Path:
