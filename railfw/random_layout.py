@@ -271,6 +271,21 @@ def solve_layout(job: SampleJob, positions: NDArray, values: SupportValues) -> S
     return SampleResult(positions, values, response.point[:, 0], response.transfer[:, job.decay_index], rail, sleeper)
 
 
+#: sample index that stands for the uniform (mean) track in :func:`solve_samples`
+UNIFORM = -1
+
+
+def uniform_layout(job: SampleJob) -> tuple[NDArray, SupportValues]:
+    """The uniform track of mean spacing and mean values: positions (m) and per-support values."""
+    mean = job.mean_values()
+    count = job.uniform_positions.size
+    values = SupportValues(*(np.broadcast_to(np.asarray(v).reshape(-1)[:1], (count,)).copy()
+                             for v in mean.__dict__.values()))
+    return job.uniform_positions, values
+
+
 def solve_samples(job: SampleJob, samples: NDArray) -> list[SampleResult]:
-    """The unit of work of a sample worker: build and solve samples ``samples`` (indices)."""
-    return [solve_layout(job, *job.layout(int(k))) for k in np.asarray(samples)]
+    """The unit of work of a sample worker: build and solve samples ``samples`` (indices; UNIFORM: the
+    uniform track, solved in a worker beside the samples rather than after them)."""
+    return [solve_layout(job, *(uniform_layout(job) if int(k) == UNIFORM else job.layout(int(k))))
+            for k in np.asarray(samples)]

@@ -64,3 +64,16 @@ def test_loaded_area_maxima_as_the_text():
         assert 45e3 < preload < 52e3
     assert medium[0] / soft[0] == pytest.approx(2.5, rel=0.02)
     assert stiff[0] / medium[0] == pytest.approx(3.0, rel=0.02)
+
+
+def test_fig8_9_preset_shows_each_pad_under_the_wheels():
+    import railfw
+
+    under = {}
+    for pad in ("soft_pad", "medium_pad", "stiff_pad"):
+        cfg = railfw.compose(["+experiment=thesis/fig8_9", f"track/preload@track={pad}"])
+        ds = railfw.run_study(cfg)
+        under[pad] = float(ds["pad_stiffness"].max())
+    # the reconstruction's loaded maxima: ~2.5 x soft (medium), ~3 x medium (stiff), docs/theory/noise.md
+    assert 2.2 < under["medium_pad"] / under["soft_pad"] < 2.8
+    assert 2.6 < under["stiff_pad"] / under["medium_pad"] < 3.4

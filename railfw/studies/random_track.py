@@ -47,7 +47,7 @@ from railfw.kernels.decay import level_decay_rate
 from railfw.kernels.vibration import roughness_vibration, vibration_positions
 from railfw.kernels.wheels import roughness_contact_force
 from railfw.layout import layout_kind
-from railfw.random_layout import RandomSpec, SampleJob, SampleResult, random_spec, solve_layout, solve_samples
+from railfw.random_layout import UNIFORM, RandomSpec, SampleJob, SampleResult, random_spec, solve_samples
 from railfw.results import data_array
 from railfw.solvers import TrackProblem, solver_for
 from railfw.solvers.base import Attachments
@@ -212,20 +212,19 @@ class RandomTrackStudy(Study):
     def compute(self, plan: RandomTrackPlan, progress: bool = False) -> xr.Dataset:
         """Solve every sample (in parallel over samples) and the uniform track; build the Dataset."""
         job = plan.job
-        indices = np.arange(plan.samples)
+        indices = np.append(np.arange(plan.samples), UNIFORM)  # the uniform track rides along in the map
         jobs = effective_jobs(plan.n_jobs)
         first = job.problem(*job.layout(0))  # an irregular track: the uniform one has a fast path
         per_sample = job.solver.estimated_seconds(first, job.positions, job.frequency.size)
         if jobs > 1 and per_sample * plan.samples < SERIAL_BELOW:
             jobs = 1
-        count = min(plan.samples, jobs if jobs == 1 else 4 * jobs)  # four chunks per worker: progress steps, little overhead
-        bounds = [i * plan.samples // count for i in range(count + 1)]
+        count = min(indices.size, jobs if jobs == 1 else 4 * jobs)  # four chunks per worker: progress, little overhead
+        bounds = [i * indices.size // count for i in range(count + 1)]
         chunks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
         label = f"random track: {job.rail.name} on {job.uniform_positions.size} supports"
         parts = map_chunks(functools.partial(solve_samples, job), indices, chunks, jobs, progress,
                            description=label, unit="samples")
-        results = [r for part in parts for r in part]
-        uniform = solve_layout(job, job.uniform_positions, _broadcast(job.mean_values(), job.uniform_positions.size))
+        *results, uniform = [r for part in parts for r in part]
         return self._dataset(plan, results, uniform)
 
     def _dataset(self, plan: RandomTrackPlan, results: list[SampleResult], uniform: SampleResult) -> xr.Dataset:
@@ -441,12 +440,4 @@ def _sem(values: NDArray) -> NDArray:
     """Standard error of the mean over axis 0 (zero for a single sample)."""
     n = values.shape[0]
     return values.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.zeros(values.shape[1:])
-
-
-def _broadcast(values, count: int):
-    """Per-support values (count 1) repeated for ``count`` supports."""
-    from railfw.interfaces import SupportValues
-
-    return SupportValues(*(np.broadcast_to(np.asarray(v).reshape(-1)[:1], (count,)).copy()
-                           for v in values.__dict__.values()))
 
