@@ -203,3 +203,35 @@ def test_preload_lowers_rail_raises_sleeper_on_the_soft_pad():
     change = loaded["sound_power_level_a"] - bare["sound_power_level_a"]
     assert -5.0 < float(change.sel(component="rail")) < -1.0  # coarse grid, one group: -2.3, +7.1 dB(A)
     assert 2.0 < float(change.sel(component="sleeper")) < 9.0
+
+
+def test_own_roughness_spectrum_from_a_csv_file(tmp_path, discrete):
+    """A user's wheel roughness from a CSV file: the same levels as the built-in plugin gives when
+    the file holds that plugin's own numbers, and 10 dB more roughness raises the levels."""
+    _, plan, base = discrete
+    from railfw import registry
+
+    wheel = registry.load("roughness", "cnossos_wheel")({"brake": "cast_iron"})
+    wavelengths = 10.0 ** (np.arange(-25, -3) / 10.0)  # one-third-octave band centres, 3.2 mm to 0.4 m
+    levels = wheel.spectrum(wavelengths)
+    rough = tmp_path / "wheel.csv"
+    rows = "".join(f"{float(w)!r},{float(v)!r}\n" for w, v in zip(wavelengths, levels, strict=True))
+    rough.write_text("wavelength_m,level_db\n" + rows)
+    study = TrainNoiseStudy()
+
+    def with_wheel_file(path):
+        cfg = _cfg()
+        cfg["study"]["roughness"]["wheel"] = {"model": "tabulated", "file": str(path)}
+        return cfg
+
+    own = study.compute(study.prepare(with_wheel_file(rough)))
+    assert np.isfinite(own["sound_power_level_a"].values).all()
+    # the tabulated wheel spectrum equals the standard one at its own wavelengths: same A-weighted totals
+    assert np.allclose(own["sound_power_level_a"].values, base["sound_power_level_a"].values, atol=0.3)
+    louder = tmp_path / "louder.csv"
+    rows = "".join(f"{float(w)!r},{float(v) + 10!r}\n" for w, v in zip(wavelengths, levels, strict=True))
+    louder.write_text("wavelength_m,level_db\n" + rows)
+    loud = study.compute(study.prepare(with_wheel_file(louder)))
+    # wheel roughness 10 dB up: the total (wheel + rail energy sum) rises by less than 10 dB, more than 0
+    rise = loud["sound_power_level_a"].values - own["sound_power_level_a"].values
+    assert np.all(rise > 1.0) and np.all(rise < 10.0 + 1e-9)
