@@ -181,7 +181,9 @@ def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
     )
 
 
-def _uniform(values, state: SupportPreloads, law, index: int | None, relative: bool = False) -> tuple[Any, SupportPreloads]:
+def _uniform(
+    values, state: SupportPreloads, law, index: int | None, relative: bool = False
+) -> tuple[Any, SupportPreloads]:
     """Every support at the preloads of support ``index`` of ``state`` (None: unloaded)."""
     f = law.foundation
     if index is None:
@@ -242,7 +244,8 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     )
     if settings.foundation == "uniform_stiff":
         wheel = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]
-        values, state = _uniform(problem.values, state, law, int(np.argmin(np.abs(problem.positions - wheel))), relative)
+        nearest = int(np.argmin(np.abs(problem.positions - wheel)))
+        values, state = _uniform(problem.values, state, law, nearest, relative)
     elif settings.foundation == "uniform_soft":
         values, state = _uniform(problem.values, state, law, None, relative)
     outer = np.abs(state.foundation_load[[0, -1]]).max()
