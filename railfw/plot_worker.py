@@ -15,6 +15,8 @@ import os
 import signal
 from pathlib import Path
 
+from railfw.forked import fork_server
+
 __all__ = ["PlotWorker", "PlotError"]
 
 
@@ -31,18 +33,8 @@ class PlotWorker:
     @classmethod
     def start(cls) -> PlotWorker | None:
         """Fork the worker (None where ``os.fork`` is missing)."""
-        if not hasattr(os, "fork"):
-            return None
-        request_read, request_write = os.pipe()
-        reply_read, reply_write = os.pipe()
-        pid = os.fork()
-        if pid == 0:  # pragma: no cover - runs in the child, which leaves through os._exit
-            os.close(request_write)
-            os.close(reply_read)
-            _serve(request_read, reply_write)
-        os.close(request_read)
-        os.close(reply_write)
-        return cls(pid, request_write, reply_read)
+        started = fork_server(_serve)
+        return None if started is None else cls(*started)
 
     def plot(self, result: Path, png: Path) -> Path:
         """Have the worker plot ``result`` (a saved result file) into ``png``; wait for it."""

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from railfw.errors import RailfwError
+from railfw.forked import fork_server
 from railfw.tracking import PARENT_RUN_ENV
 
 __all__ = ["TrackingWorker", "TrackingError"]
@@ -64,18 +65,8 @@ class TrackingWorker:
     @classmethod
     def start(cls, sqlite_likely: bool = True) -> TrackingWorker | None:
         """Fork the worker (None where ``os.fork`` is missing); ``sqlite_likely``: also import the sqlite store."""
-        if not hasattr(os, "fork"):
-            return None
-        request_read, request_write = os.pipe()
-        reply_read, reply_write = os.pipe()
-        pid = os.fork()
-        if pid == 0:  # pragma: no cover - runs in the child, which leaves through os._exit
-            os.close(request_write)
-            os.close(reply_read)
-            _serve(request_read, reply_write, sqlite_likely)
-        os.close(request_read)
-        os.close(reply_write)
-        return cls(pid, request_write, reply_read)
+        started = fork_server(_serve, sqlite_likely)
+        return None if started is None else cls(*started)
 
     def open(self, config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str]) -> None:
         """Ask for the run (returns at once); ``tags`` include this process's :func:`~railfw.tracking.process_tags`."""
