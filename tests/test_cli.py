@@ -16,8 +16,9 @@ from pathlib import Path
 import pytest
 
 FAST = ["frequency.num=60", "track.num_supports=160"]
-#: a run that computes for many seconds (to be interrupted)
-LONG = ["frequency.num=40000", "track.num_supports=2000", "solver.far_field=free", "study.tdr=false"]
+#: a run that computes for a minute or more (to be interrupted), far longer than a fresh MLflow store takes
+#: to open its run (several seconds): the interrupt must land while the loky workers compute
+LONG = ["frequency.num=1000000", "track.num_supports=2000", "solver.far_field=free", "study.tdr=false"]
 
 
 def _railfw(args, runs_dir: Path, cwd: Path, env_extra=None, check=True):
@@ -168,12 +169,23 @@ def _loky_workers(parent: int) -> list[int]:
     return [pid for pid in marked_processes(parent) if b"loky" in Path(f"/proc/{pid}/cmdline").read_bytes()]
 
 
+def _computing_workers(proc: subprocess.Popen, timeout: float = 60.0) -> list[int]:
+    """The loky workers of the still-running ``proc`` once they have started (polled, not a fixed sleep)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        if workers := _loky_workers(proc.pid):
+            time.sleep(0.5)  # let them take their first chunks
+            return workers
+        time.sleep(0.1)
+    raise AssertionError(f"no loky workers within {timeout:g} s")
+
+
 @pytest.mark.slow
 def test_ctrl_c_ends_the_run_killed_with_one_line_and_status_130(tmp_path, runs_dir):
     proc = _start(LONG, runs_dir, tmp_path)
     _wait_for(proc, "MLflow run")
-    time.sleep(1.5)  # computing on two loky workers now
-    workers = _loky_workers(proc.pid)
+    workers = _computing_workers(proc)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130
@@ -194,7 +206,7 @@ def _survivors(pids: list[int], wait_s: float = 10.0) -> list[int]:
 @pytest.mark.slow
 def test_ctrl_c_in_a_sweep_ends_parent_and_job_killed(tmp_path, runs_dir):
     proc = _start(["-m", "study.excitation=midspan,sleeper", "n_jobs=1", *LONG], runs_dir, tmp_path)
-    _wait_for(proc, "MLflow run")
+    _wait_for(proc, "MLflow run")  # the job's (the sweep's own run is not logged)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
@@ -210,8 +222,7 @@ def test_ctrl_c_in_a_sweep_ends_parent_and_job_killed(tmp_path, runs_dir):
 def test_killed_run_is_marked_at_the_next_start_and_leaves_no_workers(tmp_path, runs_dir):
     proc = _start(LONG, runs_dir, tmp_path)
     _wait_for(proc, "MLflow run")
-    time.sleep(1.5)
-    workers = _loky_workers(proc.pid)
+    workers = _computing_workers(proc)
     proc.kill()
     proc.communicate(timeout=60)
     assert workers and not _survivors(workers)
