@@ -118,35 +118,54 @@ def _discard_run_dir(output_dir: Path) -> None:
 _PLOTTER: Any = None
 
 
-def _plot(ds: Any, result: Path, png: Path) -> Path:
-    """The plot of ``ds`` (saved as ``result``) into ``png``: by the forked worker when there is one."""
+def _start_plot(ds: Any, png: Path) -> Any:
+    """Start plotting ``ds`` into ``png``: by the forked worker, if there is one, while the caller
+    saves the result; returns a callable that waits for the plot (or draws it in-process) and
+    takes ``abort=True`` to drop it (the save failed)."""
     global _PLOTTER
     worker, _PLOTTER = _PLOTTER, None
     if worker is not None:
-        from railfw.plot_worker import PlotError
+        worker.submit(ds, png)
 
-        try:
-            return worker.plot(result, png)
-        except (OSError, PlotError) as exc:  # the in-process plot below raises any real error
-            log.debug("plot worker failed (%s); plotting in-process", exc)
-    from railfw.plotting import plot_result
+    def finish(abort: bool = False) -> Path:
+        if worker is not None:
+            if abort:
+                worker.abort()
+                return png
+            from railfw.plot_worker import PlotError
 
-    return plot_result(ds, png)
+            try:
+                return worker.wait()
+            except (OSError, PlotError) as exc:  # the in-process plot below raises any real error
+                log.debug("plot worker failed (%s); plotting in-process", exc)
+        if abort:
+            return png
+        from railfw.plotting import plot_result
+
+        return plot_result(ds, png)
+
+    return finish
 
 
 def _compute(plain: dict[str, Any], output_dir: Path, study: Any) -> tuple[dict[str, float], list[Path]]:
-    """Run the (validated) ``study``, save ``result.nc`` and ``result.png``, log the headline metrics;
-    return the metrics and the files to keep with the run (the result, its plot, Hydra's config)."""
+    """Run the (validated) ``study``, save ``result.nc`` and ``result.png`` (plotted meanwhile by the
+    plot worker), log the headline metrics; return the metrics and the files to keep with the run
+    (the result, its plot, Hydra's config)."""
     from railfw.results import save_result
 
     ds = run_study(plain, progress=_progress(validation.progress_setting(plain)), study=study)
-    artifacts = [save_result(ds, output_dir / "result.nc")]
+    plotted = _start_plot(ds, output_dir / "result.png")
+    try:
+        artifacts = [save_result(ds, output_dir / "result.nc")]
+    except BaseException:
+        plotted(abort=True)
+        raise
     log.info("result: %s", artifacts[0])
-    artifacts.append(_plot(ds, artifacts[0], output_dir / "result.png"))
+    metrics = study.summary(ds)  # while the plot is drawn
+    artifacts.append(plotted())
     config_file = output_dir / ".hydra" / "config.yaml"
     if config_file.exists():
         artifacts.append(config_file)
-    metrics = study.summary(ds)
     shown = list(metrics)[:8]  # the study's order: headline figures first, then bands by frequency
     for key in shown:
         log.info("  %s = %.6g", key, metrics[key])
@@ -299,6 +318,62 @@ def _refuse(exc: Exception) -> None:
     raise SystemExit(2) from None
 
 
+@contextmanager
+def _composed_once(argv: list[str], multirun: bool) -> Iterator[None]:
+    """A single run composes its configuration once.
+
+    Hydra composes the whole configuration a first time only to read ``hydra.mode`` (a run or a
+    sweep), then again for the run: a tenth to a fifth of a second each. railfw takes the mode from
+    the command line (``-m`` / ``--multirun``, or a ``hydra.mode=`` override, which keeps Hydra's
+    own reading); a ``hydra.mode`` set inside a config file is not consulted (docs/performance.md).
+    """
+    try:
+        from hydra._internal.hydra import Hydra
+    except ImportError:  # pragma: no cover - another Hydra layout: its own two compositions
+        Hydra = None
+    if multirun or Hydra is None or not hasattr(Hydra, "get_mode") or _override_value(argv, "hydra.mode") is not None:
+        yield
+        return
+    original = Hydra.get_mode
+    Hydra.get_mode = lambda self, config_name, overrides: None  # Hydra then runs with hydra.mode=RUN
+    try:
+        yield
+    finally:
+        Hydra.get_mode = original
+
+
+def _worker_pool_started() -> bool:
+    """joblib's loky pool was started (its clean shutdown needs the interpreter's exit)."""
+    pool = sys.modules.get("joblib.externals.loky.reusable_executor")
+    return getattr(pool, "_executor", None) is not None
+
+
+def console_main() -> None:
+    """The ``railfw`` command: :func:`main`, then, for a single run that started no joblib pool,
+    leave without the interpreter's teardown of the pandas, xarray, Hydra and h5py modules (about
+    0.2 s): everything is written, logged and flushed first."""
+    status: Any = 0
+    try:
+        main()
+    except SystemExit as exc:
+        status = exc.code
+    if {"-m", "--multirun"} & set(sys.argv[1:]) or _worker_pool_started():
+        raise SystemExit(status)  # the interpreter's exit shuts the pool down cleanly
+    logging.shutdown()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    if status is None:
+        status = 0
+    elif not isinstance(status, int):
+        print(status, file=sys.stderr)
+        sys.stderr.flush()
+        status = 1
+    os._exit(status)
+
+
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
     from railfw import reaper
@@ -310,10 +385,11 @@ def main() -> None:
     global _PLOTTER, _TRACKER
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if not multirun:
-        import railfw.results  # noqa: F401 - xarray and pandas, which every process below needs: imported once
         from railfw.plot_worker import PlotWorker
 
-        _PLOTTER = PlotWorker.start()  # loads matplotlib on the other core meanwhile
+        _PLOTTER = PlotWorker.start()  # loads xarray and matplotlib on the other core meanwhile
+        import railfw.results  # noqa: F401 - xarray and pandas (MLflow needs pandas): before the next fork
+
         if not _tracking_off(sys.argv[1:]):  # forked second: it closes the plot worker's pipe ends it inherits
             from railfw.tracking_worker import TrackingWorker
 
@@ -336,7 +412,8 @@ def main() -> None:
             os.environ.setdefault("HYDRA_FULL_ERROR", "1")
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
             try:
-                task()
+                with _composed_once(sys.argv[1:], multirun):
+                    task()
             except (HydraException, OmegaConfBaseException) as exc:
                 _refuse(composition_error(exc, sys.argv[1:]))
         except KeyboardInterrupt as exc:

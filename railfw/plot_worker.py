@@ -1,19 +1,24 @@
 """A forked process that loads matplotlib while the command line composes, validates and computes.
 
 Plotting costs a single run about half a second of imports and first-draw set-up (fonts, text
-layout) after the result is saved. :meth:`PlotWorker.start` forks at start-up; the child imports
-the plotting code and draws a throw-away figure on the second core, then waits for one request:
-the paths of the saved ``result.nc`` and of the PNG to write. It reads the result back, plots it
-and answers ``ok`` or the error. If the parent ends first (error, Ctrl-C, ``kill -9``), the
-request pipe closes and the child exits. POSIX only; elsewhere :meth:`start` returns None and the
-CLI plots in-process.
+layout). :meth:`PlotWorker.start` forks first thing at start-up; the child imports xarray and the
+plotting code on the second core and, if no request is waiting yet, draws a throw-away figure
+(about 0.16 s, saving about 0.07 s of the real plot); then it waits for one request: the result Dataset itself
+(pickled through the pipe as soon as the study returns) and the path of the PNG to write. It plots
+while the main process saves ``result.nc`` (on the other core), and answers ``ok`` or the error.
+If the parent ends first (error, Ctrl-C, ``kill -9``), the request pipe closes and the child
+exits. POSIX only; elsewhere :meth:`start` returns None and the CLI plots in-process.
 """
 
 from __future__ import annotations
 
 import os
+import pickle
+import select
 import signal
+import threading
 from pathlib import Path
+from typing import Any
 
 from railfw.forked import fork_server
 
@@ -29,6 +34,8 @@ class PlotWorker:
 
     def __init__(self, pid: int, request: int, reply: int) -> None:
         self.pid, self._request, self._reply = pid, request, reply
+        self._sender: threading.Thread | None = None
+        self._png = Path()
 
     @classmethod
     def start(cls) -> PlotWorker | None:
@@ -36,20 +43,54 @@ class PlotWorker:
         started = fork_server(_serve)
         return None if started is None else cls(*started)
 
-    def plot(self, result: Path, png: Path) -> Path:
-        """Have the worker plot ``result`` (a saved result file) into ``png``; wait for it."""
-        os.write(self._request, f"{result}\0{png}".encode())
-        os.close(self._request)
-        self._request = -1
+    def submit(self, ds: Any, png: str | Path) -> None:
+        """Hand the worker the Dataset ``ds`` to plot into ``png``; returns at once (a thread writes
+        the pipe, so a large result never blocks the caller while the worker is still warming up)."""
+        request, self._request = self._request, -1
+        payload = pickle.dumps((str(png), ds), protocol=pickle.HIGHEST_PROTOCOL)
+
+        def send() -> None:
+            try:
+                view = memoryview(payload)
+                while view:
+                    view = view[os.write(request, view):]
+            except OSError:
+                pass  # the worker is gone: wait() reports it
+            finally:
+                os.close(request)
+
+        self._sender = threading.Thread(target=send, name="railfw-plot-request", daemon=True)
+        self._sender.start()
+        self._png = Path(png)
+
+    def wait(self) -> Path:
+        """The PNG path once the worker has written it; raises :class:`PlotError` with its error."""
         answer = _read_all(self._reply).decode(errors="replace")
+        self._sender.join()
         self.close()
         if answer != "ok":
             raise PlotError(answer or "the plot worker ended without an answer")
-        return png
+        return self._png
+
+    def plot(self, ds: Any, png: str | Path) -> Path:
+        """:meth:`submit` then :meth:`wait`."""
+        self.submit(ds, png)
+        return self.wait()
+
+    def abort(self) -> None:
+        """End the worker now, whatever it is doing (the run failed before its plot was needed)."""
+        if self.pid:
+            try:
+                os.kill(self.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        if self._sender is not None:
+            self._sender.join()
+        self.close()
 
     def close(self) -> None:
         """End the worker (at once if it has no request: nothing to wait for) and reap it."""
-        unused = self._request >= 0
+        unused = self._request >= 0 and self._sender is None
         for fd in (self._request, self._reply):
             if fd >= 0:
                 os.close(fd)
@@ -77,26 +118,28 @@ def _read_all(fd: int) -> bytes:
 def _serve(request: int, reply: int) -> None:  # pragma: no cover - child process
     signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends it silently, like the parent's one line
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        os.nice(5)  # beside the tracking worker (three processes, two cores) MLflow's long import goes first
+    except OSError:
+        pass
     status = 0
     try:
         try:
-            import h5netcdf  # noqa: F401 - read back by open_result
+            import railfw.results  # noqa: F401 - xarray, to unpickle the Dataset
+            from railfw import plotting
 
-            from railfw import plotting, registry
-
-            for name in registry.available("studies"):  # plot_result picks the study's plot
-                registry.load("studies", name)
-            plotting.warm_up()
+            plotting.import_matplotlib()
+            if not select.select([request], [], [], 0)[0]:  # idle still: the first draw's set-up now
+                plotting.warm_up()
         except Exception:  # noqa: BLE001 - the real plot below reports any real problem
             pass
         data = _read_all(request)
         if data:
-            result, png = data.decode().split("\0")
             try:
                 from railfw.plotting import plot_result
-                from railfw.results import open_result
 
-                plot_result(open_result(result, verify=False), png)
+                png, ds = pickle.loads(data)
+                plot_result(ds, png)
                 os.write(reply, b"ok")
             except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
                 os.write(reply, f"{type(exc).__name__}: {exc}".encode()[:4000])

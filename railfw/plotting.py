@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "warm_up"]
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "import_matplotlib", "warm_up"]
 
 #: resolution of written plots
 DPI = 100
@@ -123,6 +123,12 @@ def plot_result(ds: xr.Dataset, path: str | Path) -> Path:
     if plotter is not None:
         return plotter(ds, path)
     return plot_receptance(ds, path)
+
+
+def import_matplotlib() -> None:
+    """Import the parts of matplotlib that :func:`new_figure` uses (about 0.35 s)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: F401
+    from matplotlib.figure import Figure  # noqa: F401
 
 
 def warm_up() -> None:

@@ -53,3 +53,46 @@ def test_a_config_that_turns_tracking_off_stops_the_worker(tmp_path, runs_dir):
     assert proc.returncode == 0, proc.stderr
     assert len(list(runs_dir.glob("*/*/result.nc"))) == 1
     assert not (runs_dir / "mlflow.db").exists() and "MLflow run" not in proc.stdout
+
+
+def _composition_count(args, tmp_path) -> tuple[int, subprocess.CompletedProcess]:
+    """Run the command line with Hydra's compose_config counted (printed by the child at exit)."""
+    script = (
+        "import sys\n"
+        "from hydra._internal.hydra import Hydra\n"
+        "calls = []\n"
+        "original = Hydra.compose_config\n"
+        "Hydra.compose_config = lambda self, *a, **k: calls.append(1) or original(self, *a, **k)\n"
+        "from railfw.cli import main\n"
+        "sys.argv = ['railfw', *sys.argv[1:]]\n"
+        "try:\n"
+        "    main()\n"
+        "finally:\n"
+        "    print('compositions', len(calls), file=sys.stderr)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script, *args], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=300, check=False)
+    [line] = [x for x in proc.stderr.splitlines() if x.startswith("compositions")]
+    return int(line.split()[1]), proc
+
+
+def test_a_single_run_composes_its_configuration_once(tmp_path, runs_dir):
+    run = ["frequency.num=10", "study.tdr=false", "n_jobs=1", "tracking.enabled=false"]
+    count, proc = _composition_count(run, tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert count == 1 and len(list(runs_dir.glob("*/*/result.nc"))) == 1
+    count, proc = _composition_count([*run, "hydra.mode=RUN"], tmp_path)  # Hydra's own reading of the mode
+    assert proc.returncode == 0 and count == 2, proc.stderr
+
+
+def test_the_command_exits_with_mains_status_after_flushing(tmp_path, runs_dir):
+    """``railfw`` leaves by os._exit after a single run: the log is complete and the status kept."""
+    proc = subprocess.run([sys.executable, "-m", "railfw", "frequency.num=10", "study.tdr=false", "n_jobs=1",
+                           "tracking.enabled=false"], cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                          check=False)
+    assert proc.returncode == 0 and "max_receptance_db" in proc.stdout, proc.stderr
+    [log] = runs_dir.glob("*/*/cli.log")
+    assert "max_receptance_db" in log.read_text()  # Hydra's file handler flushed before the exit
+    bad = subprocess.run([sys.executable, "-m", "railfw", "track.spacing=0"], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300, check=False)
+    assert bad.returncode == 2 and bad.stderr.startswith("railfw: error: track.spacing")
