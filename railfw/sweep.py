@@ -11,6 +11,14 @@ BLAS is held to one thread per process: stacked small solves are faster that way
 parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
 :class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
 
+Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): this process computes chunks too, beside
+k - 1 loky workers, so k processes share the work and the workers' start-up (a fresh worker takes
+0.3-0.5 s before its first chunk) costs no wall time: this process takes chunks from the end of
+the list while the workers take them from the front, two in flight per worker. When nothing is
+left to hand out, this process also computes the chunks still in flight that the workers have
+not returned (the chunk being computed elsewhere finishes meanwhile and is taken from there;
+the duplicate of a chunk gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end.
+
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
 """
@@ -38,6 +46,10 @@ log = logging.getLogger(__name__)
 MEMORY_BUDGET = 256 * 2**20
 #: seconds between progress log lines when no progress bar is shown
 PROGRESS_INTERVAL = 10.0
+#: seconds an idle worker process waits for more chunks before it ends
+WORKER_TIMEOUT = 300.0
+#: chunks in flight per worker process (one computing, one queued: it never waits for this process)
+IN_FLIGHT_PER_WORKER = 2
 
 
 def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: int = 1) -> list[slice]:
@@ -135,30 +147,75 @@ def map_chunks(
     description: str = "frequencies",
     unit: str = "frequencies",
 ) -> list[T]:
-    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes.
+    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes (this one included).
 
     ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
     :data:`PROGRESS_INTERVAL` log INFO progress lines, counting ``unit`` (the elements of
     ``values``: frequencies, or e.g. random-track samples). ``func`` must be picklable (a
-    module-level function or a ``functools.partial`` of one).
+    module-level function or a ``functools.partial`` of one) and give the same result for a
+    chunk wherever it runs.
     """
     jobs = effective_jobs(n_jobs)
     tracker = _Progress(sum(c.stop - c.start for c in chunks), description, bool(progress), unit)
-    results: list[T] = []
     try:
         if jobs == 1 or len(chunks) == 1:
+            results: list[T] = []
             with _blas().limit(limits=1):
                 for c in chunks:
                     results.append(func(values[c]))
                     tracker.update(c.stop - c.start)
-        else:
-            from joblib import Parallel, delayed
-
-            parallel = Parallel(n_jobs=jobs, return_as="generator")
-            outputs = parallel(delayed(_run_single_threaded)(func, np.asarray(values[c])) for c in chunks)
-            for c, out in zip(chunks, outputs, strict=True):
-                results.append(out)
-                tracker.update(c.stop - c.start)
+            return results
+        return _map_beside_workers(func, values, list(chunks), jobs - 1, tracker)
     finally:
         tracker.close()
-    return results
+
+
+def _map_beside_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
+                        tracker: _Progress) -> list[T]:
+    """:func:`map_chunks` over ``workers`` loky processes and this one (see the module docstring)."""
+    from joblib.executor import get_memmapping_executor
+
+    # joblib's own reusable pool (what Parallel uses too: a session mixing both shares one pool)
+    executor = get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
+    results: dict[int, T] = {}
+    in_flight: dict[int, Any] = {}
+    duplicated: list[Any] = []  # futures of chunks also computed here
+    front, back = 0, len(chunks) - 1  # next chunk for the workers / for this process
+
+    def local(i: int) -> None:
+        results[i] = _run_single_threaded(func, values[chunks[i]])
+        if i in in_flight:
+            duplicated.append(in_flight.pop(i))
+        tracker.update(chunks[i].stop - chunks[i].start)
+
+    def harvest() -> None:
+        nonlocal front
+        for i, future in list(in_flight.items()):
+            if future.done():
+                results[i] = future.result()  # a worker's error is raised here
+                del in_flight[i]
+                tracker.update(chunks[i].stop - chunks[i].start)
+        while len(in_flight) < IN_FLIGHT_PER_WORKER * workers and front <= back:
+            in_flight[front] = executor.submit(_run_single_threaded, func, np.asarray(values[chunks[front]]))
+            front += 1
+
+    try:
+        harvest()
+        while front <= back:
+            back -= 1
+            local(back + 1)
+            harvest()
+        for i in sorted(in_flight, reverse=True):  # the last handed out is the least likely started
+            harvest()
+            if i in in_flight:
+                local(i)
+                harvest()
+    except BaseException:
+        for future in [*in_flight.values(), *duplicated]:
+            future.cancel()
+        if in_flight:
+            executor.shutdown(wait=False, kill_workers=True)  # no worker computes on for nothing
+        raise
+    for future in duplicated:
+        future.cancel()  # a worker that has not started one skips it
+    return [results[i] for i in range(len(chunks))]

@@ -55,6 +55,42 @@ def test_map_chunks_is_ordered_and_identical_for_any_job_count(capsys):
     np.testing.assert_array_equal(two, one)
 
 
+def _slow_pid(values):
+    import os
+    import time
+
+    time.sleep(0.15)
+    return np.full(values.size, os.getpid())
+
+
+def _fails_on_negative(values):
+    if np.any(values < 0):
+        raise ValueError(f"negative value in chunk starting at {values[0]:g}")
+    return values
+
+
+def test_this_process_computes_chunks_beside_the_workers():
+    """n_jobs = 2: one loky worker and this process share the chunks (docs/performance.md), in order."""
+    import os
+
+    values = np.arange(48.0)
+    chunks = frequency_chunks(values.size, 1.0, parts=16)
+    pids = map_chunks(_slow_pid, values, chunks, n_jobs=2)
+    owners = [int(part[0]) for part in pids]
+    assert [part.size for part in pids] == [c.stop - c.start for c in chunks]
+    assert os.getpid() in owners  # this process did not wait idle for the workers
+    assert len(set(owners)) == 2  # and the (warm or cold) worker took its share
+    assert owners[-1] == os.getpid()  # this process takes chunks from the end
+
+
+def test_a_workers_error_is_raised_and_the_pool_can_be_used_again():
+    values = np.concatenate([-np.ones(4), np.arange(60.0)])  # the first chunk, a worker's, fails
+    with pytest.raises(ValueError, match="negative value in chunk starting at -1"):
+        map_chunks(_fails_on_negative, values, frequency_chunks(values.size, 1.0, parts=8), n_jobs=2)
+    again = map_chunks(_square, np.arange(20.0), frequency_chunks(20, 1.0, parts=4), n_jobs=2)
+    np.testing.assert_array_equal(np.concatenate(again), np.arange(20.0) ** 2)
+
+
 def test_blas_libraries_are_probed_once_per_process(monkeypatch):
     created = []
     import threadpoolctl

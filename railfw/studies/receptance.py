@@ -67,9 +67,12 @@ _COVERAGE_CAUSES = {
 }
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
-#: estimated serial run time (s) below which solve_tracks runs in this process: a cold pool of two
-#: workers costs ~0.4-0.5 s to start, so parallel chunks pay only on longer runs (docs/performance.md)
-SERIAL_BELOW = 1.0
+#: estimated serial run time (s) below which solve_tracks runs in this process only: this process
+#: computes beside the workers (railfw.sweep.map_chunks), so a worker's start-up (0.3-0.5 s) costs
+#: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
+SERIAL_BELOW = 0.3
+#: chunks per process of a parallel run (balance: this process and the workers take chunks as they go)
+CHUNKS_PER_PROCESS = 4
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
@@ -141,7 +144,7 @@ def solve_tracks(
     per_chunk = sum(_bytes_per_frequency(problem, positions.size, solver) for solver, problem, positions, _ in resolved)
     if jobs > 1 and seconds([slice(0, frequency.size)]) < SERIAL_BELOW:
         jobs = 1  # starting worker processes would cost more than it saves
-    chunks = frequency_chunks(frequency.size, per_chunk, jobs)
+    chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)
     estimate = seconds(chunks) / jobs
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
