@@ -75,3 +75,51 @@ def test_timoshenko_cuton_is_the_shear_rotation_frequency():
     cut = cuton_frequencies(mass, stiff)
     assert cut[0] == 0.0
     assert cut[1] == pytest.approx(expected, rel=1e-10)
+
+
+def _rail_matrices(experiment: str, omega):
+    import railfw
+    from railfw.api import resolved_config
+    from railfw.track import build_track
+
+    plain = resolved_config(railfw.compose([f"+experiment={experiment}"]))
+    return build_track(plain["rail"], plain["track"], "midspan").rail.matrices(omega)
+
+
+@pytest.mark.parametrize(("experiment", "odd"), [
+    ("thesis/ch5_uniform", [False, True]),  # w, psi
+    ("thesis/fig2_12", [False, True, False, True]),  # head w, psi; foot w, psi
+    ("thesis/fig3_12", [False, True, False, False, True, False]),  # multiple beam: slopes odd
+])
+def test_half_size_eigenproblem_gives_the_same_waves(experiment, odd):
+    """The n x n problem in lambda^2 (mirror classes) and the 2n state-space problem agree: to 1e-8
+    relative for the smallest wavenumbers (a few 1e-10 seen: mu = lambda^2 spans a squared range),
+    the Green's function to 1e-8 of its largest entry."""
+    from railfw.kernels.waveguide import parity_classes
+
+    omega = 2 * np.pi * np.geomspace(5.0, 8000.0, 400)
+    m = _rail_matrices(experiment, omega)
+    assert parity_classes(m.mass, m.d2, m.d1, m.stiffness).tolist() == odd
+    full = waveguide_modes(omega, m.mass, m.d2, m.d1, m.stiffness, half_size=False)
+    half = waveguide_modes(omega, m.mass, m.d2, m.d1, m.stiffness)
+    for a, b in ((full.exponents_right, half.exponents_right), (full.exponents_left, half.exponents_left)):
+        np.testing.assert_allclose(np.sort_complex(b), np.sort_complex(a), rtol=1e-8, atol=1e-12)
+    z = np.array([0.0, 0.25, 1.7, 6.0, -0.4, -3.0])
+    g_full, g_half = green_matrix(full, z), green_matrix(half, z)
+    scale = np.abs(g_full).max(axis=(1, 2, 3), keepdims=True)
+    assert (np.abs(g_half - g_full) / scale).max() < 1e-8  # per frequency
+
+
+def test_a_coupling_against_the_mirror_classes_falls_back_to_the_state_space_problem():
+    from railfw.kernels.waveguide import parity_classes
+
+    d2, d1 = np.diag([2.0, 3.0]), np.array([[0.0, -1.0], [1.0, 0.0]])
+    mass, stiffness = np.eye(2), np.array([[5.0, 0.5], [0.5, 4.0]])  # K couples w with psi: no mirror classes
+    assert parity_classes(mass, d2, d1, stiffness) is None
+    assert parity_classes(mass, d2, np.diag([1.0, 0.0]), np.diag([5.0, 4.0])) is None  # G on the diagonal
+    omega = np.array([1.0, 3.0])
+    modes = waveguide_modes(omega, mass, d2, d1, stiffness)  # the 2n problem: still a valid solution
+    lam, q = modes.exponents_right, modes.shapes_right
+    residual = (d2[None, None] * lam[:, :, None, None] ** 2 + d1[None, None] * lam[:, :, None, None]
+                + omega[:, None, None, None] ** 2 * mass - stiffness) @ np.moveaxis(q, -1, 1)[..., None]
+    assert np.abs(residual).max() < 1e-12

@@ -47,11 +47,18 @@ __all__ = [
     "supported_stiffness",
     "state_matrix",
     "waveguide_modes",
+    "parity_classes",
     "green_matrix",
     "cuton_frequencies",
     "wavenumbers",
 ]
 
+#: largest entry of the reduced matrix over its smallest eigenvalue |mu| (mu = lambda^2) up to which
+#: the half-size eigenproblem is used: the small mu carry errors of order 1e-16 of the entries,
+#: magnified by the matrix's non-normality, so beyond this ratio the frequency is solved in the 2n
+#: state space (thesis rails: 40-2000 for Timoshenko, 1600-16 000 double, 8500 at 50 Hz multiple
+#: beam, growing towards low frequency; a near shear-rigid section reaches 1e7)
+HALF_SIZE_MAX_RATIO = 1e4
 #: relative size of Re(lambda) below which a pole counts as undamped (propagating)
 _UNDAMPED_TOLERANCE = 1e-9
 
@@ -137,18 +144,89 @@ def _direction_key(exponents: NDArray[np.complex128]) -> NDArray[np.float64]:
     return np.where(undamped, np.sign(exponents.imag) * 1e-300, real)
 
 
+def parity_classes(mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike) -> NDArray[np.bool_] | None:
+    """The coordinates that change sign under the mirror z -> -z (slope-type), or None.
+
+    A uniform rail is mirror-symmetric: each generalised coordinate is even (displacements,
+    torsion) or odd (bending rotations) under z -> -z, so G couples only even with odd coordinates
+    and D, M, K only coordinates of one kind (docs/theory/rail_models.md, "Half-size eigenproblem").
+    Found by two-colouring the coupling graph of the matrices' nonzero pattern; None where no
+    colouring fits (then the 2n state-space problem is solved as it is).
+    """
+    same = sum(np.abs(np.asarray(x, dtype=complex)).reshape(-1, *np.shape(x)[-2:]).sum(axis=0)
+               for x in (mass, d2, stiffness)) > 0
+    differ = np.abs(np.asarray(d1, dtype=complex)).reshape(-1, *np.shape(d1)[-2:]).sum(axis=0) > 0
+    same, differ = same | same.T, differ | differ.T
+    if np.any(np.diag(differ)) or np.any(same & differ):
+        return None
+    size = same.shape[0]
+    colour = np.full(size, -1)
+    for seed in range(size):
+        if colour[seed] >= 0:
+            continue
+        colour[seed], stack = 0, [seed]
+        while stack:
+            i = stack.pop()
+            for j in np.flatnonzero(same[i] | differ[i]):
+                want = colour[i] if same[i, j] else 1 - colour[i]
+                if colour[j] < 0:
+                    colour[j] = want
+                    stack.append(j)
+                elif colour[j] != want:
+                    return None
+    return colour == 1
+
+
+def _state_eigen(omega: NDArray, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike,
+                 odd: NDArray[np.bool_] | None) -> tuple[NDArray, NDArray]:
+    """Eigenvalues (F, 2n) and eigenvectors (F, 2n, 2n) of the state matrix A of eq. (2.15).
+
+    With the coordinates' mirror classes ``odd`` the 2n problem reduces to n: scaling the odd
+    rows of P(lambda) = D lambda^2 + G lambda + (omega^2 M - K) by 1/lambda and its odd columns by
+    lambda gives the pencil mu A + B in mu = lambda^2, A = D + G[even, odd], B = omega^2 M - K +
+    G[odd, even]; each eigenpair (mu, x) gives the two waves lambda = +-sqrt(mu) with
+    q = x (odd entries times lambda) and state vector (q, lambda q). Frequencies beyond
+    :data:`HALF_SIZE_MAX_RATIO` are solved in the state space instead.
+    """
+    num, size = omega.size, np.shape(d2)[-1]
+    if odd is None:
+        return np.linalg.eig(state_matrix(omega, mass, d2, d1, stiffness))
+    d2_, d1_ = stack_matrix(d2, num, size), stack_matrix(d1, num, size)
+    even = ~odd
+    upper = even[:, None] & odd[None, :]  # G[even, odd] joins A, G[odd, even] joins B
+    lead = d2_ + np.where(upper, d1_, 0.0)
+    rest = omega[:, None, None] ** 2 * stack_matrix(mass, num, size) - stack_matrix(stiffness, num, size)
+    rest = rest + np.where(upper.T, d1_, 0.0)
+    reduced = -np.linalg.solve(lead, rest)
+    mu, x = np.linalg.eig(reduced)
+    root = np.sqrt(mu)  # (F, n)
+    exponents = np.concatenate([root, -root], axis=-1)  # (F, 2n)
+    q = np.concatenate([x, x], axis=-1)  # (F, n, 2n)
+    q = np.where(odd[None, :, None], q * exponents[:, None, :], q)
+    vectors = np.concatenate([q, q * exponents[:, None, :]], axis=-2)  # (F, 2n, 2n): (q, lambda q)
+    scale = np.abs(reduced).max(axis=(-2, -1))
+    wide = scale > HALF_SIZE_MAX_RATIO * np.abs(mu).min(axis=-1)
+    if np.any(wide):  # the small mu may lose relative accuracy: the 2n problem at these frequencies
+        subset = [stack_matrix(x_, num, size)[wide] for x_ in (mass, d2, d1, stiffness)]
+        exponents[wide], vectors[wide] = np.linalg.eig(state_matrix(omega[wide], *subset))
+    return exponents, vectors
+
+
 def waveguide_modes(
-    omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike
+    omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike,
+    half_size: bool = True,
 ) -> WaveguideModes:
     """Eigen-decomposition of A (eq. 2.17) sorted into right- and left-going waves.
 
     The residue of (sI - A)^-1 at lambda_j is v_j w_j^T with V = [v_j], W = V^-1 (rows w_j);
     the source term is P = (0, -D^-1 f) (eq. 2.27a), so only the q' columns of W are kept.
+    ``half_size``: solve the n x n problem in lambda^2 where the coordinates split into mirror
+    classes (:func:`parity_classes`; about 5x cheaper than the 2n x 2n one), else A itself.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     size = np.shape(d2)[-1]
-    a = state_matrix(omega, mass, d2, d1, stiffness)
-    exponents, vectors = np.linalg.eig(a)
+    odd = parity_classes(mass, d2, d1, stiffness) if half_size else None
+    exponents, vectors = _state_eigen(omega, mass, d2, d1, stiffness, odd)
     inverse = np.linalg.inv(vectors)
     d2_ = stack_matrix(d2, omega.size, size)
     # rows of W restricted to the q' block, times D^-1: amplitude per unit generalised force
