@@ -30,14 +30,14 @@ OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.t
 
 def clear_caches(jobs: int = 2) -> None:
     """Clear the wave solver's cache of free-rail waves here and in every (warm) worker of the
-    pool that ``n_jobs = jobs`` uses (railfw.sweep: jobs - 1 workers beside this process)."""
+    pool that ``n_jobs = jobs`` uses (railfw.sweep's joblib pool of ``jobs`` workers)."""
     from joblib.executor import get_memmapping_executor
 
     from railfw.solvers.wave import clear_wave_cache
     from railfw.sweep import WORKER_TIMEOUT
 
     clear_wave_cache()
-    workers = jobs - 1
+    workers = jobs
     executor = get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
     for _ in range(10):  # tiny tasks until every worker has run one
         pids = {f.result() for f in [executor.submit(clear_wave_cache) for _ in range(8 * workers)]}

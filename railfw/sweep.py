@@ -11,13 +11,13 @@ BLAS is held to one thread per process: stacked small solves are faster that way
 parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
 :class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
 
-Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): this process computes chunks too, beside
-k - 1 loky workers, so k processes share the work and the workers' start-up (a fresh worker takes
-0.3-0.5 s before its first chunk) costs no wall time: this process takes chunks from the end of
-the list while the workers take them from the front, two in flight per worker. When nothing is
-left to hand out, this process also computes the chunks still in flight that the workers have
-not returned (the chunk being computed elsewhere finishes meanwhile and is taken from there;
-the duplicate of a chunk gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end.
+Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): k loky workers of joblib's reusable pool
+take chunks from the front of the list, two in flight each. Until the first of them answers (a
+fresh worker takes 0.3-0.6 s before its first chunk), this process takes chunks from the end of
+the list and computes them itself, so a cold pool's start-up costs no wall time; if everything
+was handed out before any worker answered, it also computes the chunks still in flight (the
+duplicate of a chunk gives the same values). Once a worker has answered, this process only hands
+out and collects. Workers idle for :data:`WORKER_TIMEOUT` s end.
 
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
@@ -25,6 +25,7 @@ logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than 
 
 from __future__ import annotations
 
+import concurrent.futures
 import logging
 import math
 import os
@@ -147,7 +148,7 @@ def map_chunks(
     description: str = "frequencies",
     unit: str = "frequencies",
 ) -> list[T]:
-    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` processes (this one included).
+    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` worker processes (this one helping while they start).
 
     ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
     :data:`PROGRESS_INTERVAL` log INFO progress lines, counting ``unit`` (the elements of
@@ -165,14 +166,14 @@ def map_chunks(
                     results.append(func(values[c]))
                     tracker.update(c.stop - c.start)
             return results
-        return _map_beside_workers(func, values, list(chunks), jobs - 1, tracker)
+        return _map_over_workers(func, values, list(chunks), jobs, tracker)
     finally:
         tracker.close()
 
 
-def _map_beside_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
+def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
                         tracker: _Progress) -> list[T]:
-    """:func:`map_chunks` over ``workers`` loky processes and this one (see the module docstring)."""
+    """:func:`map_chunks` over ``workers`` loky processes, this one helping while they start (module docstring)."""
     from joblib.executor import get_memmapping_executor
 
     # joblib's own reusable pool (what Parallel uses too: a session mixing both shares one pool)
@@ -188,28 +189,36 @@ def _map_beside_workers(func: Callable[[NDArray], T], values: NDArray, chunks: l
             duplicated.append(in_flight.pop(i))
         tracker.update(chunks[i].stop - chunks[i].start)
 
-    def harvest() -> None:
+    def harvest(block: bool = False) -> bool:
+        """Take the finished chunks (waiting for one if ``block``), hand out more; True if any finished."""
         nonlocal front
+        if block and in_flight:
+            concurrent.futures.wait(list(in_flight.values()), return_when=concurrent.futures.FIRST_COMPLETED)
+        finished = False
         for i, future in list(in_flight.items()):
             if future.done():
                 results[i] = future.result()  # a worker's error is raised here
                 del in_flight[i]
                 tracker.update(chunks[i].stop - chunks[i].start)
+                finished = True
         while len(in_flight) < IN_FLIGHT_PER_WORKER * workers and front <= back:
             in_flight[front] = executor.submit(_run_single_threaded, func, np.asarray(values[chunks[front]]))
             front += 1
+        return finished
 
     try:
-        harvest()
-        while front <= back:
+        warm = harvest()
+        while front <= back and not warm:  # until a worker has answered, this process computes too
             back -= 1
             local(back + 1)
-            harvest()
-        for i in sorted(in_flight, reverse=True):  # the last handed out is the least likely started
-            harvest()
-            if i in in_flight:
+            warm = harvest()
+        if not warm:  # every chunk handed out before any worker answered: the workers may still start
+            for i in sorted(in_flight, reverse=True):  # the last handed out is the least likely started
+                if harvest():
+                    break
                 local(i)
-                harvest()
+        while in_flight or front <= back:  # the workers are up: they compute the rest
+            harvest(block=True)
     except BaseException:
         for future in [*in_flight.values(), *duplicated]:
             future.cancel()

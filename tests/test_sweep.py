@@ -69,18 +69,27 @@ def _fails_on_negative(values):
     return values
 
 
-def test_this_process_computes_chunks_beside_the_workers():
-    """n_jobs = 2: one loky worker and this process share the chunks (docs/performance.md), in order."""
+def test_this_process_computes_while_a_cold_pool_starts_and_leaves_a_warm_one_to_the_workers():
+    """n_jobs = 2 (docs/performance.md): until a worker answers this process takes chunks from the
+    end; with the pool up, the two workers compute the rest (this process: the one chunk it took
+    before their first answer). Order and sizes kept."""
     import os
 
+    from joblib.executor import get_memmapping_executor
+
+    get_memmapping_executor(2, timeout=sweep.WORKER_TIMEOUT).shutdown(wait=True, kill_workers=True)  # cold
     values = np.arange(48.0)
     chunks = frequency_chunks(values.size, 1.0, parts=16)
-    pids = map_chunks(_slow_pid, values, chunks, n_jobs=2)
-    owners = [int(part[0]) for part in pids]
-    assert [part.size for part in pids] == [c.stop - c.start for c in chunks]
-    assert os.getpid() in owners  # this process did not wait idle for the workers
-    assert len(set(owners)) == 2  # and the (warm or cold) worker took its share
-    assert owners[-1] == os.getpid()  # this process takes chunks from the end
+    for cold in (True, False):
+        pids = map_chunks(_slow_pid, values, chunks, n_jobs=2)
+        owners = [int(part[0]) for part in pids]
+        assert [part.size for part in pids] == [c.stop - c.start for c in chunks]
+        workers = set(owners) - {os.getpid()}
+        if cold:
+            assert owners[-1] == os.getpid()  # this process did not wait idle for the workers to start
+            assert workers  # and they took their share once up
+        else:
+            assert owners.count(os.getpid()) <= 2 and len(workers) == 2
 
 
 def test_a_workers_error_is_raised_and_the_pool_can_be_used_again():

@@ -68,7 +68,7 @@ _COVERAGE_CAUSES = {
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
 #: estimated serial run time (s) below which solve_tracks runs in this process only: this process
-#: computes beside the workers (railfw.sweep.map_chunks), so a worker's start-up (0.3-0.5 s) costs
+#: computes while the workers start (railfw.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
 #: chunks per process of a parallel run (balance: this process and the workers take chunks as they go)
