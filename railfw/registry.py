@@ -170,7 +170,13 @@ def shadowing(kind: str) -> list[tuple[str, str, bool]]:
 
 
 def distributions() -> dict[str, str]:
-    """Name -> version of every distribution that provides plugins in any group."""
+    """Name -> version of every distribution that provides plugins in any group (a copy; read once
+    per process, as reading the distributions' metadata costs about 0.1 s, until :func:`refresh`)."""
+    return dict(_distributions())
+
+
+@functools.cache
+def _distributions() -> dict[str, str]:
     found: dict[str, str] = {}
     for group in GROUPS.values():
         for ep in _entry_points(group).values():
@@ -184,3 +190,4 @@ def refresh() -> None:
     """Forget discovered and loaded plugins (call after installing a plugin in a running process)."""
     _discover.cache_clear()
     _load.cache_clear()
+    _distributions.cache_clear()
