@@ -128,18 +128,17 @@ def _start_plot(ds: Any, png: Path) -> Any:
         worker.submit(ds, png)
 
     def finish(abort: bool = False) -> Path:
-        if worker is not None:
-            if abort:
+        if abort:  # the save failed: no plot
+            if worker is not None:
                 worker.abort()
-                return png
+            return png
+        if worker is not None:
             from railfw.plot_worker import PlotError
 
             try:
                 return worker.wait()
             except (OSError, PlotError) as exc:  # the in-process plot below raises any real error
                 log.debug("plot worker failed (%s); plotting in-process", exc)
-        if abort:
-            return png
         from railfw.plotting import plot_result
 
         return plot_result(ds, png)

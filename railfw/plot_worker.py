@@ -3,9 +3,9 @@
 Plotting costs a single run about half a second of imports and first-draw set-up (fonts, text
 layout). :meth:`PlotWorker.start` forks first thing at start-up; the child imports xarray and the
 plotting code on the second core and, if no request is waiting yet, draws a throw-away figure
-(about 0.16 s, saving about 0.07 s of the real plot); then it waits for one request: the result Dataset itself
-(pickled through the pipe as soon as the study returns) and the path of the PNG to write. It plots
-while the main process saves ``result.nc`` (on the other core), and answers ``ok`` or the error.
+(about 0.16 s, saving about 0.07 s of the real plot). Then it waits for one request: the result
+Dataset itself (pickled through the pipe as soon as the study returns) and the path of the PNG to
+write. It plots while the main process saves ``result.nc`` and answers ``ok`` or the error.
 If the parent ends first (error, Ctrl-C, ``kill -9``), the request pipe closes and the child
 exits. POSIX only; elsewhere :meth:`start` returns None and the CLI plots in-process.
 """
@@ -90,7 +90,7 @@ class PlotWorker:
 
     def close(self) -> None:
         """End the worker (at once if it has no request: nothing to wait for) and reap it."""
-        unused = self._request >= 0 and self._sender is None
+        unused = self._request >= 0  # never submitted: nothing to wait for
         for fd in (self._request, self._reply):
             if fd >= 0:
                 os.close(fd)

@@ -148,7 +148,7 @@ def map_chunks(
     description: str = "frequencies",
     unit: str = "frequencies",
 ) -> list[T]:
-    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` worker processes (this one helping while they start).
+    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` worker processes (this one helps while they start).
 
     ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
     :data:`PROGRESS_INTERVAL` log INFO progress lines, counting ``unit`` (the elements of
@@ -172,8 +172,8 @@ def map_chunks(
 
 
 def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
-                        tracker: _Progress) -> list[T]:
-    """:func:`map_chunks` over ``workers`` loky processes, this one helping while they start (module docstring)."""
+                      tracker: _Progress) -> list[T]:
+    """:func:`map_chunks` over ``workers`` loky processes, this one helping while they start."""
     from joblib.executor import get_memmapping_executor
 
     # joblib's own reusable pool (what Parallel uses too: a session mixing both shares one pool)

@@ -71,7 +71,7 @@ LONG_RUN_WARNING = 60.0
 #: computes while the workers start (railfw.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
-#: chunks per process of a parallel run (balance: this process and the workers take chunks as they go)
+#: chunks per worker of a parallel run (balance; each chunk also pays the sweep's per-node steps)
 CHUNKS_PER_PROCESS = 4
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
@@ -125,8 +125,9 @@ def solve_tracks(
     """:func:`solve_track` for several (problem, positions, solver, supports) cases in one frequency map.
 
     Each chunk solves every case, so tracks of one rail share its free waves in every process.
-    Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one per
-    worker for short runs, about ten per worker when the estimated run time exceeds
+    Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one in a
+    serial run, :data:`CHUNKS_PER_PROCESS` per worker in a parallel one, about ten per worker when
+    the estimated run time exceeds
     :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated below :data:`SERIAL_BELOW` s stay
     in this process, runs estimated above :data:`LONG_RUN_WARNING` s log a WARNING first.
     """
