@@ -20,7 +20,6 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from railfw import validation
 from railfw.api import CONFIG_DIR, resolved_config, run_study
 from railfw.errors import ConfigError, RailfwError
 
@@ -67,6 +66,8 @@ def validate(plain: Mapping[str, Any]) -> Any:
     for node in REQUIRED_NODES:
         if not isinstance(plain.get(node), Mapping):
             raise ConfigError(node, plain.get(node), "missing: every study needs this config node (do not delete it)")
+    from railfw import validation  # numpy and the track modules: imported after the helpers are forked
+
     validation.validate(plain)  # unknown keys, n_jobs, seed, progress, tracking.enabled
     study = load("studies", str(plain["study"].get("name")), config_key="study.name")()
     prepare = getattr(study, "prepare", None)
@@ -151,6 +152,8 @@ def _compute(plain: dict[str, Any], output_dir: Path, study: Any) -> tuple[dict[
     plot worker), log the headline metrics; return the metrics and the files to keep with the run
     (the result, its plot, Hydra's config)."""
     from railfw.results import save_result
+
+    from railfw import validation
 
     ds = run_study(plain, progress=_progress(validation.progress_setting(plain)), study=study)
     plotted = _start_plot(ds, output_dir / "result.png")
@@ -248,6 +251,8 @@ def _execute(cfg: Any) -> None:
     if multirun:
         _close_tracker()  # a sweep's jobs run in-process, as children of the sweep's run
     try:
+        from railfw import validation
+
         if validation.tracking_enabled(plain):
             tags = {"railfw.output_dir": str(output_dir), "railfw.overrides": run_name}
             _tracked(plain, study, run_name, output_dir, tags)

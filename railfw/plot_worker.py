@@ -16,13 +16,22 @@ import os
 import pickle
 import select
 import signal
+import sys
 import threading
+import warnings
 from pathlib import Path
 from typing import Any
 
 from railfw.forked import fork_server
 
 __all__ = ["PlotWorker", "PlotError"]
+
+
+#: modules the plots never use that xarray and matplotlib import when installed: pandas' optional
+#: pyarrow and matplotlib's 3-D toolkit (together 0.1-0.2 s of the child's imports, which are on the
+#: command line's critical path); kept out of the child, so a plot that needs them fails there and
+#: the parent draws it
+UNUSED_MODULES = ("pyarrow", "mpl_toolkits.mplot3d")
 
 
 class PlotError(RuntimeError):
@@ -123,6 +132,9 @@ def _serve(request: int, reply: int) -> None:  # pragma: no cover - child proces
     except OSError:
         pass
     status = 0
+    for name in UNUSED_MODULES:
+        sys.modules.setdefault(name, None)  # an import of it raises ImportError, which both libraries expect
+    warnings.filterwarnings("ignore", message="Unable to import Axes3D")
     try:
         try:
             import railfw.results  # noqa: F401 - xarray, to unpickle the Dataset

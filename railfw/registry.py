@@ -62,9 +62,20 @@ def _shadowing_allowed() -> bool:
 
 
 @functools.cache
+def _railfw_entry_points() -> dict[str, tuple[EntryPoint, ...]]:
+    """Every installed entry point of railfw's groups, by group, in the order found.
+
+    One scan of the installed distributions' metadata for all groups (each
+    ``entry_points(group=...)`` call reads every distribution again: about 15 ms each).
+    """
+    installed = entry_points()  # read once; select() filters in memory (Python 3.11's groups or 3.12's list)
+    return {group: tuple(installed.select(group=group)) for group in GROUPS.values()}
+
+
+@functools.cache
 def _discover(group: str) -> tuple[dict[str, EntryPoint], tuple[tuple[EntryPoint, bool], ...]]:
     """Active entry points by name, and the third-party claims on built-in names (entry point, used)."""
-    candidates = list(entry_points(group=group))
+    candidates = list(_railfw_entry_points()[group])
     builtin: dict[str, EntryPoint] = {}
     for ep in candidates:
         if _distribution(ep) == BUILTIN_DISTRIBUTION:
@@ -188,6 +199,7 @@ def _distributions() -> dict[str, str]:
 
 def refresh() -> None:
     """Forget discovered and loaded plugins (call after installing a plugin in a running process)."""
+    _railfw_entry_points.cache_clear()
     _discover.cache_clear()
     _load.cache_clear()
     _distributions.cache_clear()

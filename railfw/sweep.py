@@ -12,12 +12,16 @@ parallelism comes from the processes. The BLAS libraries are probed once per pro
 :class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
 
 Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): k loky workers of joblib's reusable pool
-take chunks from the front of the list, two in flight each. Until the first of them answers (a
-fresh worker takes 0.3-0.6 s before its first chunk), this process takes chunks from the end of
-the list and computes them itself, so a cold pool's start-up costs no wall time; if everything
-was handed out before any worker answered, it also computes the chunks still in flight (the
-duplicate of a chunk gives the same values). Once a worker has answered, this process only hands
-out and collects. Workers idle for :data:`WORKER_TIMEOUT` s end.
+take chunks from the front of the list, two in flight each. A cold pool (:func:`pool_is_warm`
+false: no worker of it has answered in this process within the last :data:`WARM_FOR` s) takes
+0.3-0.6 s before its first answer; until then this process takes chunks from the end of the list
+and computes them itself, so the start-up costs no wall time, and if everything was handed out
+before any worker answered, it also computes the chunks still in flight (the duplicate of a
+chunk gives the same values). A warm pool's workers compute everything and this process only
+hands out and collects (a third computing process on two cores would only delay the last
+chunk). Callers cut :func:`chunks_per_worker` chunks per worker: two for a warm pool (each chunk
+pays the solver's fixed per-chunk steps), more for a cold one (this process's share is unknown).
+Workers idle for :data:`WORKER_TIMEOUT` s end.
 
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
@@ -37,7 +41,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "MEMORY_BUDGET"]
+__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "chunks_per_worker", "pool_is_warm", "MEMORY_BUDGET"]
 
 T = TypeVar("T")
 
@@ -51,6 +55,13 @@ PROGRESS_INTERVAL = 10.0
 WORKER_TIMEOUT = 300.0
 #: chunks in flight per worker process (one computing, one queued: it never waits for this process)
 IN_FLIGHT_PER_WORKER = 2
+#: a pool whose worker answered within this many seconds counts as warm (well inside WORKER_TIMEOUT)
+WARM_FOR = 0.5 * WORKER_TIMEOUT
+#: chunks per worker for a cold pool (this process computes a share of unknown size while it starts)
+COLD_CHUNKS_PER_WORKER = 4
+
+#: the pool a worker of which last answered, and when (time.monotonic())
+_LAST_ANSWER: dict[str, Any] = {}
 
 
 def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: int = 1) -> list[slice]:
@@ -75,6 +86,33 @@ def effective_jobs(n_jobs: int) -> int:
         return 1
     cores = os.cpu_count() or 1
     return cores if n_jobs == -1 else max(1, min(int(n_jobs), cores))
+
+
+def _executor(workers: int) -> Any:
+    """joblib's reusable pool of ``workers`` loky processes (what ``joblib.Parallel`` uses too)."""
+    from joblib.executor import get_memmapping_executor
+
+    return get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
+
+
+def pool_is_warm(jobs: int) -> bool:
+    """True if the pool that ``n_jobs = jobs`` uses answered recently and all its workers are alive.
+
+    Reads only this module's record and the pool's process table: starts nothing.
+    """
+    workers = effective_jobs(jobs)
+    executor = _LAST_ANSWER.get("executor")
+    if workers == 1 or executor is None or time.monotonic() - _LAST_ANSWER["at"] > WARM_FOR:
+        return False
+    if getattr(executor, "_max_workers", None) != workers:
+        return False
+    processes = getattr(executor, "_processes", None) or {}  # loky's private table; absent: assume cold
+    return len(processes) == workers and all(p.is_alive() for p in processes.values())
+
+
+def chunks_per_worker(jobs: int) -> int:
+    """Chunks to cut per worker for ``n_jobs = jobs``: 2 on a warm pool, :data:`COLD_CHUNKS_PER_WORKER` on a cold one."""
+    return IN_FLIGHT_PER_WORKER if pool_is_warm(jobs) else COLD_CHUNKS_PER_WORKER
 
 
 def _inside_worker() -> bool:
@@ -173,11 +211,9 @@ def map_chunks(
 
 def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
                       tracker: _Progress) -> list[T]:
-    """:func:`map_chunks` over ``workers`` loky processes, this one helping while they start."""
-    from joblib.executor import get_memmapping_executor
-
-    # joblib's own reusable pool (what Parallel uses too: a session mixing both shares one pool)
-    executor = get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
+    """:func:`map_chunks` over ``workers`` loky processes, this one helping while a cold pool starts."""
+    warm = pool_is_warm(workers)
+    executor = _executor(workers)  # a session mixing joblib.Parallel and this map shares one pool
     results: dict[int, T] = {}
     in_flight: dict[int, Any] = {}
     duplicated: list[Any] = []  # futures of chunks also computed here
@@ -198,6 +234,7 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
         for i, future in list(in_flight.items()):
             if future.done():
                 results[i] = future.result()  # a worker's error is raised here
+                _LAST_ANSWER.update(executor=executor, at=time.monotonic())
                 del in_flight[i]
                 tracker.update(chunks[i].stop - chunks[i].start)
                 finished = True
@@ -207,7 +244,7 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
         return finished
 
     try:
-        warm = harvest()
+        warm = harvest() or warm
         while front <= back and not warm:  # until a worker has answered, this process computes too
             back -= 1
             local(back + 1)

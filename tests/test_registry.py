@@ -16,10 +16,12 @@ def fake_entry_points(monkeypatch):
     """Replace discovery with hand-made entry points (no installation needed)."""
     table: dict[str, list[EntryPoint]] = {}
 
-    def fake(group):
-        return table.get(group, [])
+    class Installed:  # what importlib.metadata.entry_points() returns, as far as the registry reads it
+        @staticmethod
+        def select(group):
+            return table.get(group, [])
 
-    monkeypatch.setattr(registry, "entry_points", fake)
+    monkeypatch.setattr(registry, "entry_points", Installed)
     registry.refresh()
     yield table
     registry.refresh()

@@ -70,9 +70,9 @@ def _fails_on_negative(values):
 
 
 def test_this_process_computes_while_a_cold_pool_starts_and_leaves_a_warm_one_to_the_workers():
-    """n_jobs = 2 (docs/performance.md): until a worker answers this process takes chunks from the
-    end; with the pool up, the two workers compute the rest (this process: the one chunk it took
-    before their first answer). Order and sizes kept."""
+    """n_jobs = 2 (docs/performance.md): until a worker of a cold pool answers this process takes
+    chunks from the end; a warm pool's two workers compute everything. Order and sizes kept, and
+    the chunk count callers cut follows the pool's state."""
     import os
 
     from joblib.executor import get_memmapping_executor
@@ -81,6 +81,8 @@ def test_this_process_computes_while_a_cold_pool_starts_and_leaves_a_warm_one_to
     values = np.arange(48.0)
     chunks = frequency_chunks(values.size, 1.0, parts=16)
     for cold in (True, False):
+        assert sweep.pool_is_warm(2) is not cold
+        assert sweep.chunks_per_worker(2) == (sweep.COLD_CHUNKS_PER_WORKER if cold else sweep.IN_FLIGHT_PER_WORKER)
         pids = map_chunks(_slow_pid, values, chunks, n_jobs=2)
         owners = [int(part[0]) for part in pids]
         assert [part.size for part in pids] == [c.stop - c.start for c in chunks]
@@ -89,7 +91,17 @@ def test_this_process_computes_while_a_cold_pool_starts_and_leaves_a_warm_one_to
             assert owners[-1] == os.getpid()  # this process did not wait idle for the workers to start
             assert workers  # and they took their share once up
         else:
-            assert owners.count(os.getpid()) <= 2 and len(workers) == 2
+            assert os.getpid() not in owners and len(workers) == 2
+    assert not sweep.pool_is_warm(1)  # serial: no pool
+
+
+def test_a_pool_whose_workers_ended_is_cold_again():
+    from joblib.executor import get_memmapping_executor
+
+    map_chunks(_square, np.arange(8.0), frequency_chunks(8, 1.0, parts=4), n_jobs=2)
+    assert sweep.pool_is_warm(2)
+    get_memmapping_executor(2, timeout=sweep.WORKER_TIMEOUT).shutdown(wait=True, kill_workers=True)
+    assert not sweep.pool_is_warm(2)
 
 
 def test_a_workers_error_is_raised_and_the_pool_can_be_used_again():
