@@ -1,10 +1,11 @@
 """railfw against a peer package (rolland) and against itself: timings, peak memory, answers.
 
 Run ``python benchmarks/bench_peers.py`` in a Python >= 3.12 environment with railfw, the
-Euler-Bernoulli plugin and ``rolland`` installed (``pip install -e .[peers]``); without rolland it
-prints a message and exits 0. Every case runs in its own subprocess with BLAS/LAPACK limited to
+Euler-Bernoulli plugin and ``rolland`` installed (``pip install -e .[peers]``); without rolland the
+peer's cases and ratios are skipped (one line says so) and railfw's own figures are printed. Every case runs in its own subprocess with BLAS/LAPACK limited to
 one thread (threadpoolctl, plus the usual environment variables), after a short warm-up, and
-reports its wall time and its peak resident memory (``ru_maxrss`` of that process). Answers are
+reports its wall time (railfw's studies: the best of 3 runs, free-rail wave caches cleared before
+each) and its peak resident memory (``ru_maxrss`` of that process). Answers are
 compared as the maximum level difference 20 log10 |a / b| in dB.
 
 Cases (chapter 5 track unless stated: rail E 2.1e11 Pa, G 0.77e11 Pa, rho 8000 kg/m^3, A 7.69e-3 m^2,
@@ -16,8 +17,12 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
   point receptance within 0.01 dB);
 - railfw periodic far field at N = 80, 201, 2000 (cost independent of N within 20 %, >= 100x rolland);
 - wave against dense solver at N = 201 and 1000 (targets >= 5x and >= 50x);
-- ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x);
-- the command line with 10 frequencies without and with MLflow tracking (<= 1.5 s, <= 3 s);
+- ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x), after a
+  whole warm-up run and with the free-rail wave caches of the process and its workers cleared (a
+  session's or a sweep's second study); and n_jobs = 2 in a fresh process (a cold pool, as on the
+  command line, for information);
+- the command line with 10 frequencies without and with MLflow tracking (an existing embedded
+  store; <= 1.5 s, <= 3 s), best of 3 after a warm-up run (benchmarks/bench_cli.py: more cases);
 - for information: the wave solver alone (one call, all frequencies) against the study at N = 201
   and 1000 (the study's frequency chunking and Dataset assembly).
 
@@ -85,14 +90,29 @@ def _rolland(count: int) -> tuple[float, dict[str, np.ndarray]]:
     return time.perf_counter() - start, {"point": receptance}
 
 
-def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, dict[str, np.ndarray]]:
+def _study(overrides: list[str], warm: list[str] | None = None, repeat: int = 3) -> tuple[float, dict[str, np.ndarray]]:
+    """Best of ``repeat`` timed runs of one whole study, each with the free-rail wave caches cleared
+    (here, and in the pool's workers for n_jobs > 1), after a warm-up run with ``warm`` overrides
+    (None: the study itself, so a parallel run's pool is warm)."""
     import railfw
+    from railfw.solvers.wave import clear_wave_cache
 
-    railfw.run_study(railfw.compose([*overrides, *(warm or ["frequency.num=4", "study.tdr=false"]), "progress=false"]))
+    railfw.run_study(railfw.compose([*overrides, *(warm or []), "progress=false"]))
+    parallel = "n_jobs=1" not in overrides
     cfg = railfw.compose([*overrides, "progress=false"])
-    start = time.perf_counter()
-    ds = railfw.run_study(cfg)
-    seconds = time.perf_counter() - start
+    best, ds = float("inf"), None
+    for run in range(repeat if warm is None or not parallel else 1):  # a cold pool is cold only once
+        if parallel and warm is None:
+            sys.path.insert(0, str(ROOT / "benchmarks"))
+            from bench_receptance import clear_caches
+
+            clear_caches()
+        else:
+            clear_wave_cache()
+        start = time.perf_counter()
+        ds = railfw.run_study(cfg)
+        best = min(best, time.perf_counter() - start)
+    seconds = best
     answers = {"point": ds["receptance"].values}
     if "tdr" in ds:
         answers["tdr"] = ds["tdr"].values
@@ -115,38 +135,47 @@ def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     return time.perf_counter() - start, {"point": response.point[:, 0]}
 
 
+#: warm-up of a chapter 5 case: a short run (imports, Hydra, the rail's matrices)
+SHORT = ["frequency.num=4", "study.tdr=false"]
+
+
 def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1) -> list[str]:
     return [f"track.num_supports={count}", f"solver.far_field={far_field}", f"solver.name={solver}", f"n_jobs={n_jobs}"]
 
 
-def _cli(tracking: bool) -> tuple[float, dict[str, np.ndarray]]:
+def _cli(tracking: bool, repeat: int = 3) -> tuple[float, dict[str, np.ndarray]]:
+    """Best of ``repeat`` command lines after one warm-up run (which creates the embedded store)."""
     args = [sys.executable, "-m", "railfw", "frequency.num=10", "study.tdr=false",
             f"tracking.enabled={'true' if tracking else 'false'}"]
+    times = []
     with tempfile.TemporaryDirectory() as runs:
         env = {key: value for key, value in os.environ.items() if key != "MLFLOW_TRACKING_URI"}
         env.update(ONE_THREAD, RAILFW_RUNS_DIR=runs)
-        start = time.perf_counter()
-        subprocess.run(args, check=True, cwd=ROOT, env=env, capture_output=True)
-        seconds = time.perf_counter() - start
-    return seconds, {}
+        for _ in range(repeat + 1):
+            start = time.perf_counter()
+            subprocess.run(args, check=True, cwd=ROOT, env=env, capture_output=True)
+            times.append(time.perf_counter() - start)
+    return min(times[1:]), {}
 
 
 CASES = {
     "rolland N=201": lambda: _rolland(201),
-    "railfw free N=201": lambda: _study(_chapter5(201, "free")),
-    "railfw periodic N=80": lambda: _study(_chapter5(80, "periodic")),
-    "railfw periodic N=201": lambda: _study(_chapter5(201, "periodic")),
-    "railfw periodic N=2000": lambda: _study(_chapter5(2000, "periodic")),
-    "wave N=201": lambda: _study(_chapter5(201, "free", "wave")),
-    "dense N=201": lambda: _study(_chapter5(201, "free", "dense")),
-    "wave N=1000": lambda: _study(_chapter5(1000, "free", "wave")),
-    "dense N=1000": lambda: _study(_chapter5(1000, "free", "dense")),
+    "railfw free N=201": lambda: _study(_chapter5(201, "free"), SHORT),
+    "railfw periodic N=80": lambda: _study(_chapter5(80, "periodic"), SHORT),
+    "railfw periodic N=201": lambda: _study(_chapter5(201, "periodic"), SHORT),
+    "railfw periodic N=2000": lambda: _study(_chapter5(2000, "periodic"), SHORT),
+    "wave N=201": lambda: _study(_chapter5(201, "free", "wave"), SHORT),
+    "dense N=201": lambda: _study(_chapter5(201, "free", "dense"), SHORT),
+    "wave N=1000": lambda: _study(_chapter5(1000, "free", "wave"), SHORT),
+    "dense N=1000": lambda: _study(_chapter5(1000, "free", "dense"), SHORT),
     "wave solver only N=201": lambda: _solver_only(201),
     "wave solver only N=1000": lambda: _solver_only(1000),
-    "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"], ["frequency.num=4"]),
-    "fig2_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
-    "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"]),
-    "fig3_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
+    "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
+    "fig2_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"]),
+    "fig2_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
+    "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
+    "fig3_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"]),
+    "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
     "cli untracked": lambda: _cli(False),
     "cli tracked": lambda: _cli(True),
 }
@@ -199,10 +228,10 @@ def main() -> int:
     if args.case:
         _child(args.case, Path(args.out))
         return 0
-    if importlib.util.find_spec("rolland") is None:
-        print("rolland is not installed (pip install -e .[peers], Python >= 3.12): peer benchmark skipped")
-        return 0
     names = args.only or list(CASES)
+    if importlib.util.find_spec("rolland") is None:
+        print("rolland is not installed (pip install -e .[peers], Python >= 3.12): its cases are skipped")
+        names = [name for name in names if not name.startswith("rolland")]
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
@@ -237,6 +266,7 @@ def main() -> int:
         ratio(f"wave N={count}", f"wave solver only N={count}", None, f"study / solver alone, wave N={count}")
     for fig in ("fig2_12", "fig3_12"):
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", 1.8, f"{fig}: n_jobs=1 / n_jobs=2")
+        ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2 cold pool", None, f"{fig}: n_jobs=1 / n_jobs=2, cold pool")
     for name, limit in (("cli untracked", 1.5), ("cli tracked", 3.0)):
         if name in results:
             seconds = results[name]["seconds"]

@@ -30,15 +30,15 @@ OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.t
 
 def clear_caches(jobs: int = 2) -> None:
     """Clear the wave solver's cache of free-rail waves here and in every (warm) worker of the
-    pool that ``n_jobs = jobs`` uses (railfw.sweep's joblib pool of ``jobs`` workers)."""
-    from joblib.executor import get_memmapping_executor
-
+    pool that ``n_jobs = jobs`` uses (:func:`railfw.sweep.worker_pool`)."""
     from railfw.solvers.wave import clear_wave_cache
-    from railfw.sweep import WORKER_TIMEOUT
+    from railfw.sweep import worker_pool
 
     clear_wave_cache()
-    workers = jobs
-    executor = get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
+    executor = worker_pool(jobs)
+    if executor is None:
+        return
+    workers = executor._max_workers
     for _ in range(10):  # tiny tasks until every worker has run one
         pids = {f.result() for f in [executor.submit(clear_wave_cache) for _ in range(8 * workers)]}
         if len(pids) == workers:
@@ -106,9 +106,9 @@ def main() -> None:
         )
     print("whole studies, best of", args.repeat, "after a warm-up")
     studies = {
-        "default study, wave, free far field, n_jobs=1": ["n_jobs=1"],
+        "default study, wave, free far field, n_jobs=1": ["n_jobs=1", "solver.far_field=free"],
         "default study, wave, periodic far field, n_jobs=1": ["n_jobs=1", "solver.far_field=periodic"],
-        "default study, dense, n_jobs=1": ["n_jobs=1", "solver.name=dense"],
+        "default study, dense, n_jobs=1": ["n_jobs=1", "solver.name=dense", "solver.far_field=free"],
     }
     for figure in ("fig2_12", "fig3_12"):
         for jobs in (1, 2):

@@ -11,17 +11,15 @@ BLAS is held to one thread per process: stacked small solves are faster that way
 parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
 :class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
 
-Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): k loky workers of joblib's reusable pool
-take chunks from the front of the list, two in flight each. A cold pool (:func:`pool_is_warm`
-false: no worker of it has answered in this process within the last :data:`WARM_FOR` s) takes
-0.3-0.6 s before its first answer; until then this process takes chunks from the end of the list
-and computes them itself, so the start-up costs no wall time, and if everything was handed out
-before any worker answered, it also computes the chunks still in flight (the duplicate of a
-chunk gives the same values). A warm pool's workers compute everything and this process only
-hands out and collects (a third computing process on two cores would only delay the last
-chunk). Callers cut :func:`chunks_per_worker` chunks per worker: two for a warm pool (each chunk
-pays the solver's fixed per-chunk steps), more for a cold one (this process's share is unknown).
-Workers idle for :data:`WORKER_TIMEOUT` s end.
+Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): this process and k - 1 loky workers of
+joblib's reusable pool (:func:`worker_pool`) share the chunks. The workers claim them from the
+front of the list, one in flight each, the next one handed out the moment the previous answers
+(a callback of its future, so a worker never waits for this process); this process claims them
+from the end and computes them itself, so that both ends meet in the middle within one chunk. A
+cold pool (a fresh worker takes 0.3-0.6 s before its first chunk) thus costs no wall time: this
+process computes alone meanwhile, on its own core; if every chunk was claimed before any worker
+answered, it also computes the chunks still in flight, newest first (the duplicate of a chunk
+gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end.
 
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
@@ -34,6 +32,7 @@ import logging
 import math
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
@@ -41,7 +40,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "chunks_per_worker", "pool_is_warm", "MEMORY_BUDGET"]
+__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "MEMORY_BUDGET"]
 
 T = TypeVar("T")
 
@@ -53,15 +52,6 @@ MEMORY_BUDGET = 256 * 2**20
 PROGRESS_INTERVAL = 10.0
 #: seconds an idle worker process waits for more chunks before it ends
 WORKER_TIMEOUT = 300.0
-#: chunks in flight per worker process (one computing, one queued: it never waits for this process)
-IN_FLIGHT_PER_WORKER = 2
-#: a pool whose worker answered within this many seconds counts as warm (well inside WORKER_TIMEOUT)
-WARM_FOR = 0.5 * WORKER_TIMEOUT
-#: chunks per worker for a cold pool (this process computes a share of unknown size while it starts)
-COLD_CHUNKS_PER_WORKER = 4
-
-#: the pool a worker of which last answered, and when (time.monotonic())
-_LAST_ANSWER: dict[str, Any] = {}
 
 
 def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: int = 1) -> list[slice]:
@@ -88,31 +78,15 @@ def effective_jobs(n_jobs: int) -> int:
     return cores if n_jobs == -1 else max(1, min(int(n_jobs), cores))
 
 
-def _executor(workers: int) -> Any:
-    """joblib's reusable pool of ``workers`` loky processes (what ``joblib.Parallel`` uses too)."""
+def worker_pool(n_jobs: int) -> Any:
+    """The loky pool :func:`map_chunks` uses for ``n_jobs``: joblib's reusable executor of
+    ``effective_jobs(n_jobs) - 1`` workers (this process is the other one); None when serial."""
+    workers = effective_jobs(n_jobs) - 1
+    if workers < 1:
+        return None
     from joblib.executor import get_memmapping_executor
 
     return get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
-
-
-def pool_is_warm(jobs: int) -> bool:
-    """True if the pool that ``n_jobs = jobs`` uses answered recently and all its workers are alive.
-
-    Reads only this module's record and the pool's process table: starts nothing.
-    """
-    workers = effective_jobs(jobs)
-    executor = _LAST_ANSWER.get("executor")
-    if workers == 1 or executor is None or time.monotonic() - _LAST_ANSWER["at"] > WARM_FOR:
-        return False
-    if getattr(executor, "_max_workers", None) != workers:
-        return False
-    processes = getattr(executor, "_processes", None) or {}  # loky's private table; absent: assume cold
-    return len(processes) == workers and all(p.is_alive() for p in processes.values())
-
-
-def chunks_per_worker(jobs: int) -> int:
-    """Chunks to cut per worker for ``n_jobs = jobs``: 2 on a warm pool, :data:`COLD_CHUNKS_PER_WORKER` on a cold one."""
-    return IN_FLIGHT_PER_WORKER if pool_is_warm(jobs) else COLD_CHUNKS_PER_WORKER
 
 
 def _inside_worker() -> bool:
@@ -209,59 +183,88 @@ def map_chunks(
         tracker.close()
 
 
-def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], workers: int,
+def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: list[slice], jobs: int,
                       tracker: _Progress) -> list[T]:
-    """:func:`map_chunks` over ``workers`` loky processes, this one helping while a cold pool starts."""
-    warm = pool_is_warm(workers)
-    executor = _executor(workers)  # a session mixing joblib.Parallel and this map shares one pool
+    """:func:`map_chunks` over this process (from the end of ``chunks``) and ``jobs - 1`` workers (from the front)."""
+    executor = worker_pool(jobs)  # a session mixing joblib.Parallel and this map shares one pool
+    lock = threading.Lock()
+    ends = {"front": 0, "back": len(chunks) - 1}
+    futures: dict[int, Any] = {}  # chunk -> its future, for chunks handed to a worker
+    answered = threading.Event()  # a worker has finished a chunk
+    stopped = threading.Event()  # an error or interrupt: hand out nothing more
     results: dict[int, T] = {}
-    in_flight: dict[int, Any] = {}
-    duplicated: list[Any] = []  # futures of chunks also computed here
-    front, back = 0, len(chunks) - 1  # next chunk for the workers / for this process
+    broken: list[BaseException] = []  # an error handing out a chunk (in the pool's result thread)
+
+    def claim(end: str) -> int | None:
+        with lock:
+            if stopped.is_set() or ends["front"] > ends["back"]:
+                return None
+            i = ends[end]
+            ends[end] += 1 if end == "front" else -1
+            return i
+
+    def hand_out() -> None:
+        i = claim("front")
+        if i is None:
+            return
+        try:
+            future = executor.submit(_run_single_threaded, func, np.asarray(values[chunks[i]]))
+        except BaseException as exc:  # a broken pool: this process raises it
+            broken.append(exc)
+            stopped.set()
+            return
+        with lock:
+            futures[i] = future
+        future.add_done_callback(finished)
+
+    def finished(future: Any) -> None:  # in the pool's result thread
+        if future.cancelled() or future.exception() is not None:
+            return  # this process raises it when it collects
+        answered.set()
+        hand_out()
+
+    def collect(block: bool = False) -> None:
+        if broken:
+            raise broken[0]
+        with lock:
+            pending = [(i, f) for i, f in futures.items() if i not in results]
+        if block and pending:
+            concurrent.futures.wait([f for _, f in pending], return_when=concurrent.futures.FIRST_COMPLETED)
+        for i, future in pending:
+            if future.done() and i not in results:
+                results[i] = future.result()  # a worker's error is raised here
+                tracker.update(chunks[i].stop - chunks[i].start)
 
     def local(i: int) -> None:
         results[i] = _run_single_threaded(func, values[chunks[i]])
-        if i in in_flight:
-            duplicated.append(in_flight.pop(i))
         tracker.update(chunks[i].stop - chunks[i].start)
 
-    def harvest(block: bool = False) -> bool:
-        """Take the finished chunks (waiting for one if ``block``), hand out more; True if any finished."""
-        nonlocal front
-        if block and in_flight:
-            concurrent.futures.wait(list(in_flight.values()), return_when=concurrent.futures.FIRST_COMPLETED)
-        finished = False
-        for i, future in list(in_flight.items()):
-            if future.done():
-                results[i] = future.result()  # a worker's error is raised here
-                _LAST_ANSWER.update(executor=executor, at=time.monotonic())
-                del in_flight[i]
-                tracker.update(chunks[i].stop - chunks[i].start)
-                finished = True
-        while len(in_flight) < IN_FLIGHT_PER_WORKER * workers and front <= back:
-            in_flight[front] = executor.submit(_run_single_threaded, func, np.asarray(values[chunks[front]]))
-            front += 1
-        return finished
-
     try:
-        warm = harvest() or warm
-        while front <= back and not warm:  # until a worker has answered, this process computes too
-            back -= 1
-            local(back + 1)
-            warm = harvest()
-        if not warm:  # every chunk handed out before any worker answered: the workers may still start
-            for i in sorted(in_flight, reverse=True):  # the last handed out is the least likely started
-                if harvest():
+        for _ in range(jobs - 1):
+            hand_out()
+        while (i := claim("back")) is not None:  # this process's share, from the end
+            local(i)
+            collect()
+        if not answered.is_set():  # every chunk claimed, no worker up yet: compute theirs too, newest first
+            with lock:
+                waiting = sorted((i for i in futures if i not in results), reverse=True)
+            for i in waiting:
+                collect()
+                if answered.is_set():
                     break
-                local(i)
-        while in_flight or front <= back:  # the workers are up: they compute the rest
-            harvest(block=True)
+                if i not in results:
+                    local(i)
+        while len(results) < len(chunks):
+            collect(block=True)
     except BaseException:
-        for future in [*in_flight.values(), *duplicated]:
-            future.cancel()
-        if in_flight:
-            executor.shutdown(wait=False, kill_workers=True)  # no worker computes on for nothing
+        stopped.set()
+        with lock:
+            unfinished = any(not f.done() for f in futures.values())
+        if unfinished:  # no worker computes on for nothing; loky fails the pending futures itself
+            executor.shutdown(wait=False, kill_workers=True)  # (not cancelled first: it cannot fail those)
         raise
-    for future in duplicated:
-        future.cancel()  # a worker that has not started one skips it
+    with lock:
+        for i, future in futures.items():
+            if not future.done():
+                future.cancel()  # computed here meanwhile; a worker that has not started it skips it
     return [results[i] for i in range(len(chunks))]

@@ -63,45 +63,49 @@ def _slow_pid(values):
     return np.full(values.size, os.getpid())
 
 
+def _pid(values):
+    import os
+
+    return np.full(values.size, os.getpid())
+
+
 def _fails_on_negative(values):
     if np.any(values < 0):
         raise ValueError(f"negative value in chunk starting at {values[0]:g}")
     return values
 
 
-def test_this_process_computes_while_a_cold_pool_starts_and_leaves_a_warm_one_to_the_workers():
-    """n_jobs = 2 (docs/performance.md): until a worker of a cold pool answers this process takes
-    chunks from the end; a warm pool's two workers compute everything. Order and sizes kept, and
-    the chunk count callers cut follows the pool's state."""
+def test_this_process_and_the_workers_share_the_chunks_from_both_ends():
+    """n_jobs = 2 (docs/performance.md): this process computes from the end of the list, also
+    while a cold pool's worker starts, and one worker from the front; a warm pool's worker takes
+    about half. Order and sizes kept."""
     import os
 
-    from joblib.executor import get_memmapping_executor
-
-    get_memmapping_executor(2, timeout=sweep.WORKER_TIMEOUT).shutdown(wait=True, kill_workers=True)  # cold
+    sweep.worker_pool(2).shutdown(wait=True)  # cold
     values = np.arange(48.0)
     chunks = frequency_chunks(values.size, 1.0, parts=16)
     for cold in (True, False):
-        assert sweep.pool_is_warm(2) is not cold
-        assert sweep.chunks_per_worker(2) == (sweep.COLD_CHUNKS_PER_WORKER if cold else sweep.IN_FLIGHT_PER_WORKER)
         pids = map_chunks(_slow_pid, values, chunks, n_jobs=2)
         owners = [int(part[0]) for part in pids]
         assert [part.size for part in pids] == [c.stop - c.start for c in chunks]
+        mine = [i for i, pid in enumerate(owners) if pid == os.getpid()]
         workers = set(owners) - {os.getpid()}
-        if cold:
-            assert owners[-1] == os.getpid()  # this process did not wait idle for the workers to start
-            assert workers  # and they took their share once up
-        else:
-            assert os.getpid() not in owners and len(workers) == 2
-    assert not sweep.pool_is_warm(1)  # serial: no pool
+        assert len(workers) == 1 and owners[0] in workers  # one worker, from the front
+        assert owners[-1] == os.getpid() and mine == list(range(mine[0], 16))  # this process: the end
+        if not cold:
+            assert 5 <= len(mine) <= 11  # a warm worker takes about half (0.15 s chunks)
+    assert sweep.worker_pool(1) is None  # serial: no pool
 
 
-def test_a_pool_whose_workers_ended_is_cold_again():
-    from joblib.executor import get_memmapping_executor
+def test_a_worker_that_never_answers_leaves_every_chunk_to_this_process(monkeypatch):
+    """A pool whose worker has not answered by the time every chunk is claimed: this process also
+    computes the chunks still in flight (newest first) instead of waiting."""
+    import os
 
-    map_chunks(_square, np.arange(8.0), frequency_chunks(8, 1.0, parts=4), n_jobs=2)
-    assert sweep.pool_is_warm(2)
-    get_memmapping_executor(2, timeout=sweep.WORKER_TIMEOUT).shutdown(wait=True, kill_workers=True)
-    assert not sweep.pool_is_warm(2)
+    sweep.worker_pool(2).shutdown(wait=True)  # cold: 0.3-0.6 s to the first answer
+    values = np.arange(4.0)
+    pids = map_chunks(_pid, values, frequency_chunks(values.size, 1.0, parts=4), n_jobs=2)
+    assert [int(part[0]) for part in pids] == [os.getpid()] * 4
 
 
 def test_a_workers_error_is_raised_and_the_pool_can_be_used_again():

@@ -49,7 +49,7 @@ from railfw.solvers import (
 )
 from railfw.solvers.chunks import solve_chunk_many
 from railfw.studies.wheels import add_wheels, wheel_metrics
-from railfw.sweep import chunks_per_worker, effective_jobs, frequency_chunks, map_chunks
+from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
 from railfw.track import build_track
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solve_tracks", "solver_options"]
@@ -71,6 +71,9 @@ LONG_RUN_WARNING = 60.0
 #: computes while the workers start (railfw.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
+#: chunks per process of a parallel run (this process and the workers share them from both ends;
+#: balance within a quarter of a process's share, each chunk paying the sweep's per-node steps)
+CHUNKS_PER_PROCESS = 4
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
@@ -124,10 +127,10 @@ def solve_tracks(
 
     Each chunk solves every case, so tracks of one rail share its free waves in every process.
     Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one in a
-    serial run, :func:`railfw.sweep.chunks_per_worker` per worker in a parallel one (2 on a warm
-    pool: each chunk also pays the sweep's per-node steps), about ten per worker when the
-    estimated run time exceeds :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated below :data:`SERIAL_BELOW` s stay
-    in this process, runs estimated above :data:`LONG_RUN_WARNING` s log a WARNING first.
+    serial run, :data:`CHUNKS_PER_PROCESS` per process in a parallel one, about ten per process
+    when the estimated run time exceeds :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated
+    below :data:`SERIAL_BELOW` s stay in this process, runs estimated above
+    :data:`LONG_RUN_WARNING` s log a WARNING first.
     """
     # with attachments a chunk returns the whole response (the attachment displacements too); the
     # requested supports are picked out at the end
@@ -143,7 +146,7 @@ def solve_tracks(
     per_chunk = sum(_bytes_per_frequency(problem, positions.size, solver) for solver, problem, positions, _ in resolved)
     if jobs > 1 and seconds([slice(0, frequency.size)]) < SERIAL_BELOW:
         jobs = 1  # starting worker processes would cost more than it saves
-    chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else chunks_per_worker(jobs) * jobs)
+    chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)
     estimate = seconds(chunks) / jobs
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
