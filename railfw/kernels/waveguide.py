@@ -221,7 +221,9 @@ def waveguide_modes(
     The residue of (sI - A)^-1 at lambda_j is v_j w_j^T with V = [v_j], W = V^-1 (rows w_j);
     the source term is P = (0, -D^-1 f) (eq. 2.27a), so only the q' columns of W are kept.
     ``half_size``: solve the n x n problem in lambda^2 where the coordinates split into mirror
-    classes (:func:`parity_classes`; about 5x cheaper than the 2n x 2n one), else A itself.
+    classes (:func:`parity_classes`; about 5x cheaper than the 2n x 2n one), else A itself; the
+    left-going waves are then the mirror images of the right-going ones (index j of both sets is
+    one pair), else the eigenvectors' own left-going set.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     size = np.shape(d2)[-1]
@@ -241,8 +243,15 @@ def waveguide_modes(
         return lam, shapes, amps
 
     lr, sr, ar = pick(right)
-    ll, sl, al = pick(left)
-    return WaveguideModes(lr, sr, ar, ll, sl, al)
+    if odd is None:
+        ll, sl, al = pick(left)
+        return WaveguideModes(lr, sr, ar, ll, sl, al)
+    # mirror-symmetric rail: the left-going waves are the mirror images of the right-going ones,
+    # q(z) -> T q(-z) with T = diag(+-1) (odd coordinates change sign): exponents -lambda_R, shapes
+    # T Phi_R, amplitudes -P_R T (docs/theory/rail_models.md, "Mirror-image waves"); the same
+    # Green's function as the eigenvectors' own left-going set, in a basis the sweeps can share
+    sign = np.where(odd, -1.0, 1.0)
+    return WaveguideModes(lr, sr, ar, -lr, sign[None, :, None] * sr, -ar * sign[None, None, :])
 
 
 def green_matrix(

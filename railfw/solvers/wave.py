@@ -281,6 +281,11 @@ class WaveScatteringSolver(TrackSolver):
     outer_ports : march the port displacements of the tail supports beyond the chain (default;
         O(N F) work, the size of the output). False: those entries are NaN, and only the chain's
         supports (e.g. the one nearest the excitation) are computed, at a cost independent of N.
+    mirror : where the chain is the mirror image of itself about the excitation (a symmetric
+        layout with the same values on both halves, no attachment breaking it) and the rail's
+        waves are mirror images (a mirror-symmetric rail), sweep one half inwards and use it for
+        both (default): the same numbers, bit for bit, for about half the inward sweep's work.
+        False: sweep both halves.
 
     Attachments (``problem.attachments``: wheels) are point scatterers with their own port
     vectors, anywhere on the rail; with a periodic far field within the supports' extent. Their
@@ -299,6 +304,7 @@ class WaveScatteringSolver(TrackSolver):
         max_doublings: int = 64,
         uniform_fast_path: bool = True,
         outer_ports: bool = True,
+        mirror: bool = True,
     ) -> None:
         if far_field not in ("free", "periodic"):
             raise ValueError(f"far_field={far_field!r}: expected 'free' or 'periodic'")
@@ -307,6 +313,7 @@ class WaveScatteringSolver(TrackSolver):
         self.max_doublings = max_doublings
         self.uniform_fast_path = uniform_fast_path
         self.outer_ports = outer_ports
+        self.mirror = mirror
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -321,7 +328,7 @@ class WaveScatteringSolver(TrackSolver):
         gains = tables.gains()
         rho = self._outer_reflection(waves, chain, tables)
         point, transfer = _Probes.locate(chain.nodes, np.zeros(1)), _Probes.locate(chain.nodes, positions)
-        right, left, port, leaving = _field(waves, tables, chain, gains, rho, (point, transfer))
+        right, left, port, leaving = _field(waves, tables, chain, gains, rho, (point, transfer), self.mirror)
         point_values = _evaluate(waves.output_right, waves.output_left, waves, chain.nodes, right, left, point)
         first_right, first_left = waves.output_right[:1], waves.output_left[:1]
         transfer_values = _evaluate(first_right, first_left, waves, chain.nodes, right, left, transfer)
@@ -445,6 +452,7 @@ def _field(
     gains: tuple[NDArray, NDArray],
     rho: NDArray,
     probes: tuple[_Probes, ...],
+    mirror: bool = True,
 ) -> tuple[_NodeAmplitudes, _NodeAmplitudes, NDArray, NDArray]:
     """Sweep both halves inwards from ``rho`` (2, n, n, F), solve at the excitation, back-substitute outwards.
 
@@ -470,15 +478,21 @@ def _field(
     backward_gain, forward_gain = gains
 
     count, ports = steps.shape[0], tables.stiffness.shape[1]
-    displacements = np.empty((count, 2, ports, waves.size, shape[-1]), dtype=complex)
+    # a mirror-symmetric chain: both inward sweeps are the same arithmetic, so one side is swept
+    # and shared (the same bits as sweeping both); the outward pass below stays two-sided
+    swept = sides[1:] if mirror and _mirror_image(tables, gains, rows, gaps, factors, rho) else sides
+    rho = rho[swept]
+    displacements = np.empty((count, swept.size, ports, waves.size, shape[-1]), dtype=complex)
     reflections: dict[int, NDArray] = {}
     for i in range(count):
         if keep[i]:
-            reflections[i] = rho
-        step_gains = (backward_gain[rows[i], sides], forward_gain[rows[i], sides])
-        displacements[i], rho = _cross(tables.shapes(rows[i], sides), step_gains, rho)
-        forward, backward = factors[sides, gaps[i]], factors[1 - sides, gaps[i]]
+            reflections[i] = np.broadcast_to(rho, (2, *rho.shape[1:]))
+        step_gains = (backward_gain[rows[i, swept], swept], forward_gain[rows[i, swept], swept])
+        step_shapes = tables.shapes(rows[i], sides)
+        displacements[i], rho = _cross((step_shapes[0][swept], step_shapes[1][swept]), step_gains, rho)
+        forward, backward = factors[swept, gaps[i, swept]], factors[1 - swept, gaps[i, swept]]
         rho = forward[:, :, None, :] * rho * backward[:, None, :, :]
+    rho = np.broadcast_to(rho, (2, *rho.shape[1:]))
 
     at_force = _excitation(waves, rho)
     right[chain.split], left[chain.split] = at_force
@@ -503,6 +517,24 @@ def _field(
     real = steps >= 0
     port[steps[real]] = port_steps[real]
     return right, left, port, leaving
+
+
+def _mirror_image(tables: _NodeTables, gains: tuple[NDArray, NDArray], rows: NDArray[np.intp],
+                  gaps: NDArray[np.intp], factors: NDArray, rho: NDArray) -> bool:
+    """True if the left half's inward sweep is bitwise the right half's: the same node rows and
+    spans at every step, and equal side tables (waves of a mirror-symmetric rail in the mirror-image
+    basis of :func:`~railfw.kernels.waveguide.waveguide_modes`), gains, propagation and outer reflection."""
+    if not np.array_equal(gaps[:, 0], gaps[:, 1]) or not np.array_equal(tables.kind[rows[:, 0]],
+                                                                          tables.kind[rows[:, 1]]):
+        return False
+    pairs = np.unique(rows, axis=0)  # (left row, right row) met at one step: equal values needed
+    distinct = pairs[pairs[:, 0] != pairs[:, 1]]  # e.g. two wheels, mirror images, have rows of their own
+    tables_equal = all(np.array_equal(table[0], table[1])
+                       for sweep in tables.sweeps
+                       for table in (sweep.shape_backward, sweep.shape_forward))
+    return (tables_equal and all(np.array_equal(g[pairs[:, 0], 0], g[pairs[:, 1], 1]) for g in gains)
+            and all(np.array_equal(tables.stiffness[a], tables.stiffness[b]) for a, b in distinct)
+            and np.array_equal(factors[0], factors[1]) and np.array_equal(rho[0], rho[1]))
 
 
 def _excitation(waves: RailWaves, rho: NDArray) -> tuple[NDArray, NDArray]:
