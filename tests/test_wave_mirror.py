@@ -36,28 +36,33 @@ def test_left_going_waves_are_the_mirror_images_of_the_right_going_ones(experime
     assert np.all(modes.exponents_left.real > 0)  # still the waves that decay towards -z
 
 
-def _sweeps(monkeypatch) -> list[bool]:
-    """Record whether each solve swept one half only."""
-    seen: list[bool] = []
-    original = wave._mirror_image
+def _sweeps(monkeypatch) -> list[tuple[int, int]]:
+    """Record (steps swept on one side only, all steps) of each solve."""
+    seen: list[tuple[int, int]] = []
+    original = wave._mirror_steps
 
-    def recording(*args):
-        seen.append(original(*args))
-        return seen[-1]
+    def recording(tables, gains, rows, *args):
+        seen.append((original(tables, gains, rows, *args), rows.shape[0]))
+        return seen[-1][0]
 
-    monkeypatch.setattr(wave, "_mirror_image", recording)
+    monkeypatch.setattr(wave, "_mirror_steps", recording)
     return seen
 
 
-@pytest.mark.parametrize(("experiment", "far_field"), [
-    ("thesis/fig2_12", "free"), ("thesis/fig3_12", "free"), ("thesis/ch6_discrete", "free"),
-    ("thesis/ch5_uniform", "periodic"),
+@pytest.mark.parametrize(("experiment", "excitation", "far_field"), [
+    ("thesis/fig2_12", "midspan", "free"), ("thesis/fig3_12", "midspan", "free"),
+    ("thesis/ch6_discrete", "midspan", "free"), ("thesis/ch5_uniform", "midspan", "periodic"),
+    ("thesis/fig2_12", "sleeper", "free"), ("thesis/fig3_12", "sleeper", "free"),
+    ("thesis/ch5_uniform", "sleeper", "periodic"),
 ])
-def test_a_symmetric_track_is_swept_on_one_side_with_the_same_bits(experiment, far_field, monkeypatch):
-    problem, positions = _problem(experiment, far_field=far_field), POSITIONS if far_field == "free" else SYMMETRIC
+def test_a_symmetric_track_is_swept_on_one_side_with_the_same_bits(experiment, excitation, far_field, monkeypatch):
+    """Mid-span: every step shared; above a sleeper: all but the support at the excitation."""
+    problem = _problem(experiment, excitation, far_field)
+    positions = POSITIONS if far_field == "free" else SYMMETRIC
     seen = _sweeps(monkeypatch)
     one_side = WaveScatteringSolver(far_field).solve(OMEGA, problem, positions)
-    assert seen == [True]
+    [(shared, steps)] = seen
+    assert shared == (steps if excitation == "midspan" else steps - 1) and steps >= 2
     both = WaveScatteringSolver(far_field, mirror=False).solve(OMEGA, problem, positions)
     for name in ("point", "transfer", "port_displacement"):
         np.testing.assert_array_equal(getattr(one_side, name), getattr(both, name))
@@ -76,22 +81,27 @@ def _planned(extra: list[str]):
 
 
 @pytest.mark.parametrize(("extra", "mirrored"), [
-    (["track.layout=explicit", "track.positions=" + _MOVED], False),  # not a mirror image
+    (["track.layout=explicit", "track.positions=" + _MOVED], False),  # not a mirror image near the centre
     (["vehicle.wheel_positions=[1.8]"], False),  # a passive wheel on one side
     (["vehicle.wheel_positions=[-1.8,1.8]"], True),  # a wheel on each side, mirror images
 ])
 def test_layouts_and_wheels_decide_the_one_sided_sweep(extra, mirrored, monkeypatch):
+    """Shared from the outer ends inwards up to the first step that is not a mirror image."""
     problem = _planned(extra)
     seen = _sweeps(monkeypatch)
     one_side = WaveScatteringSolver("free").solve(OMEGA, problem, POSITIONS)
-    assert seen == [mirrored]
+    [(shared, steps)] = seen
+    assert shared == steps if mirrored else 0 < shared < steps - 1
     both = WaveScatteringSolver("free", mirror=False).solve(OMEGA, problem, POSITIONS)
     for name in ("point", "transfer", "port_displacement", "attachment_displacement"):
         np.testing.assert_array_equal(getattr(one_side, name), getattr(both, name))
 
 
-def test_shifted_supports_are_swept_on_both_sides(monkeypatch):
-    """The same supports moved by a third of a span: no longer symmetric about the excitation."""
+def test_shifted_supports_share_all_but_the_innermost_spans(monkeypatch):
+    """The same uniform supports moved by a third of a span: no longer symmetric about the
+    excitation, but seen from their free outer ends both halves are the same chain up to the
+    innermost span (0.1 against 0.5 of a span), as far as the rounding of the shifted positions
+    keeps the spans bitwise equal (spans are told apart bit by bit)."""
     from dataclasses import replace
 
     problem = _problem("thesis/ch6_discrete")
@@ -99,5 +109,7 @@ def test_shifted_supports_are_swept_on_both_sides(monkeypatch):
     seen = _sweeps(monkeypatch)
     one = WaveScatteringSolver("free").solve(OMEGA, shifted, POSITIONS)
     both = WaveScatteringSolver("free", mirror=False).solve(OMEGA, shifted, POSITIONS)
-    assert seen == [False]
-    np.testing.assert_array_equal(one.point, both.point)
+    [(shared, steps)] = seen
+    assert 0 < shared < steps
+    for name in ("point", "transfer", "port_displacement"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(both, name))

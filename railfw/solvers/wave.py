@@ -281,11 +281,11 @@ class WaveScatteringSolver(TrackSolver):
     outer_ports : march the port displacements of the tail supports beyond the chain (default;
         O(N F) work, the size of the output). False: those entries are NaN, and only the chain's
         supports (e.g. the one nearest the excitation) are computed, at a cost independent of N.
-    mirror : where the chain is the mirror image of itself about the excitation (a symmetric
-        layout with the same values on both halves, no attachment breaking it) and the rail's
-        waves are mirror images (a mirror-symmetric rail), sweep one half inwards and use it for
-        both (default): the same numbers, bit for bit, for about half the inward sweep's work.
-        False: sweep both halves.
+    mirror : while the two halves of the chain, swept inwards from their outer ends, meet mirror
+        images (equal values and spans; a symmetric layout: all the way, or all but a support at
+        the excitation) and the rail's waves are mirror images (a mirror-symmetric rail), sweep
+        one half and use it for both (default): the same numbers, bit for bit, for about half the
+        inward sweep's work. False: sweep both halves throughout.
 
     Attachments (``problem.attachments``: wheels) are point scatterers with their own port
     vectors, anywhere on the rail; with a periodic far field within the supports' extent. Their
@@ -478,18 +478,24 @@ def _field(
     backward_gain, forward_gain = gains
 
     count, ports = steps.shape[0], tables.stiffness.shape[1]
-    # a mirror-symmetric chain: both inward sweeps are the same arithmetic, so one side is swept
-    # and shared (the same bits as sweeping both); the outward pass below stays two-sided
-    swept = sides[1:] if mirror and _mirror_image(tables, gains, rows, gaps, factors, rho) else sides
-    rho = rho[swept]
-    displacements = np.empty((count, swept.size, ports, waves.size, shape[-1]), dtype=complex)
+    # while the two halves are mirror images (from the outer ends inwards) both inward sweeps are
+    # the same arithmetic, so one side is swept and shared (the same bits as sweeping both); from
+    # the first step that differs (e.g. a support at the excitation) both; the outward pass is two-sided
+    shared = _mirror_steps(tables, gains, rows, gaps, factors, rho) if mirror else 0
+    if shared:
+        rho = rho[1:]
+    displacements: list[NDArray] = []
     reflections: dict[int, NDArray] = {}
     for i in range(count):
+        if i == shared and rho.shape[0] == 1:
+            rho = np.concatenate([rho, rho])  # the halves part here
+        swept = sides[1:] if i < shared else sides
         if keep[i]:
             reflections[i] = np.broadcast_to(rho, (2, *rho.shape[1:]))
         step_gains = (backward_gain[rows[i, swept], swept], forward_gain[rows[i, swept], swept])
         step_shapes = tables.shapes(rows[i], sides)
-        displacements[i], rho = _cross((step_shapes[0][swept], step_shapes[1][swept]), step_gains, rho)
+        displacement, rho = _cross((step_shapes[0][swept], step_shapes[1][swept]), step_gains, rho)
+        displacements.append(displacement)
         forward, backward = factors[swept, gaps[i, swept]], factors[1 - swept, gaps[i, swept]]
         rho = forward[:, :, None, :] * rho * backward[:, None, :, :]
     rho = np.broadcast_to(rho, (2, *rho.shape[1:]))
@@ -519,22 +525,26 @@ def _field(
     return right, left, port, leaving
 
 
-def _mirror_image(tables: _NodeTables, gains: tuple[NDArray, NDArray], rows: NDArray[np.intp],
-                  gaps: NDArray[np.intp], factors: NDArray, rho: NDArray) -> bool:
-    """True if the left half's inward sweep is bitwise the right half's: the same node rows and
-    spans at every step, and equal side tables (waves of a mirror-symmetric rail in the mirror-image
-    basis of :func:`~railfw.kernels.waveguide.waveguide_modes`), gains, propagation and outer reflection."""
-    if not np.array_equal(gaps[:, 0], gaps[:, 1]) or not np.array_equal(tables.kind[rows[:, 0]],
-                                                                          tables.kind[rows[:, 1]]):
-        return False
-    pairs = np.unique(rows, axis=0)  # (left row, right row) met at one step: equal values needed
-    distinct = pairs[pairs[:, 0] != pairs[:, 1]]  # e.g. two wheels, mirror images, have rows of their own
+def _mirror_steps(tables: _NodeTables, gains: tuple[NDArray, NDArray], rows: NDArray[np.intp],
+                  gaps: NDArray[np.intp], factors: NDArray, rho: NDArray) -> int:
+    """Leading sweep steps (outermost first) at which the left half's inward sweep is bitwise the
+    right half's: equal node values and spans at each of them, and equal side tables (waves of a
+    mirror-symmetric rail in the mirror-image basis of
+    :func:`~railfw.kernels.waveguide.waveguide_modes`), propagation and outer reflection."""
     tables_equal = all(np.array_equal(table[0], table[1])
                        for sweep in tables.sweeps
                        for table in (sweep.shape_backward, sweep.shape_forward))
-    return (tables_equal and all(np.array_equal(g[pairs[:, 0], 0], g[pairs[:, 1], 1]) for g in gains)
-            and all(np.array_equal(tables.stiffness[a], tables.stiffness[b]) for a, b in distinct)
-            and np.array_equal(factors[0], factors[1]) and np.array_equal(rho[0], rho[1]))
+    if not (tables_equal and np.array_equal(factors[0], factors[1]) and np.array_equal(rho[0], rho[1])):
+        return 0
+    pairs, at = np.unique(rows, axis=0, return_inverse=True)  # (left row, right row) met at a step
+    equal = np.array([
+        tables.kind[a] == tables.kind[b]
+        and (a == b or np.array_equal(tables.stiffness[a], tables.stiffness[b]))  # e.g. two mirror-image wheels
+        and all(np.array_equal(g[a, 0], g[b, 1]) for g in gains)
+        for a, b in pairs
+    ], dtype=bool)
+    same = equal[at.reshape(-1)] & (gaps[:, 0] == gaps[:, 1])
+    return int(same.size if same.all() else np.argmin(same))
 
 
 def _excitation(waves: RailWaves, rho: NDArray) -> tuple[NDArray, NDArray]:

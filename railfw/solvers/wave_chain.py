@@ -86,14 +86,17 @@ class Chain:
         """Node and span index of each sweep step, each (S, 2), outermost step first.
 
         Side 0 passes nodes 0 .. split-1, side 1 nodes K-1 .. split; the shorter side is padded
-        at its outer end with -1 (no node) over a span of length 0, which changes nothing.
+        at its inner end (at the excitation) with -1 (no node) over a span of length 0, which
+        changes nothing: the outermost nodes of both sides share step 0, so the steps of a
+        mirror-symmetric layout pair mirror images (a support at the excitation is the longer
+        side's last step).
         """
         left = np.arange(self.split)
         right = np.arange(self.z.size - 1, self.split - 1, -1)
         steps = max(left.size, right.size)
         chain = np.full((steps, 2), -1, dtype=np.intp)
-        chain[steps - left.size :, 0] = left
-        chain[steps - right.size :, 1] = right
+        chain[: left.size, 0] = left
+        chain[: right.size, 1] = right
         gap = np.where(chain >= 0, self.gap[np.clip(chain, 0, None)], self.lengths.size - 1)
         return chain, gap
 
