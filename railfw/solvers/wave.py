@@ -43,7 +43,10 @@ the signed gains g_f = (u_R, -u_L), g_b = (-u_L, u_R) for the (left, right) half
 
 and across a span of length L, rho <- E_f rho E_b with the decaying factors E = diag exp(...).
 (On the left half g_b = -u_L, so y = (I + w u_L Z)^-1 w a_L.)
-Both halves are swept together, stacked on a leading "side" axis. At z = 0 the excitation gives
+Both halves are swept together, stacked on a leading "side" axis; while the nodes the two
+halves meet are mirror images (a symmetric layout, from the outer ends inwards) and the rail's
+waves are mirror images of each other, the two inward sweeps are the same arithmetic, and only
+one is computed (docs/theory/rail_models.md, "Mirror-image waves"; bitwise the same result). At z = 0 the excitation gives
 (I - rho sigma) a^R = (rho P_L - P_R) f, a^L = sigma a^R + P_L f (rho, sigma: left and right
 half), and the stored sweep quantities give, outwards, every port displacement and the wave
 amplitudes of every span, from which the field follows anywhere. Each node costs an m x m
