@@ -40,7 +40,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "MEMORY_BUDGET"]
+__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "MEMORY_BUDGET"]
 
 T = TypeVar("T")
 
@@ -87,6 +87,22 @@ def worker_pool(n_jobs: int) -> Any:
     from joblib.executor import get_memmapping_executor
 
     return get_memmapping_executor(workers, timeout=WORKER_TIMEOUT)
+
+
+#: n_jobs -> the pool of a map in which a worker answered (see pool_is_warm)
+_ANSWERED: dict[int, Any] = {}
+
+
+def pool_is_warm(n_jobs: int) -> bool:
+    """True if a worker of the pool for ``n_jobs`` has answered in this process and all its
+    workers are still alive (they end after :data:`WORKER_TIMEOUT` s idle). Starts nothing.
+
+    A cold pool's worker costs the other core 0.3-0.6 s of start-up (and a little of this one's
+    time), which only a run of about a second or more wins back (callers choose serial below).
+    """
+    executor = _ANSWERED.get(effective_jobs(n_jobs))
+    processes = getattr(executor, "_processes", None)  # loky's table of its worker processes
+    return bool(processes) and all(process.is_alive() for process in processes.values())
 
 
 def _inside_worker() -> bool:
@@ -267,4 +283,6 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
         for i, future in futures.items():
             if not future.done():
                 future.cancel()  # computed here meanwhile; a worker that has not started it skips it
+    if answered.is_set():
+        _ANSWERED[jobs] = executor
     return [results[i] for i in range(len(chunks))]

@@ -147,6 +147,7 @@ def test_progress_is_logged_without_a_terminal(monkeypatch, caplog):
 def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field, monkeypatch):
     import railfw.studies.receptance as receptance
 
+    monkeypatch.setattr(receptance, "COLD_POOL_BELOW", 0.0)
     monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)  # really use two workers on this small track
     from railfw.interfaces import SupportValues
     from railfw.rails.timoshenko import TimoshenkoRail
@@ -207,3 +208,31 @@ def test_short_runs_stay_in_this_process(monkeypatch):
                         [func(values[c]) for c in chunks])
     solve_track(make_problem(count=40), np.linspace(50.0, 500.0, 20), np.array([0.0, 1.2]), n_jobs=2)
     assert calls == [1]
+
+
+@pytest.mark.parametrize("warm", [False, True])
+def test_a_cold_pool_is_started_only_for_runs_that_win_it_back(warm, monkeypatch):
+    """Between SERIAL_BELOW and COLD_POOL_BELOW estimated seconds: parallel only on a warm pool."""
+    import railfw.studies.receptance as receptance
+    from conftest import make_problem
+
+    from railfw.studies.receptance import solve_track
+
+    calls = []
+    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
+                        [func(values[c]) for c in chunks])
+    monkeypatch.setattr(receptance, "pool_is_warm", lambda jobs: warm)
+    monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)
+    monkeypatch.setattr(receptance, "COLD_POOL_BELOW", 1e9)
+    solve_track(make_problem(count=40), np.linspace(50.0, 500.0, 20), np.array([0.0, 1.2]), n_jobs=2)
+    assert calls == [2 if warm else 1]
+
+
+def test_a_pool_is_warm_once_a_worker_answered_and_cold_once_its_workers_ended():
+    sweep.worker_pool(2).shutdown(wait=True)
+    assert not sweep.pool_is_warm(2)
+    values = np.arange(24.0)
+    map_chunks(_slow_pid, values, frequency_chunks(values.size, 1.0, parts=8), n_jobs=2)
+    assert sweep.pool_is_warm(2) and not sweep.pool_is_warm(1)
+    sweep.worker_pool(2).shutdown(wait=True)
+    assert not sweep.pool_is_warm(2)

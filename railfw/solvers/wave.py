@@ -427,10 +427,12 @@ class WaveScatteringSolver(TrackSolver):
 
 
 #: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s (calibrated on one thread:
-#: chapter 5, double Timoshenko and multiple beam tracks, N = 200 and 2000, 32 and 1451 frequencies)
+#: chapter 5, double Timoshenko and multiple beam tracks, N = 200 and 2000, 32 and 1451 frequencies;
+#: step and modes costs recalibrated on 2026-12-17 for the shared mirror sweep and the half-size
+#: eigenproblem on thesis/fig2_12: 0.55 us per node and frequency, 15 us per frequency)
 _WAVE_STEP_OVERHEAD = 1.0e-5
-_WAVE_STEP_COST = 8.0e-9
-_WAVE_MODES_COST = 1.2e-7
+_WAVE_STEP_COST = 5.5e-9
+_WAVE_MODES_COST = 3.0e-8
 _WAVE_MARCH_COST = 1.0e-8
 
 

@@ -49,7 +49,7 @@ from railfw.solvers import (
 )
 from railfw.solvers.chunks import solve_chunk_many
 from railfw.studies.wheels import add_wheels, wheel_metrics
-from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
+from railfw.sweep import effective_jobs, frequency_chunks, map_chunks, pool_is_warm
 from railfw.track import build_track
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solve_tracks", "solver_options"]
@@ -71,6 +71,11 @@ LONG_RUN_WARNING = 60.0
 #: computes while the workers start (railfw.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
+#: the same for a pool that has not answered yet in this process (a fresh command line): its
+#: worker's start-up slows this process too; fig2_12 (about 0.6 s, estimated 1.05 s) ran 10-20 %
+#: slower with a cold pool than serially, fig3_12 (0.85 s, estimated 2.2 s) 10 % faster
+#: (docs/performance.md)
+COLD_POOL_BELOW = 1.5
 #: chunks per process of a parallel run (this process and the workers share them from both ends;
 #: balance within a quarter of a process's share, each chunk paying the sweep's per-node steps)
 CHUNKS_PER_PROCESS = 4
@@ -129,7 +134,8 @@ def solve_tracks(
     Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one in a
     serial run, :data:`CHUNKS_PER_PROCESS` per process in a parallel one, about ten per process
     when the estimated run time exceeds :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated
-    below :data:`SERIAL_BELOW` s stay in this process, runs estimated above
+    below :data:`SERIAL_BELOW` s (:data:`COLD_POOL_BELOW` s before the pool's first answer in
+    this process) stay in this process, runs estimated above
     :data:`LONG_RUN_WARNING` s log a WARNING first.
     """
     # with attachments a chunk returns the whole response (the attachment displacements too); the
@@ -144,7 +150,7 @@ def solve_tracks(
 
     jobs = effective_jobs(n_jobs)
     per_chunk = sum(_bytes_per_frequency(problem, positions.size, solver) for solver, problem, positions, _ in resolved)
-    if jobs > 1 and seconds([slice(0, frequency.size)]) < SERIAL_BELOW:
+    if jobs > 1 and seconds([slice(0, frequency.size)]) < (SERIAL_BELOW if pool_is_warm(jobs) else COLD_POOL_BELOW):
         jobs = 1  # starting worker processes would cost more than it saves
     chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)
     estimate = seconds(chunks) / jobs
