@@ -29,13 +29,14 @@ OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.t
 
 
 def clear_caches(jobs: int = 2) -> None:
-    """Clear the wave solver's cache of free-rail waves here and in every (warm) worker of the
-    pool that ``n_jobs = jobs`` uses (:func:`railfw.sweep.worker_pool`)."""
+    """Clear the wave solver's cache of free-rail waves here and in every worker of the pool that
+    ``n_jobs = jobs`` uses, started and warm (:func:`railfw.sweep.warm_pool`: runs of under a
+    second use a warm pool only)."""
     from railfw.solvers.wave import clear_wave_cache
-    from railfw.sweep import worker_pool
+    from railfw.sweep import warm_pool
 
     clear_wave_cache()
-    executor = worker_pool(jobs)
+    executor = warm_pool(jobs)
     if executor is None:
         return
     workers = executor._max_workers

@@ -40,7 +40,8 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "MEMORY_BUDGET"]
+__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool",
+           "MEMORY_BUDGET"]
 
 T = TypeVar("T")
 
@@ -103,6 +104,21 @@ def pool_is_warm(n_jobs: int) -> bool:
     executor = _ANSWERED.get(effective_jobs(n_jobs))
     processes = getattr(executor, "_processes", None)  # loky's table of its worker processes
     return bool(processes) and all(process.is_alive() for process in processes.values())
+
+
+def warm_pool(n_jobs: int) -> Any:
+    """Start the pool for ``n_jobs`` and wait until each of its workers has answered a trivial
+    task; returns it (None when serial). Then :func:`pool_is_warm` holds, so that runs of under
+    a second use it too (e.g. before a series of short studies in a notebook, or a benchmark)."""
+    executor = worker_pool(n_jobs)
+    if executor is None:
+        return None
+    workers = getattr(executor, "_max_workers", effective_jobs(n_jobs) - 1)
+    for _ in range(10):  # tiny tasks until every worker has run one
+        if len({f.result() for f in [executor.submit(os.getpid) for _ in range(8 * workers)]}) >= workers:
+            break
+    _ANSWERED[effective_jobs(n_jobs)] = executor
+    return executor
 
 
 def _inside_worker() -> bool:

@@ -232,7 +232,9 @@ def test_a_pool_is_warm_once_a_worker_answered_and_cold_once_its_workers_ended()
     sweep.worker_pool(2).shutdown(wait=True)
     assert not sweep.pool_is_warm(2)
     values = np.arange(24.0)
-    map_chunks(_slow_pid, values, frequency_chunks(values.size, 1.0, parts=8), n_jobs=2)
+    map_chunks(_slow_pid, values, frequency_chunks(values.size, 1.0, parts=8), n_jobs=2)  # the worker answers
     assert sweep.pool_is_warm(2) and not sweep.pool_is_warm(1)
     sweep.worker_pool(2).shutdown(wait=True)
     assert not sweep.pool_is_warm(2)
+    assert sweep.warm_pool(2) is sweep.worker_pool(2) and sweep.pool_is_warm(2)  # started and answered
+    assert sweep.warm_pool(1) is None
