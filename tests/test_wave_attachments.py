@@ -273,11 +273,17 @@ def test_uniform_tails_equal_the_full_sweep(case, far_field):
         np.testing.assert_array_equal(fast.point, full.point)
         return
     nodes = WaveScatteringSolver(far_field="periodic")._chain_size(problem, at)
-    assert nodes <= 82 + len(wheels)  # -7.5 .. 39.9 m at 0.6 m, one beyond each end, the wheels: not 100 or 120
-    inner = WaveScatteringSolver(far_field="periodic", outer_ports=False).solve(OMEGA, problem, at)
+    # -39.9 .. 39.9 m at 0.6 m (the reach of the evaluation points, on both sides: the halves are
+    # swept side by side), one beyond each end, the wheels; the same for the track extended both ways
+    assert nodes <= 136 + len(wheels)
+    extra = SPACING * np.arange(1, 2 * z.size + 1)
+    longer = wheel_track(np.concatenate([z.min() - extra[::-1], z, z.max() + extra]), wheels)
+    assert WaveScatteringSolver(far_field="periodic")._chain_size(longer, at) == nodes
+    inner = WaveScatteringSolver(far_field="periodic", outer_ports=False).solve(OMEGA, longer, at)
     computed = ~np.isnan(inner.port_displacement[0, :, 0])
-    assert computed[np.argmin(np.abs(z))] and not computed.all()
-    np.testing.assert_array_equal(inner.point, fast.point)
+    assert computed[np.argmin(np.abs(longer.positions))] and not computed.all()  # the tails beyond: not computed
+    outer = WaveScatteringSolver(far_field="periodic").solve(OMEGA, longer, at)
+    np.testing.assert_array_equal(inner.point, outer.point)
 
 
 # --------------------------------------------------------------------------------------------

@@ -67,8 +67,10 @@ Uniform tails
 With a periodic far field the outer supports of a layout often continue the far field already:
 equal values at the end spacing (a uniform track, or a loaded track whose preloaded supports lie
 near the wheels). Such tails belong to the far field, so the chain holds only the central region
--- the other supports, the attachments, the excitation and the evaluation points -- and one tail
-support beyond it on each side (:mod:`railfw.solvers.wave_chain`). The port displacements of the
+-- the other supports, the attachments, the excitation and the evaluation points, the latter's
+reach taken on both sides (the halves are swept side by side, so the shorter costs nothing, and
+a symmetric track then shares its inward sweep) -- and one tail support beyond it on each side
+(:mod:`railfw.solvers.wave_chain`). The port displacements of the
 tail supports beyond the chain follow by marching one periodic cell outwards,
 a_j = M a_j-1 with M = (I + g_b Z Y) E_b (every such support sees the far-field reflection
 outside it), applied by doubling. Cost is independent of the tails' length but for filling the
@@ -350,7 +352,10 @@ class WaveScatteringSolver(TrackSolver):
         self, problem: TrackProblem, rows: NDArray[np.intp], attachment_rows: NDArray[np.intp], positions: NDArray
     ) -> Chain:
         """The chain of ``problem`` for evaluation ``positions`` (m): uniform tails left to a periodic far field."""
-        cover = (min(0.0, float(positions.min(initial=0.0))), max(0.0, float(positions.max(initial=0.0))))
+        reach = max(-float(positions.min(initial=0.0)), float(positions.max(initial=0.0)), 0.0)
+        # symmetric about the excitation: the halves are swept side by side, so the shorter one
+        # costs nothing extra, and a symmetric track then shares its inward sweep (mirror)
+        cover = (-reach, reach)
         at = np.zeros(0) if problem.attachments is None else np.atleast_1d(np.asarray(problem.attachments.positions,
                                                                                      dtype=float))
         layout = ChainInput(np.atleast_1d(np.asarray(problem.positions, dtype=float)), rows, at, attachment_rows,
