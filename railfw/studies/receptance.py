@@ -72,10 +72,11 @@ LONG_RUN_WARNING = 60.0
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
 #: the same for a pool that has not answered yet in this process (a fresh command line): its
-#: worker's start-up slows this process too; fig2_12 (about 0.6 s, estimated 1.05 s) ran 10-20 %
-#: slower with a cold pool than serially, fig3_12 (0.85 s, estimated 2.2 s) 10 % faster
-#: (docs/performance.md)
-COLD_POOL_BELOW = 1.5
+#: worker's start-up slows this process too, and on the command line it starts beside the plot
+#: and tracking workers' imports; fig2_12 (about 0.6 s, estimated 1.05 s) ran 10-20 % slower with
+#: a cold pool than serially in a bare process, fig3_12 (0.85 s, estimated 2.2 s) 10 % faster
+#: there but 0.9 s slower on the command line (docs/performance.md)
+COLD_POOL_BELOW = 5.0
 #: chunks per process of a parallel run (this process and the workers share them from both ends;
 #: balance within a quarter of a process's share, each chunk paying the sweep's per-node steps)
 CHUNKS_PER_PROCESS = 4
