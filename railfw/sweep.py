@@ -288,17 +288,16 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
                     local(i)
         while len(results) < len(chunks):
             collect(block=True)
-    except BaseException:
-        stopped.set()
+    except BaseException as exc:
+        stopped.set()  # nothing more is handed out
         with lock:
             unfinished = any(not f.done() for f in futures.values())
-        if unfinished:  # no worker computes on for nothing; loky fails the pending futures itself
-            executor.shutdown(wait=False, kill_workers=True)  # (not cancelled first: it cannot fail those)
-        raise
-    with lock:
-        for i, future in futures.items():
-            if not future.done():
-                future.cancel()  # computed here meanwhile; a worker that has not started it skips it
+        if unfinished and not isinstance(exc, Exception):  # Ctrl-C: no worker computes on for nothing
+            executor.shutdown(wait=False, kill_workers=True)
+        raise  # after an error a worker finishes its one chunk in flight and waits for the next map
+    # chunks this process computed while a cold pool started may still be on their way to a worker:
+    # left to run (at most one per worker), never cancelled, as loky's queue does not always
+    # survive a cancelled future when its pool is shut down later
     if answered.is_set():
         _ANSWERED[jobs] = executor
     return [results[i] for i in range(len(chunks))]
