@@ -364,3 +364,25 @@ def test_free_waves_are_reused_across_layouts_of_the_same_rail(monkeypatch):
     np.testing.assert_array_equal(again.point, first.point)
     solver.solve(OMEGA[:5], track(midspan(20)), np.zeros(1))  # other frequencies: computed anew
     assert len(calls) == 2
+
+
+@pytest.mark.parametrize("far_field", ["periodic", "free"])
+@pytest.mark.parametrize("experiment", ["thesis/ch5_uniform", "thesis/fig3_12"])
+def test_results_do_not_depend_on_the_frequency_chunking(experiment, far_field):
+    """A frequency solved alone, in a chunk of easy ones or of hard ones gives the same bits (any
+    n_jobs, any chunking): each frequency's far-field doubling stops when that frequency has
+    converged, and sums over waves run in a fixed order whatever the chunk's size."""
+    import railfw
+    from railfw.api import resolved_config
+    from railfw.track import build_track
+
+    plain = resolved_config(railfw.compose([f"+experiment={experiment}"]))
+    problem = build_track(plain["rail"], plain["track"], "midspan", far_field)
+    omega = 2 * np.pi * np.geomspace(20.0, 5000.0, 240)
+    at = np.array([0.0, 0.9, 3.6])
+    solver = WaveScatteringSolver(far_field=far_field)
+    whole = solver.solve(omega, problem, at)
+    cuts = [0, 1, 37, 38, 200, 240]
+    parts = [solver.solve(omega[a:b], problem, at) for a, b in zip(cuts[:-1], cuts[1:])]
+    for name in ("point", "transfer", "port_displacement"):
+        np.testing.assert_array_equal(np.concatenate([getattr(p, name) for p in parts]), getattr(whole, name))

@@ -591,5 +591,5 @@ def _evaluate(
     shift_left = np.where(has_right, probes.at - nodes[node_right], 0.0)[:, None, None]
     amp_right = right[node_left] * (has_left[:, None, None] * np.exp(waves.exponents_right[None] * shift_right))
     amp_left = left[node_right] * (has_right[:, None, None] * np.exp(waves.exponents_left[None] * shift_left))
-    values = (out_right[None] * amp_right[:, None]).sum(axis=2) + (out_left[None] * amp_left[:, None]).sum(axis=2)
+    values = _mv(out_right, amp_right) + _mv(out_left, amp_left)  # (P, o, F), summed over waves in order
     return np.moveaxis(values, -1, 0)

@@ -54,10 +54,18 @@ class _Scattering:
         )
 
     def transmission(self) -> NDArray:
-        """(2, F): product of the Frobenius norms of the two transmission blocks."""
-        forward = np.sqrt((np.abs(self.forward) ** 2).sum(axis=(-3, -2)))
-        backward = np.sqrt((np.abs(self.backward) ** 2).sum(axis=(-3, -2)))
-        return forward * backward
+        """(2, F): product of the Frobenius norms of the two transmission blocks (summed entry by
+        entry in a fixed order, so that a frequency's value does not depend on the chunk's size)."""
+        return np.sqrt(_squared_norm(self.forward) * _squared_norm(self.backward))
+
+
+def _squared_norm(blocks: NDArray) -> NDArray:
+    """Sum of |entry|^2 over the two matrix axes of (..., i, j, F) blocks, in row-major order."""
+    flat = blocks.reshape(*blocks.shape[:-3], -1, blocks.shape[-1])
+    total = np.abs(flat[..., 0, :]) ** 2
+    for k in range(1, flat.shape[-2]):
+        total = total + np.abs(flat[..., k, :]) ** 2
+    return total
 
 
 def _support_scattering(sweep: SweepWaves, stiffness: NDArray) -> _Scattering:
@@ -97,19 +105,26 @@ def periodic_reflection(
     Beyond it the track repeats that support (Z ``stiffness`` (2, p, p, F), N/m) every
     ``spacings`` m for ever: rho is the fixed point of the one-cell recursion, the inner
     reflection of 2^m cells (support, then span inwards) once their transmission has died out.
+    Each frequency keeps the reflection of the first doubling at which it (on both sides) has
+    converged, so that its value does not depend on the other frequencies solved with it: any
+    frequency chunking gives the same bits.
     """
     sweep = SweepWaves.of(waves)
     chain = _support_scattering(sweep, stiffness).star(_span_scattering(waves, spacings))
-    for _ in range(max_doublings):
-        if np.max(chain.transmission()) <= tolerance:
-            return chain.reflect_inner
-        chain = chain.star(chain)
-    if np.max(chain.transmission()) <= tolerance:
-        return chain.reflect_inner
+    done = np.zeros(chain.reflect_inner.shape[-1], dtype=bool)
+    reflection = np.empty_like(chain.reflect_inner)
+    for doubling in range(max_doublings + 1):
+        now = (chain.transmission().max(axis=0) <= tolerance) & ~done
+        reflection[..., now] = chain.reflect_inner[..., now]
+        done |= now
+        if done.all():
+            return reflection
+        if doubling < max_doublings:
+            chain = chain.star(chain)
     raise ModelDomainError(
         f"periodic far field did not converge within 2^{max_doublings} cells (transmission "
-        f"{np.max(chain.transmission()):.3g} > tolerance {tolerance:g}): waves that propagate without decay need "
-        "damping (loss factors > 0) for a semi-infinite periodic track; use far_field='free'"
+        f"{np.max(chain.transmission()[:, ~done]):.3g} > tolerance {tolerance:g}): waves that propagate without "
+        "decay need damping (loss factors > 0) for a semi-infinite periodic track; use far_field='free'"
     )
 
 

@@ -78,8 +78,9 @@ SERIAL_BELOW = 0.3
 #: there but 0.9 s slower on the command line (docs/performance.md)
 COLD_POOL_BELOW = 5.0
 #: chunks per process of a parallel run (this process and the workers share them from both ends;
-#: balance within a quarter of a process's share, each chunk paying the sweep's per-node steps)
-CHUNKS_PER_PROCESS = 4
+#: balance within a third of a process's share, each chunk paying the sweep's per-node steps;
+#: 2, 3 and 4 measured on fig2_12 / fig3_12: 3 best by a few per cent, docs/performance.md)
+CHUNKS_PER_PROCESS = 3
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
