@@ -2,9 +2,9 @@
 
 Run ``python benchmarks/bench_peers.py`` in a Python >= 3.12 environment with railfw, the
 Euler-Bernoulli plugin and ``rolland`` installed (``pip install -e .[peers]``); without rolland the
-peer's cases and ratios are skipped (one line says so) and railfw's own figures are printed. Every case runs in its own subprocess with BLAS/LAPACK limited to
-one thread (threadpoolctl, plus the usual environment variables), after a short warm-up, and
-reports its wall time (railfw's studies: the best of 3 runs, free-rail wave caches cleared before
+peer's cases and ratios are skipped (one line says so) and railfw's own figures are printed.
+Every case runs in its own subprocess with BLAS/LAPACK limited to one thread (threadpoolctl, plus
+the usual environment variables), after a short warm-up, and reports its wall time (railfw's studies: the best of 3 runs, free-rail wave caches cleared before
 each) and its peak resident memory (``ru_maxrss`` of that process). Answers are
 compared as the maximum level difference 20 log10 |a / b| in dB.
 

@@ -36,14 +36,7 @@ def clear_caches(jobs: int = 2) -> None:
     from railfw.sweep import warm_pool
 
     clear_wave_cache()
-    executor = warm_pool(jobs)
-    if executor is None:
-        return
-    workers = executor._max_workers
-    for _ in range(10):  # tiny tasks until every worker has run one
-        pids = {f.result() for f in [executor.submit(clear_wave_cache) for _ in range(8 * workers)]}
-        if len(pids) == workers:
-            return
+    warm_pool(jobs, clear_wave_cache)
 
 
 def best_of(repeat: int, func) -> float:

@@ -28,6 +28,7 @@ logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than 
 from __future__ import annotations
 
 import concurrent.futures
+import functools
 import logging
 import math
 import os
@@ -106,19 +107,26 @@ def pool_is_warm(n_jobs: int) -> bool:
     return bool(processes) and all(process.is_alive() for process in processes.values())
 
 
-def warm_pool(n_jobs: int) -> Any:
+def warm_pool(n_jobs: int, task: Callable[[], Any] | None = None) -> Any:
     """Start the pool for ``n_jobs`` and wait until each of its workers has answered a trivial
-    task; returns it (None when serial). Then :func:`pool_is_warm` holds, so that runs of under
-    a second use it too (e.g. before a series of short studies in a notebook, or a benchmark)."""
+    task (or run ``task``, a picklable callable, at least once); returns it (None when serial).
+    Then :func:`pool_is_warm` holds, so that runs of under a second use it too (e.g. before a
+    series of short studies in a notebook, or a benchmark that clears every worker's caches)."""
     executor = worker_pool(n_jobs)
     if executor is None:
         return None
+    job = os.getpid if task is None else functools.partial(_run_then_pid, task)
     workers = getattr(executor, "_max_workers", effective_jobs(n_jobs) - 1)
     for _ in range(10):  # tiny tasks until every worker has run one
-        if len({f.result() for f in [executor.submit(os.getpid) for _ in range(8 * workers)]}) >= workers:
+        if len({f.result() for f in [executor.submit(job) for _ in range(8 * workers)]}) >= workers:
             break
     _ANSWERED[effective_jobs(n_jobs)] = executor
     return executor
+
+
+def _run_then_pid(task: Callable[[], Any]) -> int:
+    task()
+    return os.getpid()
 
 
 def _inside_worker() -> bool:

@@ -48,8 +48,8 @@ halves meet are mirror images (a symmetric layout, from the outer ends inwards) 
 waves are mirror images of each other, the two inward sweeps are the same arithmetic, and only
 one is computed (docs/theory/rail_models.md, "Mirror-image waves"; bitwise the same result).
 At z = 0 the excitation gives (I - rho sigma) a^R = (rho P_L - P_R) f,
-a^L = sigma a^R + P_L f (rho, sigma: left and right half), and the stored sweep quantities give, outwards, every port displacement and the wave
-amplitudes of every span, from which the field follows anywhere. Each node costs an m x m
+a^L = sigma a^R + P_L f (rho, sigma: left and right half), and the stored sweep quantities give,
+outwards, every port displacement and the wave amplitudes of every span, from which the field follows anywhere. Each node costs an m x m
 solve and a few n x n products: O(N (n^3 + m^3)) per frequency against O((N p)^3) for the dense
 solve. This is the Riccati (Redheffer star-product) form of the transfer-matrix method, stable for
 any N because only the bounded reflection matrices are propagated.
