@@ -8,7 +8,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from railfw import registry
+from railfw import allocator, registry
 from railfw.errors import ConfigError
 from railfw.overrides import screen_overrides
 
@@ -81,6 +81,7 @@ def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
     validate(plain)
     if study is None:
         study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
+    allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator")
     ds = study.run(plain, progress=progress)
     from railfw.provenance import stamp
 

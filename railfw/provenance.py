@@ -24,8 +24,10 @@ def plugin_versions() -> dict[str, str]:
     return registry.distributions()
 
 
+@functools.cache
 def package_version() -> str:
-    """Installed version of railfw, or "unknown" when run from a source tree without installation."""
+    """Installed version of railfw, or "unknown" when run from a source tree without installation.
+    Read once per process (the metadata lookup scans every installed distribution: about 6 ms)."""
     try:
         return version("railfw")
     except PackageNotFoundError:

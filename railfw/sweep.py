@@ -9,7 +9,9 @@ computed independently (numerics act per frequency), so results are identical fo
 
 BLAS is held to one thread per process: stacked small solves are faster that way, and
 parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
-:class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count.
+:class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count. Chunks are
+computed under :func:`computing`: that thread count, a small ufunc buffer, and the large
+temporaries kept in the heap (:func:`railfw.allocator.tune`).
 
 Parallel map (:func:`map_chunks`, ``n_jobs`` = k > 1): this process and k - 1 loky workers of
 joblib's reusable pool (:func:`worker_pool`) share the chunks. The workers claim them from the
@@ -28,6 +30,7 @@ logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than 
 from __future__ import annotations
 
 import concurrent.futures
+import contextlib
 import functools
 import logging
 import math
@@ -35,11 +38,13 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
+
+from railfw import allocator
 
 __all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool",
            "MEMORY_BUDGET"]
@@ -152,8 +157,31 @@ def _blas() -> Any:
     return _BLAS["controller"]
 
 
+#: elements of numpy's ufunc buffer while chunks are computed (numpy's default: 8192)
+UFUNC_BUFFER = 1024
+
+
+@contextlib.contextmanager
+def computing() -> Iterator[None]:
+    """The settings chunks are computed under: one BLAS thread, :data:`UFUNC_BUFFER`, and the
+    heap kept (:func:`railfw.allocator.tune`, once per process).
+
+    numpy buffers a whole operation on a strided view (``a[..., k, :]``) that fits in its ufunc
+    buffer, copying it first: the stacked products of a frequency chunk of under about 8192
+    elements ran 2-3x slower than the same on a larger one (docs/performance.md, "Allocator and
+    ufunc buffer"). A smaller buffer lets them run strided, at the speed of contiguous arrays.
+    """
+    allocator.tune()
+    previous = np.setbufsize(UFUNC_BUFFER)
+    try:
+        with _blas().limit(limits=1):
+            yield
+    finally:
+        np.setbufsize(previous)
+
+
 def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
-    with _blas().limit(limits=1):
+    with computing():
         return func(chunk)
 
 
@@ -213,7 +241,7 @@ def map_chunks(
     try:
         if jobs == 1 or len(chunks) == 1:
             results: list[T] = []
-            with _blas().limit(limits=1):
+            with computing():
                 for c in chunks:
                     results.append(func(values[c]))
                     tracker.update(c.stop - c.start)

@@ -403,13 +403,15 @@ class WaveScatteringSolver(TrackSolver):
         return 16.0 * (stored + outputs + modes)
 
     def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
-        """Estimated run time of one solve on one core, s: per chain node a fixed cost (the stacked
-        operations' overhead) plus n^2 (n + m) per frequency; per frequency one eigen-decomposition."""
+        """Estimated run time of one solve on one core, s (under :func:`railfw.sweep.computing`): per
+        chain node a fixed cost (the stacked operations' overhead) plus, per frequency, a base cost
+        and n^2 (n + m); per frequency one eigen-decomposition, growing as (2n)^2 at these sizes."""
         n, m, _, _ = _sizes(problem)
-        per_node = _WAVE_STEP_OVERHEAD * (n + 1) + num_frequencies * _WAVE_STEP_COST * (n * n * (n + m) + 5)
+        per_frequency = _WAVE_STEP_BASE + _WAVE_STEP_COST * n * n * (n + m)
+        per_node = _WAVE_STEP_OVERHEAD * (n + 1) + num_frequencies * per_frequency
         chain = self._chain_size(problem, np.asarray(positions, dtype=float))
         marching = num_frequencies * _WAVE_MARCH_COST * problem.positions.size * n * (n + m)  # all port outputs
-        return chain * per_node + marching + num_frequencies * _WAVE_MODES_COST * (2 * n) ** 3
+        return chain * per_node + marching + num_frequencies * (_WAVE_MODES_BASE + _WAVE_MODES_COST * (2 * n) ** 2)
 
     def _chain_size(self, problem: TrackProblem, positions: NDArray | None = None) -> int:
         """Nodes the sweeps pass (an upper bound without ``positions``), far-field images included."""
@@ -431,14 +433,18 @@ class WaveScatteringSolver(TrackSolver):
         return periodic_reflection(waves, outermost, chain.far_spacing, self.tolerance, self.max_doublings)
 
 
-#: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s (calibrated on one thread:
-#: chapter 5, double Timoshenko and multiple beam tracks, N = 200 and 2000, 32 and 1451 frequencies;
-#: step and modes costs recalibrated on 2026-12-17 for the shared mirror sweep and the half-size
-#: eigenproblem on thesis/fig2_12: 0.55 us per node and frequency, 15 us per frequency)
-_WAVE_STEP_OVERHEAD = 1.0e-5
-_WAVE_STEP_COST = 5.5e-9
-_WAVE_MODES_COST = 3.0e-8
-_WAVE_MARCH_COST = 1.0e-8
+#: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s, fitted on one thread on
+#: 2026-12-17 (kept heap and small ufunc buffer) to the mid-span solves of thesis/fig2_12 (n = 4,
+#: 0.22-0.24 s), thesis/fig3_12 (n = 6, 0.34-0.36 s) and chapter 5 N = 201 free / N = 2000 periodic
+#: (n = 2, 0.035 / 0.040-0.060 s): eigen-decompositions 5.1 / 15.4 / 31.9 us per frequency for
+#: n = 2 / 4 / 6, sweep 0.095 / 0.24 / 0.44 us per node and frequency, about 80 us per node for
+#: n = 4 whatever the frequencies
+_WAVE_STEP_OVERHEAD = 1.6e-5
+_WAVE_STEP_BASE = 8.0e-8
+_WAVE_STEP_COST = 1.4e-9
+_WAVE_MODES_BASE = 2.2e-6
+_WAVE_MODES_COST = 2.06e-7
+_WAVE_MARCH_COST = 1.3e-9
 
 
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:

@@ -73,14 +73,15 @@ LONG_RUN_WARNING = 60.0
 SERIAL_BELOW = 0.3
 #: the same for a pool that has not answered yet in this process (a fresh command line): its
 #: worker's start-up slows this process too, and on the command line it starts beside the plot
-#: and tracking workers' imports; fig2_12 (about 0.6 s, estimated 1.05 s) ran 10-20 % slower with
-#: a cold pool than serially in a bare process, fig3_12 (0.85 s, estimated 2.2 s) 10 % faster
-#: there but 0.9 s slower on the command line (docs/performance.md)
-COLD_POOL_BELOW = 5.0
-#: chunks per process of a parallel run (this process and the workers share them from both ends;
-#: balance within a third of a process's share, each chunk paying the sweep's per-node steps;
-#: 2, 3 and 4 measured on fig2_12 / fig3_12: 3 best by a few per cent, docs/performance.md)
-CHUNKS_PER_PROCESS = 3
+#: and tracking workers' imports; fig2_12 (then about 0.6 s) ran 10-20 % slower with a cold pool
+#: than serially in a bare process, fig3_12 (0.85 s) 10 % faster there but 0.9 s slower on the
+#: command line (docs/performance.md); estimated now 0.47 s and 0.78 s
+COLD_POOL_BELOW = 2.0
+#: chunks per process of a parallel run, at least (this process and the workers share them from
+#: both ends; balance within half a process's share, each chunk paying the sweep's per-node steps,
+#: about 13 ms on fig2_12; 1, 2 and 3 measured on fig2_12 / fig3_12 after the ufunc-buffer change:
+#: 2 best, 1.81x / 1.83x over serial against 1.64x / 1.59x with 3, docs/performance.md)
+CHUNKS_PER_PROCESS = 2
 #: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
 PROGRESS_CHUNKS_AFTER = 10.0
 
