@@ -4,8 +4,9 @@ Run ``python benchmarks/bench_peers.py`` in a Python >= 3.12 environment with ra
 Euler-Bernoulli plugin and ``rolland`` installed (``pip install -e .[peers]``); without rolland the
 peer's cases and ratios are skipped (one line says so) and railfw's own figures are printed.
 Every case runs in its own subprocess with BLAS/LAPACK limited to one thread (threadpoolctl, plus
-the usual environment variables), after a short warm-up, and reports its wall time (railfw's studies: the best of 3 runs, free-rail wave caches cleared before
-each) and its peak resident memory (``ru_maxrss`` of that process). Answers are
+the usual environment variables), after a short warm-up, and reports its wall time (railfw's
+studies: the best of 3 to 9 runs, free-rail wave caches cleared before each) and its peak
+resident memory (``ru_maxrss`` of that process). Answers are
 compared as the maximum level difference 20 log10 |a / b| in dB.
 
 Cases (chapter 5 track unless stated: rail E 2.1e11 Pa, G 0.77e11 Pa, rho 8000 kg/m^3, A 7.69e-3 m^2,
@@ -20,7 +21,9 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
 - ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x), after a
   whole warm-up run and with the free-rail wave caches of the process and its workers cleared (a
   session's or a sweep's second study); and n_jobs = 2 in a fresh process (a cold pool, as on the
-  command line, for information);
+  command line, for information); and two n_jobs = 1 processes started together, for information:
+  2 x (one alone) / (the slower of the two) is the speed-up the two cores allowed in those minutes
+  (on a shared VM from about 1 to 2), against which the n_jobs = 2 ratio is also printed;
 - the command line with 10 frequencies without and with MLflow tracking (an existing embedded
   store; <= 1.5 s, <= 3 s), best of 3 after a warm-up run (benchmarks/bench_cli.py: more cases);
 - for information: the wave solver alone (one call, all frequencies) against the study at N = 201
@@ -90,18 +93,21 @@ def _rolland(count: int) -> tuple[float, dict[str, np.ndarray]]:
     return time.perf_counter() - start, {"point": receptance}
 
 
-def _study(overrides: list[str], warm: list[str] | None = None, repeat: int = 3) -> tuple[float, dict[str, np.ndarray]]:
-    """Best of ``repeat`` timed runs of one whole study, each with the free-rail wave caches cleared
-    (here, and in the pool's workers for n_jobs > 1), after a warm-up run with ``warm`` overrides
-    (None: the study itself, so a parallel run's pool is warm)."""
+def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, dict[str, np.ndarray]]:
+    """Best of :data:`REPEATS` timed runs of one whole study (more for short ones, up to
+    :data:`MORE_REPEATS` within :data:`REPEAT_SECONDS`: a busy VM's noise is tens of ms), each with
+    the free-rail wave caches cleared (here, and in the pool's workers for n_jobs > 1), after a
+    warm-up run with ``warm`` overrides (None: the study itself, so a parallel run's pool is warm)."""
     import railfw
     from railfw.solvers.wave import clear_wave_cache
 
     railfw.run_study(railfw.compose([*overrides, *(warm or []), "progress=false"]))
     parallel = "n_jobs=1" not in overrides
     cfg = railfw.compose([*overrides, "progress=false"])
-    best, ds = float("inf"), None
-    for run in range(repeat if warm is None or not parallel else 1):  # a cold pool is cold only once
+    best, ds, spent, runs = float("inf"), None, 0.0, 0
+    cold = warm is not None and parallel  # a cold pool is cold only once
+    while runs < (1 if cold else REPEATS) or (not cold and runs < MORE_REPEATS and spent < REPEAT_SECONDS):
+        runs += 1
         if parallel and warm is None:
             sys.path.insert(0, str(ROOT / "benchmarks"))
             from bench_receptance import clear_caches
@@ -111,7 +117,8 @@ def _study(overrides: list[str], warm: list[str] | None = None, repeat: int = 3)
             clear_wave_cache()
         start = time.perf_counter()
         ds = railfw.run_study(cfg)
-        best = min(best, time.perf_counter() - start)
+        elapsed = time.perf_counter() - start
+        best, spent = min(best, elapsed), spent + elapsed
     seconds = best
     answers = {"point": ds["receptance"].values}
     if "tdr" in ds:
@@ -127,13 +134,20 @@ def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     from railfw.solvers import WaveScatteringSolver
     from railfw.studies.receptance import ReceptanceStudy
 
+    from railfw.sweep import computing
+
     plan = ReceptanceStudy().prepare(resolved_config(railfw.compose(_chapter5(count, "free"))))
     omega = 2 * np.pi * plan.frequency
-    WaveScatteringSolver().solve(omega[:4], plan.problem, plan.positions)
-    start = time.perf_counter()
-    response = WaveScatteringSolver().solve(omega, plan.problem, plan.positions)
-    return time.perf_counter() - start, {"point": response.point[:, 0]}
+    with computing():  # as a study's chunks are computed: kept heap, small ufunc buffer
+        WaveScatteringSolver().solve(omega[:4], plan.problem, plan.positions)
+        start = time.perf_counter()
+        response = WaveScatteringSolver().solve(omega, plan.problem, plan.positions)
+        seconds = time.perf_counter() - start
+    return seconds, {"point": response.point[:, 0]}
 
+
+#: timed runs of a study: at least REPEATS, more while they took under REPEAT_SECONDS in all
+REPEATS, MORE_REPEATS, REPEAT_SECONDS = 3, 9, 1.5
 
 #: warm-up of a chapter 5 case: a short run (imports, Hydra, the rail's matrices)
 SHORT = ["frequency.num=4", "study.tdr=false"]
@@ -176,6 +190,9 @@ CASES = {
     "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
     "fig3_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"]),
     "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
+    # two n_jobs=1 processes at once (run by the driver): what the two cores allow at that moment
+    "fig2_12 two serial at once": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
+    "fig3_12 two serial at once": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
     "cli untracked": lambda: _cli(False),
     "cli tracked": lambda: _cli(True),
 }
@@ -198,11 +215,19 @@ def _child(name: str, out: Path) -> None:
 
 
 def _run(name: str, folder: Path) -> dict:
-    out = folder / f"case{list(CASES).index(name)}.npz"
+    """Run case ``name`` in a child process; a "... at once" case in two children started together
+    (its time: the slower child's)."""
+    copies = 2 if name.endswith(" at once") else 1
+    outs = [folder / f"case{list(CASES).index(name)}-{copy}.npz" for copy in range(copies)]
     env = {**os.environ, **ONE_THREAD}
-    subprocess.run([sys.executable, __file__, "--case", name, "--out", str(out)], check=True, env=env)
-    record = json.loads(out.with_suffix(".json").read_text())
-    with np.load(out) as data:
+    children = [subprocess.Popen([sys.executable, __file__, "--case", name, "--out", str(out)], env=env)
+                for out in outs]
+    for child in children:
+        if child.wait() != 0:
+            raise subprocess.CalledProcessError(child.returncode, child.args)
+    records = [json.loads(out.with_suffix(".json").read_text()) for out in outs]
+    record = max(records, key=lambda r: r["seconds"])
+    with np.load(outs[0]) as data:
         record["answers"] = {key: data[key] for key in data.files}
     return record
 
@@ -267,6 +292,13 @@ def main() -> int:
     for fig in ("fig2_12", "fig3_12"):
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", 1.8, f"{fig}: n_jobs=1 / n_jobs=2")
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2 cold pool", None, f"{fig}: n_jobs=1 / n_jobs=2, cold pool")
+        serial, pair, parallel = (results.get(f"{fig} {k}") for k in ("n_jobs=1", "two serial at once", "n_jobs=2"))
+        if serial and pair:  # two processes' work in the time of the slower one
+            ceiling = 2 * serial["seconds"] / pair["seconds"]
+            share = serial["seconds"] / parallel["seconds"] / ceiling if parallel else None
+            reached = f", n_jobs=2 reached {share:.0%} of it" if share else ""
+            print(f"  {fig + ': two serial runs at once':44s} {ceiling:8.1f}x (information: what the cores "
+                  f"allowed{reached})")
     for name, limit in (("cli untracked", 1.5), ("cli tracked", 3.0)):
         if name in results:
             seconds = results[name]["seconds"]

@@ -254,7 +254,7 @@ def solve_layout(job: SampleJob, positions: NDArray, values: SupportValues) -> S
     """Solve one layout at all of the job's frequencies (chunks within the solver's memory budget)."""
     problem = job.problem(positions, values)
     omega = 2 * np.pi * job.frequency
-    chunks = frequency_chunks(omega.size, job.solver.bytes_per_frequency(problem, job.positions.size))
+    chunks = frequency_chunks(omega.size, job.solver.bytes_per_frequency(problem, job.positions.size, job.positions))
     parts = [job.solver.solve(omega[c], problem, job.positions) for c in chunks]
     response = parts[0] if len(parts) == 1 else TrackResponse(
         *(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement")))

@@ -322,6 +322,42 @@ def test_uniform_periodic_fast_path_equals_the_full_periodic_sweep(layout, count
     np.testing.assert_array_equal(inner.point, fast.point)
 
 
+@pytest.mark.parametrize("far_field", ["periodic", "free"])
+def test_ports_of_chosen_supports_are_those_of_the_whole_solve(far_field):
+    """solve_ports marches a periodic far field's tails only to the farthest support asked for; the
+    values are bit for bit those of solve (and DiscreteGreenSolver's default picks its own)."""
+    problem = track(midspan(2000 if far_field == "periodic" else 80))
+    count = problem.positions.size
+    chosen = np.array([count // 2, 0, count // 2 - 3, count - 1, count // 2 + min(40, count // 2 - 1)])
+    whole = WaveScatteringSolver(far_field=far_field).solve(OMEGA, problem, np.zeros(1))
+    some = WaveScatteringSolver(far_field=far_field).solve_ports(OMEGA, problem, np.zeros(1), chosen)
+    assert some.port_displacement.shape == (OMEGA.size, chosen.size, 1)
+    np.testing.assert_array_equal(some.port_displacement, whole.port_displacement[:, chosen])
+    np.testing.assert_array_equal(some.point, whole.point)
+    near = chosen[[0, 2]]  # inside the periodic chain: nothing marched
+    np.testing.assert_array_equal(
+        WaveScatteringSolver(far_field=far_field).solve_ports(OMEGA, problem, np.zeros(1), near).port_displacement,
+        whole.port_displacement[:, near])
+    if far_field == "free":
+        dense = DiscreteGreenSolver()
+        np.testing.assert_array_equal(dense.solve_ports(OMEGA[:20], problem, np.zeros(1), chosen).port_displacement,
+                                      dense.solve(OMEGA[:20], problem, np.zeros(1)).port_displacement[:, chosen])
+
+
+def test_memory_estimate_of_a_uniform_periodic_track_follows_the_positions_not_n():
+    """The periodic chain covers only the positions' reach: a long uniform track needs no more
+    memory per frequency than a short one (a study cuts no extra chunks for it)."""
+    positions = np.linspace(0.0, 20.0, 41)
+    solver = WaveScatteringSolver(far_field="periodic")
+    short, long = track(midspan(80)), track(midspan(2000))
+    by_positions = [solver.bytes_per_frequency(p, positions.size, positions) for p in (short, long)]
+    ports = 16.0 * 2 * (2000 - 80)  # what differs: the port displacements of every support, returned by solve
+    assert by_positions[1] - by_positions[0] == ports
+    assert solver.bytes_per_frequency(long, positions.size) > 2 * by_positions[1]  # bound without positions: N nodes
+    free = WaveScatteringSolver(far_field="free")
+    assert free.bytes_per_frequency(long, positions.size, positions) == free.bytes_per_frequency(long, positions.size)
+
+
 def test_uniform_tails_end_at_the_first_perturbation():
     """A perturbation of 0 keeps the whole track a tail; a real one (values or position) ends the tail there."""
     from railfw.solvers.wave_chain import ChainInput, build_chain

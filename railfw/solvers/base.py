@@ -111,8 +111,23 @@ class TrackSolver(ABC):
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
         """Responses at angular frequencies ``omega`` (F,) rad/s and response ``positions`` (P,) m."""
 
-    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+    def solve_ports(
+        self, omega: NDArray, problem: TrackProblem, positions: NDArray, supports: NDArray
+    ) -> TrackResponse:
+        """:meth:`solve` with the port displacements of ``supports`` (indices) only: (F, len(supports), p).
+
+        Default: all of them from :meth:`solve`, then picked; a solver that can skip the others
+        overrides it (the wave solver marches a periodic far field's tails only as far as asked).
+        """
+        response = self.solve(omega, problem, positions)
+        return TrackResponse(response.point, response.transfer, response.port_displacement[:, supports],
+                             response.attachment_displacement)
+
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int, positions: NDArray | None = None) -> float:
         """Working memory of :meth:`solve` per frequency, bytes (sizes the frequency chunks).
+
+        ``positions`` (m), where given, are the ``num_positions`` response positions themselves,
+        for solvers whose memory depends on where they lie (the wave solver's periodic chain).
 
         Default: the dense Green's function superposition, a few (N p)^2 systems and the
         (P, N) observation matrices.

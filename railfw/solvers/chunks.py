@@ -18,13 +18,10 @@ def solve_chunk(
     solver: TrackSolver, problem: TrackProblem, positions: NDArray, supports: NDArray | None, frequency: NDArray
 ) -> TrackResponse:
     """``solver.solve`` at ``frequency`` (Hz); only the port displacements of ``supports`` (indices) if given."""
-    response = solver.solve(2 * np.pi * frequency, problem, positions)
     if supports is None:
-        return response
-    # only the port displacements asked for travel back from a worker process
-    return TrackResponse(
-        response.point, response.transfer, response.port_displacement[:, supports], response.attachment_displacement
-    )
+        return solver.solve(2 * np.pi * frequency, problem, positions)
+    # only the port displacements asked for are computed (where the solver can) and travel back
+    return solver.solve_ports(2 * np.pi * frequency, problem, positions, np.asarray(supports, dtype=np.intp))
 
 
 def solve_chunk_many(

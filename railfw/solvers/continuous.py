@@ -52,7 +52,7 @@ class ContinuousSolver(TrackSolver):
         at_ports = observe(green, np.zeros(1), problem.port_matrix(), force, sets, forces)  # (F, 1, p)
         return TrackResponse(point, transfer, at_ports, displacement)
 
-    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int, positions: NDArray | None = None) -> float:
         """Working memory per frequency, bytes: the eigen-decomposition, P projections, the W q system."""
         n = int(problem.port_matrix().shape[0])
         outputs = len(problem.rail.outputs())

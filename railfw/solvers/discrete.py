@@ -298,7 +298,7 @@ class DiscreteGreenSolver(TrackSolver):
         transfer = observe(green, at, outputs[:, :1], force, sets, forces)[..., 0]
         return TrackResponse(point, transfer, displacements[0], _attachment_displacement(omega, problem, displacements))
 
-    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int, positions: NDArray | None = None) -> float:
         """Working memory per frequency, bytes: a few (N p + W q)^2 systems and the observation matrices."""
         unknowns = unknown_count(problem)
         return 16.0 * (4 * unknowns**2 + 2 * num_positions * unknowns * len(problem.rail.outputs()))

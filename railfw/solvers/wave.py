@@ -321,6 +321,18 @@ class WaveScatteringSolver(TrackSolver):
         self.mirror = mirror
 
     def solve(self, omega: NDArray, problem: TrackProblem, positions: NDArray) -> TrackResponse:
+        return self._solve(omega, problem, positions, None)
+
+    def solve_ports(
+        self, omega: NDArray, problem: TrackProblem, positions: NDArray, supports: NDArray
+    ) -> TrackResponse:
+        """:meth:`solve` with the port displacements of ``supports`` only: a periodic far field's
+        tails are marched only as far as the farthest of them (the same values as :meth:`solve`)."""
+        return self._solve(omega, problem, positions, np.atleast_1d(np.asarray(supports, dtype=np.intp)))
+
+    def _solve(
+        self, omega: NDArray, problem: TrackProblem, positions: NDArray, supports: NDArray | None
+    ) -> TrackResponse:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         positions = np.atleast_1d(np.asarray(positions, dtype=float))
         rail = problem.rail
@@ -337,7 +349,7 @@ class WaveScatteringSolver(TrackSolver):
         point_values = _evaluate(waves.output_right, waves.output_left, waves, chain.nodes, right, left, point)
         first_right, first_left = waves.output_right[:1], waves.output_left[:1]
         transfer_values = _evaluate(first_right, first_left, waves, chain.nodes, right, left, transfer)
-        port_displacement = self._support_ports(waves, tables, chain, gains, rho, leaving, port)
+        port_displacement = self._support_ports(waves, tables, chain, gains, rho, leaving, port, supports)
         attached = None
         if problem.attachments is not None:
             nodes = np.flatnonzero(chain.attachment >= 0)
@@ -371,32 +383,39 @@ class WaveScatteringSolver(TrackSolver):
         rho: NDArray,
         leaving: NDArray,
         port: NDArray,
+        supports: NDArray | None = None,
     ) -> NDArray:
-        """Port displacements (N, p, F), m/N, of every support: the chain's, then the tails' beyond it."""
+        """Port displacements (S, p, F), m/N, of ``supports`` (default: every support): the chain's,
+        then the tails' beyond it, marched only as far as the farthest one asked for."""
         p, count, num_f = tables.ports[0], tables.support_rows.size, waves.exponents_right.shape[-1]
-        outside = chain.beyond is not None and bool(np.any(chain.beyond))
+        wanted = np.arange(count) if supports is None else supports
+        beyond = None if chain.beyond is None else chain.beyond[:, wanted]  # (2, S) cells out, 0: in the chain
+        outside = beyond is not None and bool(np.any(beyond))
         if outside and not self.outer_ports:
-            out = np.full((count, p, num_f), np.nan, dtype=complex)
+            out = np.full((wanted.size, p, num_f), np.nan, dtype=complex)
         else:
-            out = np.empty((count, p, num_f), dtype=complex)
+            out = np.empty((wanted.size, p, num_f), dtype=complex)
+        node_of = np.full(count, -1, dtype=np.intp)  # support -> its chain node
         nodes = np.flatnonzero(chain.support >= 0)
-        out[chain.support[nodes]] = port[nodes, :p]
+        node_of[chain.support[nodes]] = nodes
+        inside = node_of[wanted] >= 0
+        out[inside] = port[node_of[wanted[inside]], :p]
         if not outside or not self.outer_ports:
             return out
         sides = np.array([0, 1])
         rows = chain.row[[0, -1]]  # the outermost nodes: supports whose values the far field continues
         tail_gains = (gains[0][rows, sides], gains[1][rows, sides])
-        marched = march_tails(waves, tables.sweeps[0], tail_gains, rho, leaving, chain.far_spacing, chain.beyond)
+        marched = march_tails(waves, tables.sweeps[0], tail_gains, rho, leaving, chain.far_spacing, beyond)
         for side, values in enumerate(marched):
             if values is not None:
-                beyond = chain.beyond[side]
-                out[beyond > 0] = values[beyond[beyond > 0] - 1, :p]
+                out[beyond[side] > 0] = values[beyond[side][beyond[side] > 0] - 1, :p]
         return out
 
-    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int) -> float:
-        """Working memory per frequency, bytes: the sweep's stored Y (K m n per node) dominates."""
+    def bytes_per_frequency(self, problem: TrackProblem, num_positions: int, positions: NDArray | None = None) -> float:
+        """Working memory per frequency, bytes: the sweep's stored Y (K m n per node) dominates
+        (K for ``positions`` where given: a periodic far field's chain covers only their reach)."""
         n, m, o, rows = _sizes(problem)
-        k = self._chain_size(problem)
+        k = self._chain_size(problem, None if positions is None else np.asarray(positions, dtype=float))
         stored = k * m * (n + 2) + 4 * rows * n * m + 2 * m * m * rows  # Y, ports per step, gain tables, Z
         outputs = 2 * problem.positions.size * m + 6 * num_positions * (o + 1) * n  # port outputs, evaluation
         modes = 40 * n * n + 8 * (n * n + 4 * n * m + 2 * o * n)  # eig, inverse, waves, far-field doubling

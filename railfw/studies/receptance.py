@@ -86,9 +86,9 @@ CHUNKS_PER_PROCESS = 2
 PROGRESS_CHUNKS_AFTER = 10.0
 
 
-def _bytes_per_frequency(problem: TrackProblem, num_positions: int, solver: TrackSolver | None = None) -> float:
+def _bytes_per_frequency(problem: TrackProblem, positions: NDArray, solver: TrackSolver | None = None) -> float:
     """Working memory per frequency of the solver that will run (default: the problem's), bytes."""
-    return (solver or solver_for(problem)).bytes_per_frequency(problem, num_positions)
+    return (solver or solver_for(problem)).bytes_per_frequency(problem, positions.size, positions)
 
 
 def _estimated_seconds(solver: TrackSolver, problem: TrackProblem, positions: NDArray, chunks: list[slice]) -> float:
@@ -152,7 +152,7 @@ def solve_tracks(
         return sum(_estimated_seconds(solver, problem, positions, chunks) for solver, problem, positions, _ in resolved)
 
     jobs = effective_jobs(n_jobs)
-    per_chunk = sum(_bytes_per_frequency(problem, positions.size, solver) for solver, problem, positions, _ in resolved)
+    per_chunk = sum(_bytes_per_frequency(problem, positions, solver) for solver, problem, positions, _ in resolved)
     if jobs > 1 and seconds([slice(0, frequency.size)]) < (SERIAL_BELOW if pool_is_warm(jobs) else COLD_POOL_BELOW):
         jobs = 1  # starting worker processes would cost more than it saves
     chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)

@@ -275,7 +275,8 @@ class TrainNoiseStudy(Study):
         cost = sum(c.solver.estimated_seconds(c.problem, c.rail_points, frequency.size) for c in plan.cases)
         if cost < SERIAL_BELOW:
             jobs = 1
-        per_frequency = sum(c.solver.bytes_per_frequency(c.problem, c.rail_points.size) for c in plan.cases)
+        per_frequency = sum(c.solver.bytes_per_frequency(c.problem, c.rail_points.size, c.rail_points)
+                            for c in plan.cases)
         chunks = frequency_chunks(frequency.size, per_frequency, (10 if cost > 10 * jobs else 1) * jobs)
         label = f"train: {len(plan.cases)} wheel cases"
         parts = map_chunks(functools.partial(solve_cases, plan.cases), frequency, chunks, jobs, progress,
