@@ -11,10 +11,19 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "import_matplotlib", "warm_up"]
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "import_matplotlib", "warm_up",
+           "save_png"]
 
 #: resolution of written plots
 DPI = 100
+#: zlib level of the PNG files: 1 encodes a results figure in 5 ms instead of about 30 ms (the
+#: end of the command line's critical path), for files about 7 % larger than at Pillow's default 6
+PNG_COMPRESS_LEVEL = 1
+
+
+def save_png(fig, path, dpi: float = DPI) -> None:
+    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object)."""
+    fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
 def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6):
@@ -90,7 +99,7 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
 def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
     """Write :func:`receptance_figure` as a PNG to ``path``."""
     path = Path(path)
-    receptance_figure(ds, title).savefig(path, dpi=DPI)
+    save_png(receptance_figure(ds, title), path)
     return path
 
 
@@ -139,4 +148,4 @@ def warm_up() -> None:
     axes[0].loglog([50.0, 1500.0], [1e-9, 1e-8], label="warm-up")
     axes[0].set_xlabel("frequency (Hz)")
     axes[0].legend()
-    fig.savefig(io.BytesIO(), dpi=DPI, format="png")
+    save_png(fig, io.BytesIO())

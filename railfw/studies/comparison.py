@@ -139,6 +139,8 @@ class ExcitationComparisonStudy(Study):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
+        from railfw.plotting import save_png
+
         f = ds["frequency"].values
         excitations = [str(e) for e in ds["excitation"].values]
         styles = dict(zip(excitations, _LINE_STYLES, strict=False))
@@ -189,6 +191,6 @@ class ExcitationComparisonStudy(Study):
         fig.suptitle(f"{ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} supports ({supports}), "
                      f"d = {ds.attrs.get('spacing'):g} m; {keys}", fontsize=9)
         path = Path(path)
-        fig.savefig(path, dpi=110)
+        save_png(fig, path, dpi=110)
         plt.close(fig)
         return path

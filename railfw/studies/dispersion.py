@@ -362,6 +362,8 @@ class DispersionStudy(Study):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
+        from railfw.plotting import save_png
+
         f = ds["frequency"].values
         k = ds["wavenumber"].values
         decay = ds["decay_rate_per_wave"].values
@@ -396,6 +398,6 @@ class DispersionStudy(Study):
         fig.suptitle(f"{attrs.get('rail_model')} model, {where}, {state}: dispersion (dashed: free-rail cut-ons)",
                      fontsize=9)
         path = Path(path)
-        fig.savefig(path, dpi=110)
+        save_png(fig, path, dpi=110)
         plt.close(fig)
         return path

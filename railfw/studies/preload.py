@@ -238,7 +238,7 @@ class PreloadStudy(Study):
     def plot(ds: xr.Dataset, path: str | Path) -> Path:
         """Deflection (mm) and reaction (kN/m), each beside the linear foundation's (Fig. 4.7, 7.2-7.3),
         and the preloaded pad and ballast stiffnesses (MN/m) per support (Fig. 7.5)."""
-        from railfw.plotting import DPI, new_figure
+        from railfw.plotting import new_figure, save_png
 
         fig, (ax_u, ax_r, ax_p, ax_b) = new_figure(4)
         z = ds["position"].values
@@ -276,5 +276,5 @@ class PreloadStudy(Study):
         loads = ", ".join(f"{f / 1e3:g}" for f in np.atleast_1d(ds.attrs["wheel_loads"]))
         fig.suptitle(f"static preload: wheel loads {loads} kN, {method}", fontsize=9)
         path = Path(path)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
         return path

@@ -393,7 +393,7 @@ class RandomTrackStudy(Study):
     @staticmethod
     def plot(ds: xr.Dataset, path: str | Path) -> Path:
         """Like thesis Figs 5.6-5.11: mean +- std with the uniform track; the plotted sample beside it."""
-        from railfw.plotting import DPI, new_figure
+        from railfw.plotting import new_figure, save_png
 
         vibration = "rail_vibration" in ds
         fig, axes = new_figure(6 if vibration else 4)
@@ -432,7 +432,7 @@ class RandomTrackStudy(Study):
         fig.suptitle(f"{ds.attrs.get('samples')} random tracks, {ds.attrs.get('num_supports')} supports, "
                      f"{ds.attrs.get('excitation')}; {variables}", fontsize=8)
         path = Path(path)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
         return path
 
 

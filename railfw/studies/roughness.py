@@ -177,7 +177,7 @@ class RoughnessResponseStudy(Study):
     @staticmethod
     def plot(ds: xr.Dataset, path: str | Path) -> Path:
         """Receptances alpha_W, alpha_C, alpha_R and their sum (Fig. 6.6); contact force and responses per roughness."""
-        from railfw.plotting import DPI, new_figure
+        from railfw.plotting import new_figure, save_png
 
         fig, (ax_r, ax_f, ax_u) = new_figure(3)
         f = ds["frequency"].values
@@ -200,5 +200,5 @@ class RoughnessResponseStudy(Study):
         fig.suptitle(f"roughness response: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} support, "
                      f"{ds.attrs.get('wheel_model')} wheel, {passive} other wheel(s) on the rail", fontsize=9)
         path = Path(path)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
         return path

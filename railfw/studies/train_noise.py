@@ -381,7 +381,7 @@ class TrainNoiseStudy(Study):
     @staticmethod
     def plot(ds: xr.Dataset, path: str | Path) -> Path:
         """Figs 8.3-8.6 and 8.15: receptance, receptance sum, contact force, velocity sums, band sound power."""
-        from railfw.plotting import DPI, new_figure
+        from railfw.plotting import new_figure, save_png
 
         fig, axes = new_figure(5)
         f = ds["frequency"].values
@@ -415,5 +415,5 @@ class TrainNoiseStudy(Study):
                      f"({ds.attrs.get('excitation')}), track type {ds.attrs.get('track_type')}, "
                      f"{ds.attrs.get('wheel_load', 0) / 1e3:g} kN", fontsize=9)
         path = Path(path)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
         return path
