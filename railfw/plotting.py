@@ -21,8 +21,20 @@ DPI = 100
 PNG_COMPRESS_LEVEL = 1
 
 
+#: minor ticks (and grid lines) per decade of a logarithmic axis: 2 and 5 times the power of ten;
+#: matplotlib's default 2..9 made each tick an object of its own, 0.1 s of a 0.32 s results figure
+LOG_MINOR_SUBS = (2.0, 5.0)
+
+
 def save_png(fig, path, dpi: float = DPI) -> None:
-    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object)."""
+    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object); logarithmic axes
+    get their minor ticks at :data:`LOG_MINOR_SUBS`."""
+    from matplotlib.ticker import LogLocator
+
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() == "log":
+                axis.set_minor_locator(LogLocator(subs=LOG_MINOR_SUBS))
     fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
