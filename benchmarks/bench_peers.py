@@ -262,7 +262,7 @@ def main() -> int:
         for name in names:
             results[name] = _run(name, Path(tmp))
             r = results[name]
-            print(f"{name:24s} {r['seconds']:9.3f} s   peak {r['peak_mib']:7.0f} MiB", flush=True)
+            print(f"{name:28s} {r['seconds']:9.3f} s   peak {r['peak_mib']:7.0f} MiB", flush=True)
 
     def ratio(slow: str, fast: str, target: float | None, what: str, key: str = "point") -> None:
         if slow in results and fast in results:

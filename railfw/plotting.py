@@ -28,13 +28,18 @@ LOG_MINOR_SUBS = (2.0, 5.0)
 
 def save_png(fig, path, dpi: float = DPI) -> None:
     """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object); logarithmic axes
-    get their minor ticks at :data:`LOG_MINOR_SUBS`."""
-    from matplotlib.ticker import LogLocator
+    get their minor ticks at :data:`LOG_MINOR_SUBS`, logarithmic x axes (frequency) plain-number
+    labels at every tick."""
+    from matplotlib.ticker import FuncFormatter, LogLocator
 
+    plain = FuncFormatter(lambda value, _: f"{value:g}")  # 50, 100, 200, 500, 1000 (Hz): no mathtext
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             if axis.get_scale() == "log":
                 axis.set_minor_locator(LogLocator(subs=LOG_MINOR_SUBS))
+        if ax.xaxis.get_scale() == "log":  # the frequency axes: every tick labelled, as plain numbers
+            ax.xaxis.set_major_formatter(plain)
+            ax.xaxis.set_minor_formatter(plain)
     fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
