@@ -20,8 +20,10 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
 - wave against dense solver at N = 201 and 1000 (targets >= 5x and >= 50x);
 - ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x), after a
   whole warm-up run and with the free-rail wave caches of the process and its workers cleared (a
-  session's or a sweep's second study); and n_jobs = 2 in a fresh process (a cold pool, as on the
-  command line, for information); and two n_jobs = 1 processes started together, for information:
+  session's or a sweep's second study); the target ratio from runs alternating n_jobs 2 and 1 in
+  one process (5 each, best of each), the n_jobs = 1 case's own process for information; and
+  n_jobs = 2 in a fresh process (a cold pool, as on the command line, for information); and two
+  n_jobs = 1 processes started together, for information:
   2 x (one alone) / (the slower of the two) is the speed-up the two cores allowed in those minutes
   (on a shared VM from about 1 to 2), against which the n_jobs = 2 ratio is also printed;
 - the command line with 10 frequencies without and with MLflow tracking (an existing embedded
@@ -127,6 +129,30 @@ def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, 
     return seconds, answers
 
 
+def _interleaved(experiment: str, rounds: int = 5) -> tuple[float, dict[str, np.ndarray], dict[str, float]]:
+    """``experiment`` with n_jobs = 2 and n_jobs = 1 alternately in this process (``rounds`` each,
+    wave caches cleared here and in the workers before every run, warm pool): the best of each, so
+    that a VM whose speed changes from one minute to the next slows both alike."""
+    import railfw
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from bench_receptance import clear_caches
+
+    configs = {jobs: railfw.compose([f"+experiment={experiment}", f"n_jobs={jobs}", "progress=false"])
+               for jobs in (2, 1)}
+    clear_caches()  # starts the pool and waits for its workers
+    for cfg in configs.values():
+        railfw.run_study(cfg)
+    best = {jobs: float("inf") for jobs in configs}
+    for _ in range(rounds):
+        for jobs, cfg in configs.items():
+            clear_caches()
+            start = time.perf_counter()
+            ds = railfw.run_study(cfg)
+            best[jobs] = min(best[jobs], time.perf_counter() - start)
+    return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1]}
+
+
 def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     """The wave solver alone, all frequencies in one call (no study chunking, no Dataset)."""
     import railfw
@@ -185,10 +211,10 @@ CASES = {
     "wave solver only N=201": lambda: _solver_only(201),
     "wave solver only N=1000": lambda: _solver_only(1000),
     "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
-    "fig2_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"]),
+    "fig2_12 n_jobs=2": lambda: _interleaved("thesis/fig2_12"),
     "fig2_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
     "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
-    "fig3_12 n_jobs=2": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"]),
+    "fig3_12 n_jobs=2": lambda: _interleaved("thesis/fig3_12"),
     "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
     # two n_jobs=1 processes at once (run by the driver): what the two cores allow at that moment
     "fig2_12 two serial at once": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
@@ -202,11 +228,12 @@ def _child(name: str, out: Path) -> None:
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):
-        seconds, answers = CASES[name]()
+        seconds, answers, *extra = CASES[name]()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux: KiB)
     children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     np.savez(out, **answers)
-    out.with_suffix(".json").write_text(json.dumps({"seconds": seconds, "peak_mib": max(peak, children)}))
+    record = {"seconds": seconds, "peak_mib": max(peak, children), **(extra[0] if extra else {})}
+    out.with_suffix(".json").write_text(json.dumps(record))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -290,12 +317,19 @@ def main() -> int:
     for count in (201, 1000):
         ratio(f"wave N={count}", f"wave solver only N={count}", None, f"study / solver alone, wave N={count}")
     for fig in ("fig2_12", "fig3_12"):
-        ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", 1.8, f"{fig}: n_jobs=1 / n_jobs=2")
+        parallel = results.get(f"{fig} n_jobs=2")
+        if parallel and "serial_seconds" in parallel:  # measured alternately in one process
+            value = parallel["serial_seconds"] / parallel["seconds"]
+            print(f"  {fig + ': n_jobs=1 / n_jobs=2, alternating':44s} {value:8.1f}x (target >= 1.8x, "
+                  f"{'ok' if value >= 1.8 else 'below target'}; {parallel['serial_seconds']:.3f} s / "
+                  f"{parallel['seconds']:.3f} s)")
+        ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", None, f"{fig}: n_jobs=1 / n_jobs=2, separate processes")
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2 cold pool", None, f"{fig}: n_jobs=1 / n_jobs=2, cold pool")
         serial, pair, parallel = (results.get(f"{fig} {k}") for k in ("n_jobs=1", "two serial at once", "n_jobs=2"))
         if serial and pair:  # two processes' work in the time of the slower one
             ceiling = 2 * serial["seconds"] / pair["seconds"]
-            share = serial["seconds"] / parallel["seconds"] / ceiling if parallel else None
+            alone = parallel.get("serial_seconds", serial["seconds"]) if parallel else None
+            share = alone / parallel["seconds"] / ceiling if parallel else None
             reached = f", n_jobs=2 reached {share:.0%} of it" if share else ""
             print(f"  {fig + ': two serial runs at once':44s} {ceiling:8.1f}x (information: what the cores "
                   f"allowed{reached})")
