@@ -419,22 +419,32 @@ class ReceptanceStudy(Study):
         point = response.point
         primary = point[:, 0]
         transfer = response.transfer
-        ds = xr.Dataset(
-            coords={
-                "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
-                "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
-            }
-        )
-        ds["receptance"] = data_array(primary, ("frequency",), outputs[0].units, outputs[0].long_name)
-        ds["transfer_receptance"] = data_array(
-            transfer.T, ("position", "frequency"), outputs[0].units, f"transfer {outputs[0].long_name}"
-        )
+        variables = {  # one Dataset call: each later ``ds[name] = ...`` costs about 0.5 ms of merging
+            "receptance": data_array(primary, ("frequency",), outputs[0].units, outputs[0].long_name),
+            "transfer_receptance": data_array(
+                transfer.T, ("position", "frequency"), outputs[0].units, f"transfer {outputs[0].long_name}"
+            ),
+        }
         groups: dict[str, list[int]] = {}
         for i, out in enumerate(outputs[1:], start=1):
             if out.group is None:
-                ds[out.name] = data_array(point[:, i], ("frequency",), out.units, out.long_name)
+                variables[out.name] = data_array(point[:, i], ("frequency",), out.units, out.long_name)
             else:
                 groups.setdefault(out.group, []).append(i)
+        decay_index = int(np.argmin(np.abs(positions - decay_distance)))
+        variables["decay_rate"] = data_array(
+            level_decay_rate(primary, transfer[:, decay_index], decay_distance),
+            ("frequency",),
+            "dB/m",
+            f"decay rate over {decay_distance:g} m (level drop / distance)",
+        )
+        ds = xr.Dataset(
+            variables,
+            coords={
+                "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
+                "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
+            },
+        )
         for group, idx in groups.items():
             units = [outputs[i].units for i in idx]
             ds[group] = data_array(
@@ -445,13 +455,6 @@ class ReceptanceStudy(Study):
             ).assign_coords(output=[outputs[i].name for i in idx])
             ds.coords["output"].attrs.update(units="1", long_name="response quantity")
             ds.coords["output_units"] = data_array(units, ("output",), "1", "units of each response quantity")
-        decay_index = int(np.argmin(np.abs(positions - decay_distance)))
-        ds["decay_rate"] = data_array(
-            level_decay_rate(primary, transfer[:, decay_index], decay_distance),
-            ("frequency",),
-            "dB/m",
-            f"decay rate over {decay_distance:g} m (level drop / distance)",
-        )
         self._add_sleeper(ds, problem, frequency, response)
         if tdr_x.size:
             self._add_tdr(ds, frequency, positions, transfer, tdr_x)
