@@ -16,7 +16,8 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
 - rolland ``TSBDiscr2L`` (discretely supported Timoshenko beam on pad-sleeper-ballast) at
   N = 201, against railfw's whole receptance study with the free far field (target >= 30x,
   point receptance within 0.01 dB);
-- railfw periodic far field at N = 80, 201, 2000 (cost independent of N within 20 %, >= 100x rolland);
+- railfw periodic far field at N = 80, 201, 2000 (cost independent of N within 20 %, >= 100x rolland;
+  the spread from the three alternating in one process, 7 runs each);
 - wave against dense solver at N = 201 and 1000 (targets >= 5x and >= 50x);
 - ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x), after a
   whole warm-up run and with the free-rail wave caches of the process and its workers cleared (a
@@ -153,6 +154,27 @@ def _interleaved(experiment: str, rounds: int = 5) -> tuple[float, dict[str, np.
     return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1]}
 
 
+def _periodic_over_n(counts: tuple[int, ...] = (80, 201, 2000), rounds: int = 7) -> tuple[
+        float, dict[str, np.ndarray], dict[str, float]]:
+    """The periodic chapter 5 study at each of ``counts`` supports, alternating in this process
+    (``rounds`` each, wave caches cleared): the best of each, for the spread over N, so that a
+    burst of other work slows all of them alike. Returns the largest of them."""
+    import railfw
+    from railfw.solvers.wave import clear_wave_cache
+
+    configs = {n: railfw.compose([*_chapter5(n, "periodic"), "progress=false"]) for n in counts}
+    for cfg in configs.values():
+        railfw.run_study(cfg)
+    best = {n: float("inf") for n in counts}
+    for _ in range(rounds):
+        for n, cfg in configs.items():
+            clear_wave_cache()
+            start = time.perf_counter()
+            ds = railfw.run_study(cfg)
+            best[n] = min(best[n], time.perf_counter() - start)
+    return max(best.values()), {"point": ds["receptance"].values}, {f"seconds_n{n}": v for n, v in best.items()}
+
+
 def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     """The wave solver alone, all frequencies in one call (no study chunking, no Dataset)."""
     import railfw
@@ -204,6 +226,7 @@ CASES = {
     "railfw periodic N=80": lambda: _study(_chapter5(80, "periodic"), SHORT),
     "railfw periodic N=201": lambda: _study(_chapter5(201, "periodic"), SHORT),
     "railfw periodic N=2000": lambda: _study(_chapter5(2000, "periodic"), SHORT),
+    "railfw periodic over N": _periodic_over_n,
     "wave N=201": lambda: _study(_chapter5(201, "free", "wave"), SHORT),
     "dense N=201": lambda: _study(_chapter5(201, "free", "dense"), SHORT),
     "wave N=1000": lambda: _study(_chapter5(1000, "free", "wave"), SHORT),
@@ -305,11 +328,17 @@ def main() -> int:
     ratio("rolland N=201", "railfw free N=201", 30, "rolland / railfw study, free, N=201")
     for count in (80, 201, 2000):
         ratio("rolland N=201", f"railfw periodic N={count}", 100, f"rolland / railfw periodic N={count}")
-    periodic = [results[k]["seconds"] for k in results if k.startswith("railfw periodic")]
+    periodic = [results[k]["seconds"] for k in results if k.startswith("railfw periodic N=")]
     if len(periodic) > 1:
         spread = max(periodic) / min(periodic) - 1
-        print(f"  {'periodic cost spread over N':44s} {100 * spread:7.0f} % (target <= 20 %)  "
+        print(f"  {'periodic cost spread over N, separate processes':44s} {100 * spread:7.0f} % (information)  "
               f"{_compare(results, 'railfw periodic N=80', 'railfw periodic N=2000')}")
+    if "railfw periodic over N" in results:  # the target figure: the three alternating in one process
+        alternating = {k: v for k, v in results["railfw periodic over N"].items() if k.startswith("seconds_n")}
+        spread = max(alternating.values()) / min(alternating.values()) - 1
+        times = " / ".join(f"{v:.3f}" for v in alternating.values())
+        print(f"  {'periodic cost spread over N, alternating':44s} {100 * spread:7.0f} % (target <= 20 %, "
+              f"{'ok' if spread <= 0.2 else 'above target'}; N = 80 / 201 / 2000: {times} s)")
     for count, target in ((201, 5), (1000, 50)):
         ratio(f"dense N={count}", f"wave N={count}", target, f"dense / wave N={count}")
         if f"dense N={count}" in results and f"wave N={count}" in results:
