@@ -53,6 +53,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -130,6 +131,23 @@ def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, 
     return seconds, answers
 
 
+def _alternating(configs: dict, rounds: int, clear: Callable[[], object]) -> tuple[dict, object]:
+    """One warm-up run of each config, then ``rounds`` rounds running each once (``clear`` before
+    every run): the best time per key, and the last run's Dataset."""
+    import railfw
+
+    for cfg in configs.values():
+        railfw.run_study(cfg)
+    best, ds = {key: float("inf") for key in configs}, None
+    for _ in range(rounds):
+        for key, cfg in configs.items():
+            clear()
+            start = time.perf_counter()
+            ds = railfw.run_study(cfg)
+            best[key] = min(best[key], time.perf_counter() - start)
+    return best, ds
+
+
 def _interleaved(experiment: str, rounds: int = 5) -> tuple[float, dict[str, np.ndarray], dict[str, float]]:
     """``experiment`` with n_jobs = 2 and n_jobs = 1 alternately in this process (``rounds`` each,
     wave caches cleared here and in the workers before every run, warm pool): the best of each, so
@@ -142,15 +160,7 @@ def _interleaved(experiment: str, rounds: int = 5) -> tuple[float, dict[str, np.
     configs = {jobs: railfw.compose([f"+experiment={experiment}", f"n_jobs={jobs}", "progress=false"])
                for jobs in (2, 1)}
     clear_caches()  # starts the pool and waits for its workers
-    for cfg in configs.values():
-        railfw.run_study(cfg)
-    best = {jobs: float("inf") for jobs in configs}
-    for _ in range(rounds):
-        for jobs, cfg in configs.items():
-            clear_caches()
-            start = time.perf_counter()
-            ds = railfw.run_study(cfg)
-            best[jobs] = min(best[jobs], time.perf_counter() - start)
+    best, ds = _alternating(configs, rounds, clear_caches)
     return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1]}
 
 
@@ -163,15 +173,7 @@ def _periodic_over_n(counts: tuple[int, ...] = (80, 201, 2000), rounds: int = 7)
     from railfw.solvers.wave import clear_wave_cache
 
     configs = {n: railfw.compose([*_chapter5(n, "periodic"), "progress=false"]) for n in counts}
-    for cfg in configs.values():
-        railfw.run_study(cfg)
-    best = {n: float("inf") for n in counts}
-    for _ in range(rounds):
-        for n, cfg in configs.items():
-            clear_wave_cache()
-            start = time.perf_counter()
-            ds = railfw.run_study(cfg)
-            best[n] = min(best[n], time.perf_counter() - start)
+    best, ds = _alternating(configs, rounds, clear_wave_cache)
     return max(best.values()), {"point": ds["receptance"].values}, {f"seconds_n{n}": v for n, v in best.items()}
 
 

@@ -47,7 +47,7 @@ from numpy.typing import NDArray
 from railfw import allocator
 
 __all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool",
-           "MEMORY_BUDGET"]
+           "computing", "MEMORY_BUDGET", "UFUNC_BUFFER"]
 
 T = TypeVar("T")
 
@@ -180,7 +180,7 @@ def computing() -> Iterator[None]:
         np.setbufsize(previous)
 
 
-def _run_single_threaded(func: Callable[[NDArray], T], chunk: NDArray) -> T:
+def _compute_chunk(func: Callable[[NDArray], T], chunk: NDArray) -> T:
     with computing():
         return func(chunk)
 
@@ -276,7 +276,7 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
         if i is None:
             return
         try:
-            future = executor.submit(_run_single_threaded, func, np.asarray(values[chunks[i]]))
+            future = executor.submit(_compute_chunk, func, np.asarray(values[chunks[i]]))
         except BaseException as exc:  # a broken pool: this process raises it
             broken.append(exc)
             stopped.set()
@@ -304,7 +304,7 @@ def _map_over_workers(func: Callable[[NDArray], T], values: NDArray, chunks: lis
                 tracker.update(chunks[i].stop - chunks[i].start)
 
     def local(i: int) -> None:
-        results[i] = _run_single_threaded(func, values[chunks[i]])
+        results[i] = _compute_chunk(func, values[chunks[i]])
         tracker.update(chunks[i].stop - chunks[i].start)
 
     try:

@@ -49,10 +49,11 @@ waves are mirror images of each other, the two inward sweeps are the same arithm
 one is computed (docs/theory/rail_models.md, "Mirror-image waves"; bitwise the same result).
 At z = 0 the excitation gives (I - rho sigma) a^R = (rho P_L - P_R) f,
 a^L = sigma a^R + P_L f (rho, sigma: left and right half), and the stored sweep quantities give,
-outwards, every port displacement and the wave amplitudes of every span, from which the field follows anywhere. Each node costs an m x m
-solve and a few n x n products: O(N (n^3 + m^3)) per frequency against O((N p)^3) for the dense
-solve. This is the Riccati (Redheffer star-product) form of the transfer-matrix method, stable for
-any N because only the bounded reflection matrices are propagated.
+outwards, every port displacement and the wave amplitudes of every span, from which the field
+follows anywhere. Each node costs an m x m solve and a few n x n products: O(N (n^3 + m^3)) per
+frequency against O((N p)^3) for the dense solve. This is the Riccati (Redheffer star-product)
+form of the transfer-matrix method, stable for any N because only the bounded reflection matrices
+are propagated.
 
 Far field
 ---------
@@ -406,9 +407,9 @@ class WaveScatteringSolver(TrackSolver):
         rows = chain.row[[0, -1]]  # the outermost nodes: supports whose values the far field continues
         tail_gains = (gains[0][rows, sides], gains[1][rows, sides])
         marched = march_tails(waves, tables.sweeps[0], tail_gains, rho, leaving, chain.far_spacing, beyond)
-        for side, values in enumerate(marched):
+        for cells, values in zip(beyond, marched, strict=True):
             if values is not None:
-                out[beyond[side] > 0] = values[beyond[side][beyond[side] > 0] - 1, :p]
+                out[cells > 0] = values[cells[cells > 0] - 1, :p]
         return out
 
     def bytes_per_frequency(self, problem: TrackProblem, num_positions: int, positions: NDArray | None = None) -> float:
@@ -525,11 +526,12 @@ def _field(
         if i == shared and rho.shape[0] == 1:
             rho = np.concatenate([rho, rho])  # the halves part here
         swept = sides[1:] if i < shared else sides
+        views = slice(1, None) if i < shared else slice(None)  # the same sides, without copying
         if keep[i]:
             reflections[i] = np.broadcast_to(rho, (2, *rho.shape[1:]))
         step_gains = (backward_gain[rows[i, swept], swept], forward_gain[rows[i, swept], swept])
         step_shapes = tables.shapes(rows[i], sides)
-        displacement, rho = _cross((step_shapes[0][swept], step_shapes[1][swept]), step_gains, rho)
+        displacement, rho = _cross((step_shapes[0][views], step_shapes[1][views]), step_gains, rho)
         displacements.append(displacement)
         forward, backward = factors[swept, gaps[i, swept]], factors[1 - swept, gaps[i, swept]]
         rho = forward[:, :, None, :] * rho * backward[:, None, :, :]
