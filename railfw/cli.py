@@ -378,6 +378,25 @@ def console_main() -> None:
     os._exit(status)
 
 
+#: optional modules pandas imports when installed that a run never uses: pyarrow (about 0.05-0.1 s
+#: of the main process's imports, before the study can start)
+UNUSED_AT_IMPORT = ("pyarrow",)
+
+
+def _import_results() -> None:
+    """Import :mod:`railfw.results` (xarray, pandas) as if :data:`UNUSED_AT_IMPORT` were not
+    installed; afterwards they import normally (MLflow, a plugin), pandas just does not use them."""
+    hidden = [name for name in UNUSED_AT_IMPORT if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # type: ignore[assignment] - an import of it raises ImportError
+    try:
+        import railfw.results  # noqa: F401
+    finally:
+        for name in hidden:
+            if sys.modules.get(name, False) is None:
+                del sys.modules[name]
+
+
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
     from railfw import reaper
@@ -392,7 +411,7 @@ def main() -> None:
         from railfw.plot_worker import PlotWorker
 
         _PLOTTER = PlotWorker.start()  # loads xarray and matplotlib on the other core meanwhile
-        import railfw.results  # noqa: F401 - xarray and pandas (MLflow needs pandas): before the next fork
+        _import_results()  # xarray and pandas (MLflow needs pandas): before the next fork
 
         if not _tracking_off(sys.argv[1:]):  # forked second: it closes the plot worker's pipe ends it inherits
             from railfw.tracking_worker import TrackingWorker

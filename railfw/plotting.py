@@ -26,20 +26,55 @@ PNG_COMPRESS_LEVEL = 1
 LOG_MINOR_SUBS = (2.0, 5.0)
 
 
-def save_png(fig, path, dpi: float = DPI) -> None:
-    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object); logarithmic axes
-    get their minor ticks at :data:`LOG_MINOR_SUBS`, logarithmic x axes (frequency) plain-number
-    labels at every tick."""
-    from matplotlib.ticker import FuncFormatter, LogLocator
+#: a logarithmic y axis within these limits is labelled in plain numbers (decay rates in dB/m:
+#: 0.5, 1, 2, 5, 10); outside them (receptances in m/N) in powers of ten
+PLAIN_LOG_RANGE = (1e-2, 1e5)
 
-    plain = FuncFormatter(lambda value, _: f"{value:g}")  # 50, 100, 200, 500, 1000 (Hz): no mathtext
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
+
+
+def _plain_number(value: float, _position: object = None) -> str:
+    return f"{value:g}"
+
+
+def _power_of_ten(value: float, _position: object = None) -> str:
+    """``10⁻⁹`` for 1e-9, ``2×10⁻⁹`` for 2e-9: Unicode superscripts, which the tick text draws
+    directly, where matplotlib's default label is mathtext (parsed and laid out per label, about
+    a sixth of a results figure's drawing time)."""
+    if not np.isfinite(value) or value <= 0:
+        return ""
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0**exponent
+    power = "10" + str(exponent).translate(_SUPERSCRIPT)
+    return power if abs(mantissa - 1) < 1e-6 else f"{mantissa:.3g}\u00d7{power}"
+
+
+def _label_log_axes(ax) -> None:
+    """Minor ticks at :data:`LOG_MINOR_SUBS` on the logarithmic axes of ``ax``; x (frequency):
+    every tick labelled as a plain number (50, 100, 200, 500 Hz); y: plain numbers at every tick
+    within :data:`PLAIN_LOG_RANGE`, else powers of ten (minor ticks labelled too when the axis
+    spans under a decade)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    plain, powers = FuncFormatter(_plain_number), FuncFormatter(_power_of_ten)
+    for axis, limits in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
+        if axis.get_scale() != "log":
+            continue
+        axis.set_minor_locator(LogLocator(subs=LOG_MINOR_SUBS))
+        low, high = sorted(limits())
+        if axis is ax.xaxis or (PLAIN_LOG_RANGE[0] <= low and high <= PLAIN_LOG_RANGE[1]):
+            axis.set_major_formatter(plain)
+            axis.set_minor_formatter(plain)
+        else:
+            axis.set_major_formatter(powers)
+            axis.set_minor_formatter(powers if 0 < low and high / low < 10 else NullFormatter())
+
+
+def save_png(fig, path, dpi: float = DPI) -> None:
+    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object), its logarithmic
+    axes labelled as :func:`_label_log_axes` says."""
     for ax in fig.axes:
-        for axis in (ax.xaxis, ax.yaxis):
-            if axis.get_scale() == "log":
-                axis.set_minor_locator(LogLocator(subs=LOG_MINOR_SUBS))
-        if ax.xaxis.get_scale() == "log":  # the frequency axes: every tick labelled, as plain numbers
-            ax.xaxis.set_major_formatter(plain)
-            ax.xaxis.set_minor_formatter(plain)
+        _label_log_axes(ax)
     fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 

@@ -135,7 +135,13 @@ def _run_then_pid(task: Callable[[], Any]) -> int:
 
 
 def _inside_worker() -> bool:
-    """True inside a joblib/loky worker process (e.g. a job of Hydra's joblib launcher)."""
+    """True inside a joblib/loky worker process (e.g. a job of Hydra's joblib launcher).
+
+    A worker has imported joblib to run its task: where joblib is not imported this is no worker,
+    and the import of loky's executor (a few hundredths of a second of a short run) is not paid.
+    """
+    if "joblib" not in sys.modules:
+        return False
     try:
         from joblib.externals.loky.process_executor import _CURRENT_DEPTH
     except ImportError:  # private name moved: fall back to "not the main process"

@@ -318,3 +318,19 @@ def test_sweep_with_a_bad_key_opens_no_sweep_run(tmp_path, runs_dir):
     [line] = proc.stderr.splitlines()
     assert line.startswith("railfw: error: track.pad.stifness=") and "did you mean track.pad.stiffness?" in line
     assert not runs_dir.exists() or not any(runs_dir.rglob("mlflow.db"))
+
+
+def test_results_are_imported_without_pyarrow_which_stays_importable():
+    code = (
+        "import importlib.util, sys\n"
+        "from railfw.cli import _import_results\n"
+        "_import_results()\n"
+        "assert 'xarray' in sys.modules and 'pandas' in sys.modules\n"
+        "assert 'pyarrow' not in sys.modules, 'pandas imported pyarrow'\n"
+        "if importlib.util.find_spec('pyarrow') is not None:\n"
+        "    import pyarrow\n"
+        "    assert pyarrow.__version__\n"
+        "print('ok')\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=120)
+    assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-2000:]

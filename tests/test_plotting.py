@@ -54,3 +54,20 @@ def test_png_has_every_panel_drawn(ds, tmp_path):
         blank[name] = blank[name] * np.nan
     empty = _ink(plot_result(blank, tmp_path / "empty.png"))
     assert (ink > 1.25 * empty).all(), (ink, empty)  # the curves themselves are there, not just the axes
+
+
+def test_log_axes_are_labelled_without_mathtext(ds, tmp_path):
+    from railfw.plotting import _power_of_ten, save_png
+
+    assert [_power_of_ten(v) for v in (1e-9, 2e-9, 5e-10, 1.0, 1e3)] == ["10⁻⁹", "2×10⁻⁹", "5×10⁻¹⁰", "10⁰", "10³"]
+    assert _power_of_ten(0.0) == _power_of_ten(float("nan")) == ""
+    fig = receptance_figure(ds)
+    save_png(fig, tmp_path / "result.png")
+    ax_mag, _, ax_decay = fig.axes
+    receptance_labels = [t.get_text() for t in ax_mag.get_yticklabels() if t.get_text()]
+    assert receptance_labels and all(label.startswith("10") for label in receptance_labels), receptance_labels
+    assert not any("$" in t.get_text() for ax in fig.axes for t in ax.get_yticklabels() + ax.get_xticklabels())
+    decay_labels = {t.get_text() for t in ax_decay.get_yticklabels(minor=True) + ax_decay.get_yticklabels()}
+    assert {"1", "2", "5"} <= decay_labels, decay_labels  # dB/m as plain numbers
+    frequency_labels = {t.get_text() for t in ax_decay.get_xticklabels(minor=True) + ax_decay.get_xticklabels()}
+    assert {"100", "200", "500"} <= frequency_labels, frequency_labels
