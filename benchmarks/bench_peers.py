@@ -148,7 +148,7 @@ def _alternating(configs: dict, rounds: int, clear: Callable[[], object]) -> tup
     return best, ds
 
 
-def _interleaved(experiment: str, rounds: int = 5) -> tuple[float, dict[str, np.ndarray], dict[str, float]]:
+def _interleaved(experiment: str, rounds: int = 9) -> tuple[float, dict[str, np.ndarray], dict[str, float]]:
     """``experiment`` with n_jobs = 2 and n_jobs = 1 alternately in this process (``rounds`` each,
     wave caches cleared here and in the workers before every run, warm pool): the best of each, so
     that a VM whose speed changes from one minute to the next slows both alike."""
@@ -207,7 +207,7 @@ def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1)
     return [f"track.num_supports={count}", f"solver.far_field={far_field}", f"solver.name={solver}", f"n_jobs={n_jobs}"]
 
 
-def _cli(tracking: bool, repeat: int = 3) -> tuple[float, dict[str, np.ndarray]]:
+def _cli(tracking: bool, repeat: int = 5) -> tuple[float, dict[str, np.ndarray]]:
     """Best of ``repeat`` command lines after one warm-up run (which creates the embedded store)."""
     args = [sys.executable, "-m", "railfw", "frequency.num=10", "study.tdr=false",
             f"tracking.enabled={'true' if tracking else 'false'}"]
