@@ -10,6 +10,7 @@ wall clock from start to exit. Prints the best, the worst and the median of ``--
 case, the CPU time of the process and its helpers (median; less sensitive to other work than
 the wall time), and the load average before and after (other work inflates every number).
 ``--root`` runs another checkout of railfw (e.g. an export of an older commit) for a baseline.
+The checkout's bytecode is written first (:func:`compile_checkout`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("fresh store", "existing store", "untracked")
+
+
+def compile_checkout(root: Path) -> None:
+    """Write the bytecode of ``root``'s railfw and plugin, as a user's first command does, also
+    where ``PYTHONDONTWRITEBYTECODE`` is set (then every command would compile them again,
+    0.15-0.3 s: docs/operations.md, "Start-up time of the CLI")."""
+    import compileall
+
+    for folder in (root / "railfw", root / "plugins" / "railfw-euler-bernoulli" / "src"):
+        if folder.is_dir():
+            compileall.compile_dir(folder, quiet=1)
 
 
 def _run(root: Path, args: list[str], runs_dir: Path, cwd: Path) -> tuple[float, float]:
@@ -58,6 +70,7 @@ def main() -> None:
         work = Path(scratch)
         existing = work / "existing"
         load_before = os.getloadavg()
+        compile_checkout(root)
         _run(root, opts.args, existing, work)  # warm-up: creates the existing store, fills the OS file cache
         for round_ in range(opts.repeat):
             fresh = work / f"fresh{round_}"

@@ -208,7 +208,12 @@ def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1)
 
 
 def _cli(tracking: bool, repeat: int = 5) -> tuple[float, dict[str, np.ndarray]]:
-    """Best of ``repeat`` command lines after one warm-up run (which creates the embedded store)."""
+    """Best of ``repeat`` command lines after one warm-up run (which creates the embedded store),
+    railfw's bytecode written first (``bench_cli.compile_checkout``)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from bench_cli import compile_checkout
+
+    compile_checkout(ROOT)
     args = [sys.executable, "-m", "railfw", "frequency.num=10", "study.tdr=false",
             f"tracking.enabled={'true' if tracking else 'false'}"]
     times = []
