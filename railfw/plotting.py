@@ -68,6 +68,15 @@ def _label_log_axes(ax) -> None:
         else:
             axis.set_major_formatter(powers)
             axis.set_minor_formatter(powers if 0 < low and high / low < 10 else NullFormatter())
+        _align_minor_labels(axis, "x" if axis is ax.xaxis else "y")
+
+
+def _align_minor_labels(axis, name: str) -> None:
+    """Minor tick labels as far from the axis as the major ones (their ticks are shorter)."""
+    from matplotlib import rcParams
+
+    offset = rcParams[f"{name}tick.major.size"] - rcParams[f"{name}tick.minor.size"]
+    axis.set_tick_params(which="minor", pad=rcParams[f"{name}tick.minor.pad"] + offset)
 
 
 def save_png(fig, path, dpi: float = DPI) -> None:

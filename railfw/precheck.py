@@ -9,12 +9,12 @@ errors into :class:`~railfw.errors.ConfigError` naming the key, with the closest
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Sequence
 from typing import Any
 
 from railfw.errors import ConfigError
+from railfw.suggest import closest_key
 
 __all__ = ["check_composition", "composition_error", "first_job_overrides"]
 
@@ -81,6 +81,9 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> ConfigError:
     if unknown:
         key = unknown.group(1)
         value = next((o.split("=", 1)[1] for o in overrides if o.split("=", 1)[0] == key), None)
+        refused = None if value is None else _refusal_if_added(key, value, overrides)
+        if refused is not None:  # "+key=" would be refused too: say why, not how to add it
+            return refused
         hint = _closest_key(key)
         return ConfigError(key, value, f"unknown key{hint} (to add a key that no preset has, use +{key}=...)")
     missing = re.search(r"In '[^']*': Could not find '([^']+)'|Could not find '([^']+)'", text)
@@ -91,6 +94,27 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> ConfigError:
         listing = f"; available: {', '.join(available)}" if available else ""
         return ConfigError(group or option, choice, f"no such config option{listing}")
     return ConfigError("overrides", " ".join(overrides), f"cannot be composed: {_first_line(exc)}")
+
+
+def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigError | None:
+    """The refusal of ``key`` by :func:`railfw.validation.validate` had it been added with
+    ``+key=value`` (it is read by no builder of its node), or None if that would pass."""
+    import logging
+
+    from railfw import validation
+    from railfw.api import compose, resolved_config
+
+    added = [o for o in overrides if o.split("=", 1)[0] != key] + [f"+{key}={value}"]
+    logging.disable(logging.WARNING)  # only the refusal is wanted here, not a second run's warnings
+    try:
+        validation.validate(resolved_config(compose(added)))
+    except ConfigError as exc:
+        return exc if exc.key == key else None
+    except Exception:  # noqa: BLE001 - anything else: the plain "unknown key" message
+        return None
+    finally:
+        logging.disable(logging.NOTSET)
+    return None
 
 
 def _closest_key(key: str) -> str:
@@ -108,7 +132,5 @@ def _closest_key(key: str) -> str:
 
     plain = OmegaConf.to_container(compose([]), resolve=False)
     plain.pop("hydra", None)
-    parent = key.rpartition(".")[0]
-    candidates = [k for k in keys(plain) if k.rpartition(".")[0] == parent] or keys(plain)
-    match = difflib.get_close_matches(key, candidates, n=1, cutoff=0.6)
-    return f"; did you mean {match[0]}?" if match else ""
+    match = closest_key(key, keys(plain))
+    return f"; did you mean {match}?" if match else ""

@@ -8,7 +8,6 @@ and lines starting with ``#`` are skipped.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -18,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw.errors import ConfigError
+from railfw.suggest import closest_name
 
 __all__ = ["check_keys", "number_list", "read_csv", "strictly_increasing", "finite_number"]
 
@@ -31,8 +31,8 @@ def check_keys(params: Mapping[str, Any], allowed: Iterable[str], prefix: str, m
     allowed = set(allowed) | ({"model"} if model else set())
     for key in params:
         if key not in allowed:
-            close = difflib.get_close_matches(str(key), sorted(allowed), n=1, cutoff=0.6)
-            hint = f"did you mean {_full(close[0], prefix)}?" if close else f"valid keys: {', '.join(sorted(allowed))}"
+            close = closest_name(str(key), allowed)
+            hint = f"did you mean {_full(close, prefix)}?" if close else f"valid keys: {', '.join(sorted(allowed))}"
             raise ConfigError(_full(str(key), prefix), params[key], f"unknown key; {hint}")
 
 

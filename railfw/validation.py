@@ -13,7 +13,6 @@ below its node (a debug line says so). An unknown key is refused with the closes
 
 from __future__ import annotations
 
-import difflib
 import logging
 from collections.abc import Iterable, Mapping
 from typing import Any, Literal
@@ -21,6 +20,7 @@ from typing import Any, Literal
 from railfw import params as p
 from railfw import registry
 from railfw.errors import ConfigError
+from railfw.suggest import closest_key
 from railfw.frequency import FREQUENCY_KEYS
 from railfw.track import TRACK_KEYS, check_not_random
 from railfw.vehicle import vehicle_keys
@@ -58,12 +58,12 @@ _NODE_HINTS = {
 
 def _unknown(full: str, value: Any, node_keys: Iterable[str], all_keys: Iterable[str], reader: str) -> ConfigError:
     """The error for an unknown key, with the closest valid key of its node (else of any node)."""
-    node_keys, all_keys = list(node_keys), list(all_keys)
-    head, _, rel = full.partition(".")
-    relative = {key.partition(".")[2] if rel else key: key for key in node_keys}
-    close = [relative[c] for c in difflib.get_close_matches(rel or head, list(relative), n=1, cutoff=0.6)]
-    close = close or difflib.get_close_matches(full, all_keys, n=1, cutoff=0.8)
-    hint = f"did you mean {close[0]}?" if close else f"valid keys here: {', '.join(sorted(node_keys)) or 'none'}"
+    node_keys = list(node_keys)
+    close = closest_key(full, node_keys, all_keys)
+    parent = full.rpartition(".")[0]
+    siblings = [k for k in node_keys if k.rpartition(".")[0] == parent]
+    here = sorted(siblings) or sorted(node_keys)  # the keys beside it, else those of its node
+    hint = f"did you mean {close}?" if close else f"valid keys here: {', '.join(here) or 'none'}"
     return ConfigError(full, value, f"unknown key, read by no {reader}; {hint} (a typo would otherwise be ignored)")
 
 

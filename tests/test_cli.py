@@ -100,8 +100,17 @@ def test_bad_input_is_refused_before_tracking_and_keeps_earlier_results(tmp_path
     ("rail.E=${rail.E}", "railfw: error: rail.E='${rail.E}': cannot be resolved: Recursive interpolation detected"),
     ("+experiment=../../x", "railfw: error: experiment='../../x': refused"),
     # Hydra's own composition errors (raised inside hydra.main) are checked before it runs
-    ("track.pad.stifness=1e8", "railfw: error: track.pad.stifness='100000000.0': unknown key; "
-                               "did you mean track.pad.stiffness?"),
+    ("track.pad.stifness=1e8", "railfw: error: track.pad.stifness=100000000.0: unknown key, read by no track "
+                               "builder or support law 'pad_sleeper_ballast'; did you mean track.pad.stiffness?"),
+    # a key that adding with "+" would not make valid: why it is refused, and no "use +key" advice
+    ("track.support_spacing=600", "railfw: error: track.support_spacing=600: unknown key, read by no track builder "
+                                  "or support law 'pad_sleeper_ballast'; did you mean track.spacing? (a typo"),
+    ("rail.name=nosuchrail", "railfw: error: rail.name='nosuchrail': unknown key, read by no rail model 'timoshenko'; "
+                             "did you mean rail.model?"),
+    # a key the track builder reads that no preset has: how to add it
+    ("track.preload.pad_table.loads=[1e3,2e3]", "railfw: error: track.preload.pad_table.loads='[1000.0,2000.0]': "
+                                                "unknown key (to add a key that no preset has, use "
+                                                "+track.preload.pad_table.loads=...)"),
     ("rail=nonexistent", "railfw: error: rail='nonexistent': no such config option; available: ch4_timoshenko"),
     ("+experiment=thesis/nope", "railfw: error: experiment='thesis/nope': no such config option"),
 ])
