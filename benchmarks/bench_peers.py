@@ -22,13 +22,14 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
 - ``+experiment=thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 1 and 2 (target >= 1.8x), after a
   whole warm-up run and with the free-rail wave caches of the process and its workers cleared (a
   session's or a sweep's second study); the target ratio from runs alternating n_jobs 2 and 1 in
-  one process (5 each, best of each), the n_jobs = 1 case's own process for information; and
-  n_jobs = 2 in a fresh process (a cold pool, as on the command line, for information); and two
+  one process (9 each, best of each), the n_jobs = 1 case's own process for information; and
+  n_jobs = 2 in a fresh process (a cold pool, as on the command line) against n_jobs = 1 measured
+  alike (the first full-size run of a process after a short one), for information; and two
   n_jobs = 1 processes started together, for information:
   2 x (one alone) / (the slower of the two) is the speed-up the two cores allowed in those minutes
   (on a shared VM from about 1 to 2), against which the n_jobs = 2 ratio is also printed;
 - the command line with 10 frequencies without and with MLflow tracking (an existing embedded
-  store; <= 1.5 s, <= 3 s), best of 3 after a warm-up run (benchmarks/bench_cli.py: more cases);
+  store; <= 1.5 s, <= 3 s), best of 5 after a warm-up run (benchmarks/bench_cli.py: more cases);
 - for information: the wave solver alone (one call, all frequencies) against the study at N = 201
   and 1000 (the study's frequency chunking and Dataset assembly).
 
@@ -97,11 +98,14 @@ def _rolland(count: int) -> tuple[float, dict[str, np.ndarray]]:
     return time.perf_counter() - start, {"point": receptance}
 
 
-def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, dict[str, np.ndarray]]:
+def _study(overrides: list[str], warm: list[str] | None = None, once: bool = False) -> tuple[
+        float, dict[str, np.ndarray]]:
     """Best of :data:`REPEATS` timed runs of one whole study (more for short ones, up to
     :data:`MORE_REPEATS` within :data:`REPEAT_SECONDS`: a busy VM's noise is tens of ms), each with
     the free-rail wave caches cleared (here, and in the pool's workers for n_jobs > 1), after a
-    warm-up run with ``warm`` overrides (None: the study itself, so a parallel run's pool is warm)."""
+    warm-up run with ``warm`` overrides (None: the study itself, so a parallel run's pool is warm).
+    One timed run only with ``once``, and for a parallel run after a ``warm`` run (a cold pool is
+    cold only once): the first full-size run of the process."""
     import railfw
     from railfw.solvers.wave import clear_wave_cache
 
@@ -109,7 +113,7 @@ def _study(overrides: list[str], warm: list[str] | None = None) -> tuple[float, 
     parallel = "n_jobs=1" not in overrides
     cfg = railfw.compose([*overrides, "progress=false"])
     best, ds, spent, runs = float("inf"), None, 0.0, 0
-    cold = warm is not None and parallel  # a cold pool is cold only once
+    cold = once or (warm is not None and parallel)  # a cold pool is cold only once
     while runs < (1 if cold else REPEATS) or (not cold and runs < MORE_REPEATS and spent < REPEAT_SECONDS):
         runs += 1
         if parallel and warm is None:
@@ -243,9 +247,13 @@ CASES = {
     "fig2_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
     "fig2_12 n_jobs=2": lambda: _interleaved("thesis/fig2_12"),
     "fig2_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=2"], ["frequency.num=4"]),
+    "fig2_12 n_jobs=1 first run": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"], ["frequency.num=4"],
+                                                 once=True),
     "fig3_12 n_jobs=1": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
     "fig3_12 n_jobs=2": lambda: _interleaved("thesis/fig3_12"),
     "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
+    "fig3_12 n_jobs=1 first run": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"],
+                                                 once=True),
     # two n_jobs=1 processes at once (run by the driver): what the two cores allow at that moment
     "fig2_12 two serial at once": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
     "fig3_12 two serial at once": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
@@ -360,7 +368,8 @@ def main() -> int:
                   f"{'ok' if value >= 1.8 else 'below target'}; {parallel['serial_seconds']:.3f} s / "
                   f"{parallel['seconds']:.3f} s)")
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", None, f"{fig}: n_jobs=1 / n_jobs=2, separate processes")
-        ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2 cold pool", None, f"{fig}: n_jobs=1 / n_jobs=2, cold pool")
+        ratio(f"{fig} n_jobs=1 first run", f"{fig} n_jobs=2 cold pool", None,
+              f"{fig}: n_jobs=1 / n_jobs=2, first runs, cold pool")
         serial, pair, parallel = (results.get(f"{fig} {k}") for k in ("n_jobs=1", "two serial at once", "n_jobs=2"))
         if serial and pair:  # two processes' work in the time of the slower one
             ceiling = 2 * serial["seconds"] / pair["seconds"]
