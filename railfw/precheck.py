@@ -105,7 +105,8 @@ def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigE
     from railfw.api import compose, resolved_config
 
     added = [o for o in overrides if o.split("=", 1)[0] != key] + [f"+{key}={value}"]
-    logging.disable(logging.WARNING)  # only the refusal is wanted here, not a second run's warnings
+    previous = logging.root.manager.disable
+    logging.disable(max(previous, logging.WARNING))  # only the refusal is wanted, not a second run's warnings
     try:
         validation.validate(resolved_config(compose(added)))
     except ConfigError as exc:
@@ -113,7 +114,7 @@ def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigE
     except Exception:  # noqa: BLE001 - anything else: the plain "unknown key" message
         return None
     finally:
-        logging.disable(logging.NOTSET)
+        logging.disable(previous)
     return None
 
 
