@@ -60,6 +60,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))  # bench_receptance, bench_cli
 SPACING = 0.6
 FREQUENCY = np.linspace(50.0, 1500.0, 1451)
 ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
@@ -117,7 +118,6 @@ def _study(overrides: list[str], warm: list[str] | None = None, once: bool = Fal
     while runs < (1 if cold else REPEATS) or (not cold and runs < MORE_REPEATS and spent < REPEAT_SECONDS):
         runs += 1
         if parallel and warm is None:
-            sys.path.insert(0, str(ROOT / "benchmarks"))
             from bench_receptance import clear_caches
 
             clear_caches()
@@ -158,7 +158,6 @@ def _interleaved(experiment: str, rounds: int = 9) -> tuple[float, dict[str, np.
     that a VM whose speed changes from one minute to the next slows both alike."""
     import railfw
 
-    sys.path.insert(0, str(ROOT / "benchmarks"))
     from bench_receptance import clear_caches
 
     configs = {jobs: railfw.compose([f"+experiment={experiment}", f"n_jobs={jobs}", "progress=false"])
@@ -214,7 +213,6 @@ def _chapter5(count: int, far_field: str, solver: str = "auto", n_jobs: int = 1)
 def _cli(tracking: bool, repeat: int = 5) -> tuple[float, dict[str, np.ndarray]]:
     """Best of ``repeat`` command lines after one warm-up run (which creates the embedded store),
     railfw's bytecode written first (``bench_cli.compile_checkout``)."""
-    sys.path.insert(0, str(ROOT / "benchmarks"))
     from bench_cli import compile_checkout
 
     compile_checkout(ROOT)

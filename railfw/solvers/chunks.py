@@ -21,7 +21,7 @@ def solve_chunk(
     if supports is None:
         return solver.solve(2 * np.pi * frequency, problem, positions)
     # only the port displacements asked for are computed (where the solver can) and travel back
-    return solver.solve_ports(2 * np.pi * frequency, problem, positions, np.asarray(supports, dtype=np.intp))
+    return solver.solve_ports(2 * np.pi * frequency, problem, positions, supports)
 
 
 def solve_chunk_many(
