@@ -69,6 +69,7 @@ def main() -> None:
     own = os.sched_getaffinity(0)
     _loop(0, 2)  # warm-up: imports, the rail's matrices
     context = multiprocessing.get_context("fork")
+    print("median seconds per solve; allowed: 2 x (the faster core alone) / (the slower one together)")
     print(f"{'round':>5} {'core 0 alone':>13} {'core 1 alone':>13} {'together 0 / 1':>17} {'allowed':>8}")
     ceilings = []
     try:

@@ -149,6 +149,7 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
     if "tdr" in ds:
         ax_decay.step(ds["band"].values, ds["tdr"].values, where="mid", color="C3", label="TDR, one-third octaves")
     ax_decay.set_yscale("log")
+    ax_decay.set_xlim(f[0], f[-1])  # the axes end where the computed frequencies do (shared x)
     ax_decay.set_ylabel("decay (dB/m)")
     ax_decay.set_xlabel("frequency (Hz)")
     ax_decay.legend(fontsize=7)
@@ -170,6 +171,8 @@ def _title(ds: xr.Dataset) -> str:
     discrete = attrs.get("support") == "discrete"
     supports = f"{n} discrete supports" if discrete else "continuous support"
     title = f"{attrs.get('rail_model')} rail, {supports}"
+    if discrete and attrs.get("far_field"):
+        title += f", {attrs['far_field']} far field"
     if discrete:
         title += f", excitation {attrs.get('excitation')}"
     positions = np.atleast_1d(np.asarray(attrs.get("wheel_positions", []), dtype=float))

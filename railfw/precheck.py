@@ -90,10 +90,43 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> ConfigError:
     if missing:
         option = missing.group(1) or missing.group(2)
         group, _, choice = option.partition("/")
-        available = re.findall(r"^\t(\S+)$", text, flags=re.M)
-        listing = f"; available: {', '.join(available)}" if available else ""
-        return ConfigError(group or option, choice, f"no such config option{listing}")
+        return ConfigError(group or option, choice, "no such config option" + _options_hint(group, choice, text))
     return ConfigError("overrides", " ".join(overrides), f"cannot be composed: {_first_line(exc)}")
+
+
+#: at most this many options of a config group are listed in full after an unknown one
+MAX_LISTED_OPTIONS = 12
+
+
+def _options_hint(group: str, choice: str, text: str) -> str:
+    """"; did you mean …?" and the options of config group ``group`` (all of them when few, else
+    how many and where they are described). Hydra lists a flat group's options in its message;
+    a nested choice (``experiment=thesis/…``) gets none from it, so they are read from ``conf/``.
+    Last names are compared (``fig2_12`` → ``thesis/fig2_12``), those in the choice's own folder first."""
+    from railfw.api import CONFIG_DIR
+    from railfw.suggest import closest_name
+
+    available = re.findall(r"^\t(\S+)$", text, flags=re.M)
+    folder = CONFIG_DIR / group
+    if not available and group and folder.is_dir() and ".." not in group:
+        available = sorted(p.relative_to(folder).with_suffix("").as_posix() for p in folder.rglob("*.yaml"))
+    if not available:
+        return ""
+    sub, _, leaf = choice.rpartition("/")
+    near = [a for a in available if a.rpartition("/")[0] == sub]
+    guess = None
+    for pool in (near, available):
+        by_leaf = {a.rpartition("/")[2]: a for a in reversed(pool)}
+        name = closest_name(leaf, by_leaf, cutoff=0.75)
+        if name is not None:
+            guess = by_leaf[name]
+            break
+    hint = f"; did you mean {guess}?" if guess else ";"
+    if len(available) <= MAX_LISTED_OPTIONS:
+        return f"{hint} available: {', '.join(available)}"
+    where = f"conf/{group}/{sub}" if sub and near else f"conf/{group}"
+    readme = " (the README lists them: thesis presets)" if group == "experiment" else ""
+    return f"{hint} {len(near) if sub and near else len(available)} options, the files in {where}{readme}"
 
 
 def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigError | None:

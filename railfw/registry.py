@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import functools
 import os
+from pathlib import Path
 import warnings
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
@@ -25,7 +26,7 @@ from railfw.errors import PluginError
 
 __all__ = [
     "GROUPS", "BUILTIN_DISTRIBUTION", "SHADOWING_ENV", "available", "load", "refresh", "describe", "distributions",
-    "shadowing",
+    "shadowing", "bundled_plugin", "BUNDLED_PLUGINS",
 ]
 
 #: short kind -> entry-point group
@@ -129,6 +130,25 @@ def _load(group: str, name: str) -> Any:
         raise PluginError(f"{group}: plugin {name!r} ({ep.value}) failed to load: {exc}") from exc
 
 
+#: the checkout's folder of plugin packages (absent in an installed wheel)
+BUNDLED_PLUGINS = Path(__file__).resolve().parent.parent / "plugins"
+
+
+def bundled_plugin(group: str, name: str) -> Path | None:
+    """The folder ``plugins/<package>`` of this checkout whose ``pyproject.toml`` registers ``name`` in
+    entry-point group ``group`` (installed or not), or None. Read only to explain an unknown name."""
+    import tomllib
+
+    for project in sorted(BUNDLED_PLUGINS.glob("*/pyproject.toml")):
+        try:
+            points = tomllib.loads(project.read_text(encoding="utf-8"))["project"]["entry-points"]
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        if isinstance(points, dict) and name in (points.get(group) or {}):
+            return project.parent
+    return None
+
+
 def available(kind: str) -> list[str]:
     """Sorted names registered in a group (``"rails"`` or ``"railfw.rails"``)."""
     return sorted(_entry_points(_group(kind)))
@@ -142,9 +162,16 @@ def load(kind: str, name: str, config_key: str | None = None) -> Any:
     group = _group(kind)
     names = available(group)
     if name not in names:
+        from railfw.suggest import closest_name
+
         where = f"{config_key}={name!r}" if config_key else repr(name)
-        hint = ", ".join(names) or "none"
-        raise PluginError(f"{where}: no plugin of that name in {group}; registered: {hint}")
+        guess = closest_name(name, names)
+        listing = ", ".join(names) or "none"
+        message = f"{where}: no plugin of that name in {group}" + (f"; did you mean {guess}?" if guess else "")
+        bundled = bundled_plugin(group, name)
+        if bundled is not None:
+            message += f"; the plugin package {bundled.name} of this checkout provides it: pip install -e {bundled}"
+        raise PluginError(f"{message}; registered: {listing}")
     return _load(group, name)
 
 

@@ -29,7 +29,8 @@ def test_figure_curves_are_the_dataset(ds):
     np.testing.assert_allclose(ax_decay.lines[0].get_ydata(), ds["decay_rate"].values)
     np.testing.assert_allclose(ax_decay.lines[1].get_ydata(), ds["tdr"].values)
     assert ax_mag.get_xscale() == "log" and ax_mag.get_yscale() == "log"
-    assert "timoshenko rail, 160 discrete supports" in fig.texts[0].get_text()
+    assert "timoshenko rail, 160 discrete supports, periodic far field" in fig.texts[0].get_text()
+    assert ax_decay.get_xlim() == pytest.approx((f[0], f[-1]))  # the axis ends where the data do
 
 
 def _ink(png) -> np.ndarray:

@@ -41,6 +41,18 @@ def test_unknown_name_lists_the_registered_ones():
         registry.load("rails", "timoshenk", config_key="rail.model")
     message = str(info.value)
     assert "rail.model='timoshenk'" in message and "timoshenko" in message and "railfw.rails" in message
+    assert "did you mean timoshenko?" in message
+
+
+def test_a_bundled_plugin_not_installed_is_named_with_its_install_command(monkeypatch):
+    folder = registry.bundled_plugin("railfw.rails", "euler_bernoulli")
+    assert folder == registry.BUNDLED_PLUGINS / "railfw-euler-bernoulli"
+    assert registry.bundled_plugin("railfw.supports", "euler_bernoulli") is None  # another group
+    installed = registry.available
+    monkeypatch.setattr(registry, "available", lambda kind: [n for n in installed(kind) if n != "euler_bernoulli"])
+    with pytest.raises(PluginError) as info:
+        registry.load("rails", "euler_bernoulli", config_key="rail.model")
+    assert f"pip install -e {folder}" in str(info.value)
 
 
 def test_unknown_kind_is_rejected():

@@ -1,4 +1,4 @@
-"""The "did you mean" of unknown keys: typos, words of compound names, synonyms, other nodes."""
+"""The "did you mean" of unknown keys and config options: typos, words of compound names, synonyms, other nodes."""
 
 from __future__ import annotations
 
@@ -38,3 +38,19 @@ def test_closest_key(key, meant):
 def test_closest_key_prefers_the_same_top_level_node():
     assert closest_key("track.mas", ["vehicle.wheel.mass", "track.sleeper.mass"]) == "track.sleeper.mass"
     assert closest_key("track.wheel.mas", [], ["vehicle.wheel.mass"]) == "vehicle.wheel.mass"
+
+
+@pytest.mark.parametrize(("override", "says"), [
+    ("+experiment=thesis/ch5_unifrm",
+     r"did you mean thesis/ch5_uniform\? \d+ options, the files in conf/experiment/thesis"),
+    ("+experiment=fig2_12", r"did you mean thesis/fig2_12\?"),  # the folder left out
+    ("+experiment=thesis/nope", r"no such config option; \d+ options"),  # nothing alike: no guess
+    ("study=recepance", r"did you mean receptance\? available: dispersion, "),
+    ("rail=nonexistent", r"no such config option; available: ch4_timoshenko, "),
+])
+def test_unknown_config_options_get_a_guess_and_the_choices(override, says):
+    from railfw.errors import ConfigError
+    from railfw.precheck import check_composition
+
+    with pytest.raises(ConfigError, match=says):
+        check_composition([override])
