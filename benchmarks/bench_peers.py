@@ -24,10 +24,11 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
   session's or a sweep's second study); the target ratio from runs alternating n_jobs 2 and 1 in
   one process (9 each, best of each), the n_jobs = 1 case's own process for information; and
   n_jobs = 2 in a fresh process (a cold pool, as on the command line) against n_jobs = 1 measured
-  alike (the first full-size run of a process after a short one), for information; and two
-  n_jobs = 1 processes started together, for information:
-  2 x (one alone) / (the slower of the two) is the speed-up the two cores allowed in those minutes
-  (on a shared VM from about 1 to 2), against which the n_jobs = 2 ratio is also printed;
+  alike (the first full-size run of a process after a short one), for information; and, in the
+  same alternating rounds, two n_jobs = 1 processes in step (a barrier before both runs), for
+  information: 2 x (n_jobs = 1) / (the best of the slower of each pair) is the speed-up the two
+  cores allowed in those minutes (on a shared VM from about 1 to 2), against which the n_jobs = 2
+  ratio is also printed;
 - the command line with 10 frequencies without and with MLflow tracking (an existing embedded
   store; <= 1.5 s, <= 3 s), best of 5 after a warm-up run (benchmarks/bench_cli.py: more cases);
 - for information: the wave solver alone (one call, all frequencies) against the study at N = 201
@@ -152,19 +153,69 @@ def _alternating(configs: dict, rounds: int, clear: Callable[[], object]) -> tup
     return best, ds
 
 
+class _Partner:
+    """A forked copy of this process that runs ``cfg`` when :meth:`pair` asks, in step with this
+    process (a barrier before both runs), free-rail wave caches cleared: what two processes on the
+    two cores reach in those seconds. Fork it before a worker pool starts (no threads yet)."""
+
+    def __init__(self, cfg, rounds: int) -> None:
+        import multiprocessing
+
+        context = multiprocessing.get_context("fork")
+        self.cfg, self.barrier, self.times = cfg, context.Barrier(2), context.Queue()
+        self.process = context.Process(target=self._serve, args=(rounds,), daemon=True)
+        self.process.start()
+
+    def _timed(self) -> float:
+        import railfw
+        from railfw.solvers.wave import clear_wave_cache
+
+        clear_wave_cache()
+        self.barrier.wait()
+        start = time.perf_counter()
+        railfw.run_study(self.cfg)
+        return time.perf_counter() - start
+
+    def _serve(self, rounds: int) -> None:
+        for _ in range(rounds):
+            self.times.put(self._timed())
+
+    def pair(self) -> float:
+        """Both run once, in step: the slower one's time, s."""
+        mine = self._timed()
+        return max(mine, self.times.get(timeout=120))
+
+    def close(self) -> None:
+        self.process.join(timeout=60)
+
+
 def _interleaved(experiment: str, rounds: int = 9) -> tuple[float, dict[str, np.ndarray], dict[str, float]]:
-    """``experiment`` with n_jobs = 2 and n_jobs = 1 alternately in this process (``rounds`` each,
-    wave caches cleared here and in the workers before every run, warm pool): the best of each, so
-    that a VM whose speed changes from one minute to the next slows both alike."""
+    """``experiment`` with n_jobs = 2, n_jobs = 1 and two n_jobs = 1 processes in step
+    (:class:`_Partner`) in turn in this process, ``rounds`` rounds, wave caches cleared here and in
+    the workers before every run, warm pool: the best of each, so that a VM whose speed changes
+    from one minute to the next slows all three alike."""
     import railfw
 
     from bench_receptance import clear_caches
 
     configs = {jobs: railfw.compose([f"+experiment={experiment}", f"n_jobs={jobs}", "progress=false"])
                for jobs in (2, 1)}
+    railfw.run_study(configs[1])  # imports and the rail's matrices, for the partner too
+    partner = _Partner(configs[1], rounds)  # forked before the pool's threads start
     clear_caches()  # starts the pool and waits for its workers
-    best, ds = _alternating(configs, rounds, clear_caches)
-    return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1]}
+    railfw.run_study(configs[2])
+    best, pairs, ds = {2: float("inf"), 1: float("inf")}, [], None
+    try:
+        for _ in range(rounds):
+            for jobs, cfg in configs.items():
+                clear_caches()
+                start = time.perf_counter()
+                ds = railfw.run_study(cfg)
+                best[jobs] = min(best[jobs], time.perf_counter() - start)
+            pairs.append(partner.pair())
+    finally:
+        partner.close()
+    return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1], "pair_seconds": min(pairs)}
 
 
 def _periodic_over_n(counts: tuple[int, ...] = (80, 201, 2000), rounds: int = 7) -> tuple[
@@ -252,9 +303,6 @@ CASES = {
     "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
     "fig3_12 n_jobs=1 first run": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"],
                                                  once=True),
-    # two n_jobs=1 processes at once (run by the driver): what the two cores allow at that moment
-    "fig2_12 two serial at once": lambda: _study(["+experiment=thesis/fig2_12", "n_jobs=1"]),
-    "fig3_12 two serial at once": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"]),
     "cli untracked": lambda: _cli(False),
     "cli tracked": lambda: _cli(True),
 }
@@ -278,19 +326,14 @@ def _child(name: str, out: Path) -> None:
 
 
 def _run(name: str, folder: Path) -> dict:
-    """Run case ``name`` in a child process; a "... at once" case in two children started together
-    (its time: the slower child's)."""
-    copies = 2 if name.endswith(" at once") else 1
-    outs = [folder / f"case{list(CASES).index(name)}-{copy}.npz" for copy in range(copies)]
-    env = {**os.environ, **ONE_THREAD}
-    children = [subprocess.Popen([sys.executable, __file__, "--case", name, "--out", str(out)], env=env)
-                for out in outs]
-    for child in children:
-        if child.wait() != 0:
-            raise subprocess.CalledProcessError(child.returncode, child.args)
-    records = [json.loads(out.with_suffix(".json").read_text()) for out in outs]
-    record = max(records, key=lambda r: r["seconds"])
-    with np.load(outs[0]) as data:
+    """Run case ``name`` in a child process."""
+    out = folder / f"case{list(CASES).index(name)}.npz"
+    child = subprocess.run([sys.executable, __file__, "--case", name, "--out", str(out)],
+                           env={**os.environ, **ONE_THREAD}, check=False)
+    if child.returncode != 0:
+        raise subprocess.CalledProcessError(child.returncode, child.args)
+    record = json.loads(out.with_suffix(".json").read_text())
+    with np.load(out) as data:
         record["answers"] = {key: data[key] for key in data.files}
     return record
 
@@ -362,20 +405,17 @@ def main() -> int:
         parallel = results.get(f"{fig} n_jobs=2")
         if parallel and "serial_seconds" in parallel:  # measured alternately in one process
             value = parallel["serial_seconds"] / parallel["seconds"]
-            print(f"  {fig + ': n_jobs=1 / n_jobs=2, alternating':44s} {value:8.1f}x (target >= 1.8x, "
+            print(f"  {fig + ': n_jobs=1 / n_jobs=2, alternating':44s} {value:8.2f}x (target >= 1.8x, "
                   f"{'ok' if value >= 1.8 else 'below target'}; {parallel['serial_seconds']:.3f} s / "
                   f"{parallel['seconds']:.3f} s)")
         ratio(f"{fig} n_jobs=1", f"{fig} n_jobs=2", None, f"{fig}: n_jobs=1 / n_jobs=2, separate processes")
         ratio(f"{fig} n_jobs=1 first run", f"{fig} n_jobs=2 cold pool", None,
               f"{fig}: n_jobs=1 / n_jobs=2, first runs, cold pool")
-        serial, pair, parallel = (results.get(f"{fig} {k}") for k in ("n_jobs=1", "two serial at once", "n_jobs=2"))
-        if serial and pair:  # two processes' work in the time of the slower one
-            ceiling = 2 * serial["seconds"] / pair["seconds"]
-            alone = parallel.get("serial_seconds", serial["seconds"]) if parallel else None
-            share = alone / parallel["seconds"] / ceiling if parallel else None
-            reached = f", n_jobs=2 reached {share:.0%} of it" if share else ""
-            print(f"  {fig + ': two serial runs at once':44s} {ceiling:8.1f}x (information: what the cores "
-                  f"allowed{reached})")
+        if parallel and "pair_seconds" in parallel:  # two processes' work in the slower one's time
+            ceiling = 2 * parallel["serial_seconds"] / parallel["pair_seconds"]
+            share = parallel["serial_seconds"] / parallel["seconds"] / ceiling
+            print(f"  {fig + ': two n_jobs=1 runs in step':44s} {ceiling:8.2f}x (information: what the cores "
+                  f"allowed in the same rounds, n_jobs=2 reached {share:.0%} of it)")
     for name, limit in (("cli untracked", 1.5), ("cli tracked", 3.0)):
         if name in results:
             seconds = results[name]["seconds"]
