@@ -136,9 +136,10 @@ def _study(overrides: list[str], warm: list[str] | None = None, once: bool = Fal
     return seconds, answers
 
 
-def _alternating(configs: dict, rounds: int, clear: Callable[[], object]) -> tuple[dict, object]:
+def _alternating(configs: dict, rounds: int, clear: Callable[[], object],
+                 after_round: Callable[[], object] | None = None) -> tuple[dict, object]:
     """One warm-up run of each config, then ``rounds`` rounds running each once (``clear`` before
-    every run): the best time per key, and the last run's Dataset."""
+    every run, ``after_round`` after each round): the best time per key, and the last run's Dataset."""
     import railfw
 
     for cfg in configs.values():
@@ -150,6 +151,8 @@ def _alternating(configs: dict, rounds: int, clear: Callable[[], object]) -> tup
             start = time.perf_counter()
             ds = railfw.run_study(cfg)
             best[key] = min(best[key], time.perf_counter() - start)
+        if after_round is not None:
+            after_round()
     return best, ds
 
 
@@ -202,17 +205,10 @@ def _interleaved(experiment: str, rounds: int = 9) -> tuple[float, dict[str, np.
                for jobs in (2, 1)}
     railfw.run_study(configs[1])  # imports and the rail's matrices, for the partner too
     partner = _Partner(configs[1], rounds)  # forked before the pool's threads start
-    clear_caches()  # starts the pool and waits for its workers
-    railfw.run_study(configs[2])
-    best, pairs, ds = {2: float("inf"), 1: float("inf")}, [], None
+    pairs: list[float] = []
     try:
-        for _ in range(rounds):
-            for jobs, cfg in configs.items():
-                clear_caches()
-                start = time.perf_counter()
-                ds = railfw.run_study(cfg)
-                best[jobs] = min(best[jobs], time.perf_counter() - start)
-            pairs.append(partner.pair())
+        clear_caches()  # starts the pool and waits for its workers
+        best, ds = _alternating(configs, rounds, clear_caches, lambda: pairs.append(partner.pair()))
     finally:
         partner.close()
     return best[2], {"point": ds["receptance"].values}, {"serial_seconds": best[1], "pair_seconds": min(pairs)}
