@@ -27,6 +27,17 @@ paths:
   runs_dir: ${oc.env:RAILFW_RUNS_DIR,runs}
 
 hydra:
+  help:
+    app_name: railfw
+    header: |
+      railfw: railway track vibration and rolling noise (receptances, decay rates, wheels, noise).
+        railfw                                  the default study (chapter 5 track, receptance)
+        railfw track.pad.stiffness=344e6        any value below, key=value (SI units)
+        railfw -m track.pad.stiffness=1e8,3e8   a sweep (Hydra multirun), one MLflow run per job
+        railfw +experiment=thesis/fig2_12       a thesis preset (the experiment/thesis group below)
+    footer: |
+      Installed plugins: railfw-plugins. Documentation: README.md and docs/ of the repository.
+      Hydra's own options: railfw --hydra-help
   run:
     dir: ${paths.runs_dir}/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
   sweep:

@@ -125,8 +125,8 @@ def _options_hint(group: str, choice: str, text: str) -> str:
     if len(available) <= MAX_LISTED_OPTIONS:
         return f"{hint} available: {', '.join(available)}"
     where = f"conf/{group}/{sub}" if sub and near else f"conf/{group}"
-    readme = " (the README lists them: thesis presets)" if group == "experiment" else ""
-    return f"{hint} {len(near) if sub and near else len(available)} options, the files in {where}{readme}"
+    count = len(near) if sub and near else len(available)
+    return f"{hint} {count} options, the files in {where} (railfw --help lists them)"
 
 
 def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigError | None:

@@ -123,6 +123,14 @@ def test_config_errors_are_one_line_with_status_2(tmp_path, runs_dir, override, 
     assert not runs_dir.exists() or not any(runs_dir.iterdir())
 
 
+def test_help_says_what_railfw_is_and_lists_the_thesis_presets(tmp_path, runs_dir):
+    proc = _railfw(["--help"], runs_dir, tmp_path)
+    assert proc.stdout.startswith("railfw: railway track vibration")
+    assert "railfw +experiment=thesis/fig2_12" in proc.stdout  # how to use a preset of the group listed
+    assert re.search(r"^experiment/thesis: .*\bfig2_12\b", proc.stdout, flags=re.M)
+    assert "railfw-plugins" in proc.stdout and not (runs_dir.exists() and any(runs_dir.iterdir()))
+
+
 def test_callback_overrides_are_refused_before_hydra_runs(tmp_path, runs_dir):
     target = tmp_path / "copied"
     proc = _railfw(["+hydra.callbacks.x._target_=shutil.copyfile", f"+hydra.callbacks.x.src={__file__}",
