@@ -54,12 +54,34 @@ def _excitations(study: Mapping[str, Any]) -> list[str]:
 
 def _merge_attrs(parts: list[xr.Dataset], excitations: list[str], name: str) -> dict[str, Any]:
     """Attributes of variable ``name``: common values kept, differing ones joined per excitation."""
-    attrs = dict(parts[0][name].attrs)
+    attrs = dict(parts[0].variables[name].attrs)
     for key in attrs:
-        values = [part[name].attrs.get(key) for part in parts]
+        values = [part.variables[name].attrs.get(key) for part in parts]
         if any(v != values[0] for v in values[1:]):
             attrs[key] = "; ".join(f"{e}: {v}" for e, v in zip(excitations, values, strict=True))
     return attrs
+
+
+def _stacked(parts: list[xr.Dataset]) -> xr.Dataset | None:
+    """The parts' variables stacked on a new leading ``excitation`` axis, the coordinates of the
+    first: what ``xr.concat(parts, "excitation", data_vars="all", coords="minimal",
+    compat="override", join="exact")`` gives, in one Dataset call (a few ms less of a study's
+    serial remainder). None unless every part has the same variables, dimensions and indexes."""
+    first = parts[0]
+    names = list(first.data_vars)
+    one = first.variables  # Variables, not DataArrays: each ds[name] builds one (about 30 us)
+    for part in parts[1:]:
+        other = part.variables
+        if list(part.data_vars) != names or any(other[n].dims != one[n].dims or other[n].shape != one[n].shape
+                                                for n in names):
+            return None
+        if set(part.indexes) != set(first.indexes) or any(
+                not np.array_equal(part.indexes[k], first.indexes[k]) for k in first.indexes):
+            return None
+    variables = {n: (("excitation", *one[n].dims), np.stack([part.variables[n].values for part in parts]),
+                     dict(one[n].attrs))
+                 for n in names}
+    return xr.Dataset(variables, coords=first.coords, attrs=dict(first.attrs))
 
 
 class ExcitationComparisonStudy(Study):
@@ -104,11 +126,13 @@ class ExcitationComparisonStudy(Study):
             parts = [part.drop_vars(names) for part in parts]
         names = [str(n) for n in parts[0].variables]
         attrs = {n: _merge_attrs(parts, excitations, n) for n in names if all(n in part.variables for part in parts)}
-        ds = xr.concat(parts, dim="excitation", data_vars="all", coords="minimal", compat="override",
-                       combine_attrs="override", join="exact")
+        ds = _stacked(parts)
+        if ds is None:  # parts that differ in variables or axes: xarray's concatenation (and its errors)
+            ds = xr.concat(parts, dim="excitation", data_vars="all", coords="minimal", compat="override",
+                           combine_attrs="override", join="exact")
         for n, a in attrs.items():
             if n in ds.variables:
-                ds[n].attrs = a
+                ds.variables[n].attrs = a
         ds = ds.assign_coords(
             excitation=data_array(
                 excitations, ("excitation",), "1", "excitation position (mid-span or above a sleeper)"

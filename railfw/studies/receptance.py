@@ -438,26 +438,28 @@ class ReceptanceStudy(Study):
             "dB/m",
             f"decay rate over {decay_distance:g} m (level drop / distance)",
         )
-        ds = xr.Dataset(
-            variables,
-            coords={
-                "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
-                "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
-            },
-        )
-        for group, idx in groups.items():
+        coords = {
+            "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
+            "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
+        }
+        for group, idx in groups.items():  # one output axis: at most one group per rail
             units = [outputs[i].units for i in idx]
-            ds[group] = data_array(
+            variables[group] = data_array(
                 point[:, idx].T,
                 ("output", "frequency"),
                 units[0] if len(set(units)) == 1 else "see output_units",
                 f"{group.replace('_', ' ')} at the excitation point",
-            ).assign_coords(output=[outputs[i].name for i in idx])
-            ds.coords["output"].attrs.update(units="1", long_name="response quantity")
-            ds.coords["output_units"] = data_array(units, ("output",), "1", "units of each response quantity")
-        self._add_sleeper(ds, problem, frequency, response)
+            )
+            coords["output"] = data_array([outputs[i].name for i in idx], ("output",), "1", "response quantity")
+            coords["output_units"] = data_array(units, ("output",), "1", "units of each response quantity")
+        sleeper = self._sleeper_receptance(problem, frequency, response)
+        if sleeper is not None:
+            variables["sleeper_receptance"] = sleeper
         if tdr_x.size:
-            self._add_tdr(ds, frequency, positions, transfer, tdr_x)
+            tdr_variables, tdr_coords = self._tdr(frequency, positions, transfer, tdr_x)
+            variables.update(tdr_variables)
+            coords.update(tdr_coords)
+        ds = xr.Dataset(variables, coords=coords)
         ds.attrs.update(
             study=self.name,
             rail_model=rail.name,
@@ -470,7 +472,9 @@ class ReceptanceStudy(Study):
         return ds
 
     @staticmethod
-    def _add_sleeper(ds: xr.Dataset, problem: TrackProblem, frequency: NDArray, response: TrackResponse) -> None:
+    def _sleeper_receptance(problem: TrackProblem, frequency: NDArray, response: TrackResponse) -> xr.DataArray | None:
+        """Sleeper displacement per unit force at the support nearest the excitation (eq. 2.18b), m/N;
+        None for a support law without sleepers."""
         ports = problem.rail.support_ports()
         values = problem.values if problem.support == "discrete" else problem.values.mean()
         nearest = _nearest_support(problem)
@@ -478,25 +482,25 @@ class ReceptanceStudy(Study):
         one = SupportValues(*(np.atleast_1d(np.asarray(v)[index]) for v in values.__dict__.values()))
         ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, one, ports)  # (F, 1, p)
         if not np.any(ratio):
-            return
+            return None
         sleeper = np.einsum("fp,fp->f", ratio[:, 0], response.port_displacement[:, 0])  # solved for `nearest` only
         where = (
             "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
         )
-        ds["sleeper_receptance"] = data_array(
-            sleeper, ("frequency",), "m/N", f"sleeper displacement {where} per unit force (eq. 2.18b)"
-        )
+        return data_array(sleeper, ("frequency",), "m/N", f"sleeper displacement {where} per unit force (eq. 2.18b)")
 
     @staticmethod
-    def _add_tdr(ds: xr.Dataset, frequency: NDArray, positions: NDArray, transfer: NDArray, tdr_x: NDArray) -> None:
-        """EN 15461-style TDR, narrow band and per one-third-octave band (docs/theory/decay.md#band-averaging).
+    def _tdr(frequency: NDArray, positions: NDArray, transfer: NDArray, tdr_x: NDArray) -> tuple[
+            dict[str, xr.DataArray], dict[str, xr.DataArray]]:
+        """EN 15461-style TDR, narrow band and per one-third-octave band (docs/theory/decay.md#band-averaging):
+        its variables and its band coordinates.
 
         Only bands holding at least one frequency are kept; ``tdr_points`` counts the frequencies of
         each band, and a grid that leaves bands empty or under :data:`MIN_BAND_POINTS` is warned about.
         """
         idx = np.searchsorted(positions, np.round(tdr_x, 9))
         squared = np.abs(transfer[:, idx]) ** 2  # (F, 29)
-        ds["tdr_narrowband"] = data_array(
+        narrow = data_array(
             track_decay_rate(squared, tdr_x),
             ("frequency",),
             "dB/m",
@@ -516,12 +520,17 @@ class ReceptanceStudy(Study):
             )
         centre, lower, upper, counts = centre[keep], lower[keep], upper[keep], counts[keep]
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
-        ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
-        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
-        ds["tdr"] = data_array(track_decay_rate(banded, tdr_x), ("band",), "dB/m", "track decay rate (EN 15461 style)")
-        ds["tdr_points"] = data_array(
-            counts, ("band",), "1", f"narrow-band frequencies averaged in the band (< {MIN_BAND_POINTS}: too coarse)"
-        )
+        coords = {
+            "band": data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)"),
+            "band_label": data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band"),
+        }
+        variables = {
+            "tdr_narrowband": narrow,
+            "tdr": data_array(track_decay_rate(banded, tdr_x), ("band",), "dB/m", "track decay rate (EN 15461 style)"),
+            "tdr_points": data_array(counts, ("band",), "1",
+                                     f"narrow-band frequencies averaged in the band (< {MIN_BAND_POINTS}: too coarse)"),
+        }
+        return variables, coords
 
     def summary(self, dataset: xr.Dataset) -> dict[str, float]:
         """Scalar metrics for tracking; a metric that is undefined (no peak, non-finite data) is omitted."""

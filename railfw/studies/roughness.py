@@ -131,11 +131,10 @@ class RoughnessResponseStudy(Study):
         ds["rail_transfer_response"] = data_array(
             (response.transfer * force[:, None]).T, ("position", "frequency"), "1",
             "rail displacement along the rail per unit roughness")
-        sleeper = xr.Dataset()
-        ReceptanceStudy._add_sleeper(sleeper, problem, frequency, response)
-        if "sleeper_receptance" in sleeper:
+        sleeper = ReceptanceStudy._sleeper_receptance(problem, frequency, response)
+        if sleeper is not None:
             ds["sleeper_response"] = data_array(
-                sleeper["sleeper_receptance"].values * force, ("frequency",), "1",
+                sleeper.values * force, ("frequency",), "1",
                 "sleeper displacement per unit roughness (sleeper nearest the contact)")
         attached = problem.attachments
         if attached is not None and response.attachment_displacement is not None:
