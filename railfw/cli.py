@@ -455,7 +455,7 @@ def main() -> None:
 
 def list_plugins_main(argv: list[str] | None = None) -> int:
     """``railfw-plugins``: every registered plugin per entry-point group, with its source."""
-    from railfw.registry import GROUPS, describe
+    from railfw.registry import GROUPS, available, bundled_plugins, describe
 
     listing = {group: describe(kind) for kind, group in GROUPS.items()}
     width = max([22, *(len(name) + 1 for rows in listing.values() for name, _, _ in rows)])
@@ -464,6 +464,11 @@ def list_plugins_main(argv: list[str] | None = None) -> int:
         for name, source, text in rows:
             print(f"  {name:<{width}} {text}")
             print(f"  {'':<{width}} [{source}]")
+    missing = [(group, name, folder) for group, name, folder in bundled_plugins() if name not in available(group)]
+    if missing:
+        print("not installed, from this checkout's plugins/ folder")
+        for group, name, folder in missing:
+            print(f"  {name:<{width}} {group}: pip install -e {folder}")
     return 0
 
 

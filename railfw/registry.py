@@ -26,7 +26,7 @@ from railfw.errors import PluginError
 
 __all__ = [
     "GROUPS", "BUILTIN_DISTRIBUTION", "SHADOWING_ENV", "available", "load", "refresh", "describe", "distributions",
-    "shadowing", "bundled_plugin", "BUNDLED_PLUGINS",
+    "shadowing", "bundled_plugin", "bundled_plugins", "BUNDLED_PLUGINS",
 ]
 
 #: short kind -> entry-point group
@@ -134,19 +134,30 @@ def _load(group: str, name: str) -> Any:
 BUNDLED_PLUGINS = Path(__file__).resolve().parent.parent / "plugins"
 
 
-def bundled_plugin(group: str, name: str) -> Path | None:
-    """The folder ``plugins/<package>`` of this checkout whose ``pyproject.toml`` registers ``name`` in
-    entry-point group ``group`` (installed or not), or None. Read only to explain an unknown name."""
+def bundled_plugins() -> list[tuple[str, str, Path]]:
+    """(entry-point group, name, package folder) of every plugin that a package in this
+    checkout's ``plugins/`` folder registers in its ``pyproject.toml``, installed or not."""
     import tomllib
 
+    found = []
     for project in sorted(BUNDLED_PLUGINS.glob("*/pyproject.toml")):
         try:
             points = tomllib.loads(project.read_text(encoding="utf-8"))["project"]["entry-points"]
         except (OSError, ValueError, KeyError, TypeError):
             continue
-        if isinstance(points, dict) and name in (points.get(group) or {}):
-            return project.parent
-    return None
+        if not isinstance(points, dict):
+            continue
+        for group, names in points.items():
+            if group in GROUPS.values() and isinstance(names, dict):
+                found += [(group, str(name), project.parent) for name in names]
+    return found
+
+
+def bundled_plugin(group: str, name: str) -> Path | None:
+    """The folder ``plugins/<package>`` of this checkout whose ``pyproject.toml`` registers
+    ``name`` in entry-point group ``group`` (installed or not), or None. Read only to explain an
+    unknown name."""
+    return next((folder for g, n, folder in bundled_plugins() if (g, n) == (group, name)), None)
 
 
 def available(kind: str) -> list[str]:

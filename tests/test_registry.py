@@ -137,3 +137,18 @@ def test_plugins_listing_shows_refused_shadowing(shadowed, capsys):
         list_plugins_main([])
     out = capsys.readouterr().out
     assert "REFUSED (shadows the built-in" in out and "[evil-rails: railfw.rails.multi_beam:MultiBeamRail]" in out
+
+
+def test_plugins_listing_names_bundled_packages_that_are_not_installed(monkeypatch, capsys):
+    from railfw.cli import list_plugins_main
+
+    assert ("railfw.rails", "euler_bernoulli", registry.BUNDLED_PLUGINS / "railfw-euler-bernoulli") in \
+        registry.bundled_plugins()
+    list_plugins_main([])
+    assert "not installed" not in capsys.readouterr().out  # the suite installs the bundled plugin
+    installed = registry.available
+    monkeypatch.setattr(registry, "available", lambda kind: [n for n in installed(kind) if n != "euler_bernoulli"])
+    list_plugins_main([])
+    out = capsys.readouterr().out
+    assert "not installed, from this checkout's plugins/ folder" in out
+    assert f"railfw.rails: pip install -e {registry.BUNDLED_PLUGINS / 'railfw-euler-bernoulli'}" in out
