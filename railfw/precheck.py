@@ -99,10 +99,11 @@ MAX_LISTED_OPTIONS = 12
 
 
 def _options_hint(group: str, choice: str, text: str) -> str:
-    """"; did you mean …?" and the options of config group ``group`` (all of them when few, else
-    how many and where they are described). Hydra lists a flat group's options in its message;
-    a nested choice (``experiment=thesis/…``) gets none from it, so they are read from ``conf/``.
-    Last names are compared (``fig2_12`` → ``thesis/fig2_12``), those in the choice's own folder first."""
+    """The end of the message for an unknown ``choice`` of config group ``group``: "did you mean
+    …?" and the group's options (all of them when few, else how many and where they are).
+    Hydra lists a flat group's options in its message ``text``; a nested choice
+    (``experiment=thesis/…``) gets none from it, so they are read from ``conf/``. Last names are
+    compared (``fig2_12`` → ``thesis/fig2_12``), those in the choice's own folder first."""
     from railfw.api import CONFIG_DIR
     from railfw.suggest import closest_name
 
