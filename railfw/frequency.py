@@ -40,8 +40,11 @@ def frequency_axis(node: Mapping[str, Any]) -> NDArray[np.float64]:
 def warn_outside_validity(model: Any, frequency: NDArray) -> None:
     """Log one warning if ``frequency`` (Hz) leaves the model's ``valid_frequency_range``."""
     low, high = getattr(model, "valid_frequency_range", (0.0, np.inf))
-    if frequency.min() < low or frequency.max() > high:
+    first, last = float(frequency.min()), float(frequency.max())
+    outside = [f"{first:g}-{min(low, last):g} Hz"] if first < low else []
+    outside += [f"{max(high, first):g}-{last:g} Hz"] if last > high else []
+    if outside:
         log.warning(
-            "rail model %r is meant for %g-%g Hz; results at %g-%g Hz lie outside (see its documentation)",
-            getattr(model, "name", type(model).__name__), low, high, frequency.min(), frequency.max(),
+            "rail model %r is meant for %g-%g Hz: its results at %s are outside that range (see its documentation)",
+            getattr(model, "name", type(model).__name__), low, high, " and ".join(outside),
         )

@@ -178,11 +178,12 @@ def load(kind: str, name: str, config_key: str | None = None) -> Any:
         where = f"{config_key}={name!r}" if config_key else repr(name)
         guess = closest_name(name, names)
         listing = ", ".join(names) or "none"
-        message = f"{where}: no plugin of that name in {group}" + (f"; did you mean {guess}?" if guess else "")
+        message = f"{where}: no plugin of that name in {group}"
         bundled = bundled_plugin(group, name)
         if bundled is not None:
             message += f"; the plugin package {bundled.name} of this checkout provides it: pip install -e {bundled}"
-        raise PluginError(f"{message}; registered: {listing}")
+        message += f"; did you mean {guess}? registered:" if guess else "; registered:"
+        raise PluginError(f"{message} {listing}")
     return _load(group, name)
 
 

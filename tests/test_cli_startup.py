@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import railfw
@@ -96,3 +97,23 @@ def test_the_command_exits_with_mains_status_after_flushing(tmp_path, runs_dir):
     bad = subprocess.run([sys.executable, "-m", "railfw", "track.spacing=0"], cwd=tmp_path, capture_output=True,
                          text=True, timeout=300, check=False)
     assert bad.returncode == 2 and bad.stderr.startswith("railfw: error: track.spacing")
+
+
+@pytest.mark.parametrize(("grid", "outside"), [
+    ((50.0, 1500.0), "500-1500 Hz"),
+    ((5.0, 400.0), "5-20 Hz"),
+    ((5.0, 600.0), "5-20 Hz and 500-600 Hz"),
+    ((600.0, 900.0), "600-900 Hz"),
+])
+def test_the_validity_warning_names_the_frequencies_outside_the_range(grid, outside, caplog):
+    from types import SimpleNamespace
+
+    from railfw.frequency import warn_outside_validity
+
+    model = SimpleNamespace(name="short_rail", valid_frequency_range=(20.0, 500.0))
+    with caplog.at_level(logging.WARNING):
+        warn_outside_validity(model, np.linspace(*grid, 11))
+        warn_outside_validity(model, np.linspace(20.0, 500.0, 11))  # inside: nothing
+    [record] = _warnings(caplog)
+    assert record.getMessage() == (f"rail model 'short_rail' is meant for 20-500 Hz: its results at {outside} "
+                                   "are outside that range (see its documentation)")
