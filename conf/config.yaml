@@ -35,7 +35,8 @@ hydra:
         railfw track.pad.stiffness=344e6        any value below, key=value (SI units)
         railfw -m track.pad.stiffness=1e8,3e8   a sweep (Hydra multirun), one MLflow run per job
         railfw +experiment=thesis/fig2_12       a thesis preset (the experiment/thesis group below)
-        railfw -m +experiment=thesis/tab8_2     Table 8.2 as one sweep (its cells: the tab8_2/* groups)
+        railfw +experiment=thesis/tab8_2 +tab8_2/position=B +tab8_2/type=I
+                                                a cell of Table 8.2 (the README: all 48 as one sweep)
     footer: |
       Installed plugins: railfw-plugins. Documentation: README.md and docs/ of the repository.
       Hydra's own options: railfw --hydra-help

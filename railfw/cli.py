@@ -361,6 +361,9 @@ def console_main() -> None:
         main()
     except SystemExit as exc:
         status = exc.code
+    except BrokenPipeError:  # stdout's reader left (railfw --help | head): no traceback, nothing more written
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = 1
     if {"-m", "--multirun"} & set(sys.argv[1:]) or _worker_pool_started():
         raise SystemExit(status)  # the interpreter's exit shuts the pool down cleanly
     logging.shutdown()

@@ -131,6 +131,15 @@ def test_help_says_what_railfw_is_and_lists_the_thesis_presets(tmp_path, runs_di
     assert "railfw-plugins" in proc.stdout and not (runs_dir.exists() and any(runs_dir.iterdir()))
 
 
+def test_a_closed_stdout_ends_the_command_without_a_traceback(tmp_path):
+    script = ("import sys, railfw.cli as cli\n"
+              "def main():\n    raise BrokenPipeError(32, 'Broken pipe')\n"
+              "cli.main = main\ncli.console_main()\n")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                          check=False)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr
+
+
 def test_callback_overrides_are_refused_before_hydra_runs(tmp_path, runs_dir):
     target = tmp_path / "copied"
     proc = _railfw(["+hydra.callbacks.x._target_=shutil.copyfile", f"+hydra.callbacks.x.src={__file__}",
