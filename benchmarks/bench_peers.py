@@ -29,6 +29,9 @@ eta 0.6; spacing 0.6 m; 1451 frequencies 50-1500 Hz; mid-span excitation):
   information: 2 x (n_jobs = 1) / (the best of the slower of each pair) is the speed-up the two
   cores allowed in those minutes (on a shared VM from about 1 to 2), against which the n_jobs = 2
   ratio is also printed;
+- ``thesis/fig2_12`` and ``thesis/fig3_12`` with n_jobs = 2 on railfw as of commit
+  :data:`BASELINE` (exported from this checkout's history with ``git archive``; skipped without
+  it), against now (target >= 3x);
 - the command line with 10 frequencies without and with MLflow tracking (an existing embedded
   store; <= 1.5 s, <= 3 s), best of 5 after a warm-up run (benchmarks/bench_cli.py: more cases);
 - for information: the wave solver alone (one call, all frequencies) against the study at N = 201
@@ -65,6 +68,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))  # bench_receptance, bench_cli
 SPACING = 0.6
 FREQUENCY = np.linspace(50.0, 1500.0, 1451)
 ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+#: the commit the speed issue measured "today" at (its fig2_12 / fig3_12 target: >= 3x faster)
+BASELINE = "fe080c0"
 
 
 # --------------------------------------------------------------------------------------------------
@@ -276,6 +281,30 @@ def _cli(tracking: bool, repeat: int = 5) -> tuple[float, dict[str, np.ndarray]]
     return min(times[1:]), {}
 
 
+def _baseline_study(experiment: str, repeat: int = 3) -> tuple[float, dict[str, np.ndarray]]:
+    """``experiment`` with n_jobs = 2 on the railfw of :data:`BASELINE` (this child runs with that
+    export first on its path): the best of ``repeat`` after a warm-up run, its wave cache (if it
+    had one) cleared before each."""
+    import railfw
+
+    try:
+        from railfw.solvers.wave import clear_wave_cache
+    except ImportError:
+        def clear_wave_cache() -> None:
+            return None
+    cfg = railfw.compose([f"+experiment={experiment}", "n_jobs=2", "progress=false"])
+    railfw.run_study(cfg)
+    best = float("inf")
+    for _ in range(repeat):
+        clear_wave_cache()
+        start = time.perf_counter()
+        ds = railfw.run_study(cfg)
+        best = min(best, time.perf_counter() - start)
+    if not Path(railfw.__file__).is_relative_to(Path(os.environ.get("PYTHONPATH", "/nonexistent")).resolve()):
+        raise RuntimeError(f"the baseline case imported {railfw.__file__}, not the {BASELINE} export")
+    return best, {"point": ds["receptance"].values}
+
+
 CASES = {
     "rolland N=201": lambda: _rolland(201),
     "railfw free N=201": lambda: _study(_chapter5(201, "free"), SHORT),
@@ -299,6 +328,8 @@ CASES = {
     "fig3_12 n_jobs=2 cold pool": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=2"], ["frequency.num=4"]),
     "fig3_12 n_jobs=1 first run": lambda: _study(["+experiment=thesis/fig3_12", "n_jobs=1"], ["frequency.num=4"],
                                                  once=True),
+    f"fig2_12 n_jobs=2 at {BASELINE}": lambda: _baseline_study("thesis/fig2_12"),
+    f"fig3_12 n_jobs=2 at {BASELINE}": lambda: _baseline_study("thesis/fig3_12"),
     "cli untracked": lambda: _cli(False),
     "cli tracked": lambda: _cli(True),
 }
@@ -321,17 +352,39 @@ def _child(name: str, out: Path) -> None:
 # --------------------------------------------------------------------------------------------------
 
 
-def _run(name: str, folder: Path) -> dict:
-    """Run case ``name`` in a child process."""
+def _run(name: str, folder: Path, baseline: Path | None = None) -> dict:
+    """Run case ``name`` in a child process (a case "at BASELINE" with ``baseline``, the export of
+    that commit, first on its path)."""
     out = folder / f"case{list(CASES).index(name)}.npz"
-    child = subprocess.run([sys.executable, __file__, "--case", name, "--out", str(out)],
-                           env={**os.environ, **ONE_THREAD}, check=False)
+    env = {**os.environ, **ONE_THREAD}
+    if name.endswith(f" at {BASELINE}"):
+        env["PYTHONPATH"] = str(baseline)
+    child = subprocess.run([sys.executable, __file__, "--case", name, "--out", str(out)], env=env, check=False)
     if child.returncode != 0:
         raise subprocess.CalledProcessError(child.returncode, child.args)
     record = json.loads(out.with_suffix(".json").read_text())
     with np.load(out) as data:
         record["answers"] = {key: data[key] for key in data.files}
     return record
+
+
+def _export(commit: str, folder: Path) -> Path | None:
+    """``git archive`` of ``commit`` of this checkout unpacked into ``folder`` (its bytecode
+    written), or None when git or the commit is not there."""
+    from bench_cli import compile_checkout
+
+    try:
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", commit], capture_output=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    import io
+    import tarfile
+
+    folder.mkdir(parents=True)
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        tar.extractall(folder, filter="data")
+    compile_checkout(folder)
+    return folder
 
 
 def _db(a: np.ndarray, b: np.ndarray) -> float:
@@ -361,8 +414,12 @@ def main() -> int:
         names = [name for name in names if not name.startswith("rolland")]
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
+        baseline = _export(BASELINE, Path(tmp) / BASELINE)
+        if baseline is None:
+            print(f"commit {BASELINE} is not in this checkout's history: the cases at it are skipped")
+            names = [name for name in names if not name.endswith(f" at {BASELINE}")]
         for name in names:
-            results[name] = _run(name, Path(tmp))
+            results[name] = _run(name, Path(tmp), baseline)
             r = results[name]
             print(f"{name:28s} {r['seconds']:9.3f} s   peak {r['peak_mib']:7.0f} MiB", flush=True)
 
@@ -397,6 +454,8 @@ def main() -> int:
             print(f"  {'':44s} {'':9s} {_compare(results, f'dense N={count}', f'wave N={count}', 'tdr')}")
     for count in (201, 1000):
         ratio(f"wave N={count}", f"wave solver only N={count}", None, f"study / solver alone, wave N={count}")
+    for fig in ("fig2_12", "fig3_12"):
+        ratio(f"{fig} n_jobs=2 at {BASELINE}", f"{fig} n_jobs=2", 3, f"{fig}: {BASELINE} / now, n_jobs=2")
     for fig in ("fig2_12", "fig3_12"):
         parallel = results.get(f"{fig} n_jobs=2")
         if parallel and "serial_seconds" in parallel:  # measured alternately in one process
