@@ -287,6 +287,8 @@ def _baseline_study(experiment: str, repeat: int = 3) -> tuple[float, dict[str, 
     had one) cleared before each."""
     import railfw
 
+    if not Path(railfw.__file__).is_relative_to(Path(os.environ.get("PYTHONPATH", "/nonexistent")).resolve()):
+        raise RuntimeError(f"the baseline case imported {railfw.__file__}, not the {BASELINE} export")
     try:
         from railfw.solvers.wave import clear_wave_cache
     except ImportError:
@@ -300,8 +302,6 @@ def _baseline_study(experiment: str, repeat: int = 3) -> tuple[float, dict[str, 
         start = time.perf_counter()
         ds = railfw.run_study(cfg)
         best = min(best, time.perf_counter() - start)
-    if not Path(railfw.__file__).is_relative_to(Path(os.environ.get("PYTHONPATH", "/nonexistent")).resolve()):
-        raise RuntimeError(f"the baseline case imported {railfw.__file__}, not the {BASELINE} export")
     return best, {"point": ds["receptance"].values}
 
 
@@ -414,8 +414,9 @@ def main() -> int:
         names = [name for name in names if not name.startswith("rolland")]
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
-        baseline = _export(BASELINE, Path(tmp) / BASELINE)
-        if baseline is None:
+        wanted = any(name.endswith(f" at {BASELINE}") for name in names)
+        baseline = _export(BASELINE, Path(tmp) / BASELINE) if wanted else None
+        if wanted and baseline is None:
             print(f"commit {BASELINE} is not in this checkout's history: the cases at it are skipped")
             names = [name for name in names if not name.endswith(f" at {BASELINE}")]
         for name in names:

@@ -105,7 +105,6 @@ def _options_hint(group: str, choice: str, text: str) -> str:
     (``experiment=thesis/…``) gets none from it, so they are read from ``conf/``. Last names are
     compared (``fig2_12`` → ``thesis/fig2_12``), those in the choice's own folder first."""
     from railfw.api import CONFIG_DIR
-    from railfw.suggest import closest_name
 
     available = re.findall(r"^\t(\S+)$", text, flags=re.M)
     folder = CONFIG_DIR / group
@@ -113,15 +112,9 @@ def _options_hint(group: str, choice: str, text: str) -> str:
         available = sorted(p.relative_to(folder).with_suffix("").as_posix() for p in folder.rglob("*.yaml"))
     if not available:
         return ""
-    sub, _, leaf = choice.rpartition("/")
+    guess = closest_key(choice, available, separator="/")
+    sub = choice.rpartition("/")[0]
     near = [a for a in available if a.rpartition("/")[0] == sub]
-    guess = None
-    for pool in (near, available):
-        by_leaf = {a.rpartition("/")[2]: a for a in reversed(pool)}
-        name = closest_name(leaf, by_leaf, cutoff=0.75)
-        if name is not None:
-            guess = by_leaf[name]
-            break
     hint = f"; did you mean {guess}?" if guess else ";"
     if len(available) <= MAX_LISTED_OPTIONS:
         return f"{hint} available: {', '.join(available)}"

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import functools
 import os
-from pathlib import Path
 import warnings
 from importlib.metadata import EntryPoint, entry_points
+from pathlib import Path
 from typing import Any
 
 from railfw.errors import PluginError

@@ -45,21 +45,22 @@ def closest_name(name: str, candidates: Iterable[str], cutoff: float = 0.6) -> s
     return next((s for s in SYNONYMS.get(name, ()) if s in options), None)
 
 
-def closest_key(key: str, keys: Iterable[str], elsewhere: Iterable[str] = ()) -> str | None:
+def closest_key(key: str, keys: Iterable[str], elsewhere: Iterable[str] = (), separator: str = ".") -> str | None:
     """The dotted config key that ``key`` most likely meant, or None: one beside it in ``keys``
     (same parent node, :func:`closest_name` of the last name), else one of ``keys`` or
     ``elsewhere`` in another node whose last name is a near spelling (``track.mass`` →
     ``track.sleeper.mass``), those of the same top-level node first. Last names are compared, not
-    whole keys, whose shared prefixes would make unrelated names look alike."""
+    whole keys, whose shared prefixes would make unrelated names look alike. ``separator="/"``
+    does the same for config options in folders (``fig2_12`` → ``thesis/fig2_12``)."""
     keys = [str(k) for k in keys]
-    parent, _, leaf = key.rpartition(".")
-    siblings = {k.rpartition(".")[2]: k for k in keys if k.rpartition(".")[0] == parent}
+    parent, _, leaf = key.rpartition(separator)
+    siblings = {k.rpartition(separator)[2]: k for k in keys if k.rpartition(separator)[0] == parent}
     match = closest_name(leaf, siblings)
     if match is not None:
         return siblings[match]
-    head = key.partition(".")[0]
+    head = key.partition(separator)[0]
     leaves: dict[str, str] = {}
-    for other in sorted([*keys, *map(str, elsewhere)], key=lambda k: k.partition(".")[0] != head):
-        leaves.setdefault(other.rpartition(".")[2], other)
+    for other in sorted([*keys, *map(str, elsewhere)], key=lambda k: k.partition(separator)[0] != head):
+        leaves.setdefault(other.rpartition(separator)[2], other)
     near = difflib.get_close_matches(leaf, list(leaves), n=1, cutoff=ELSEWHERE_RATIO)
     return leaves[near[0]] if near else None

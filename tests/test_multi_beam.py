@@ -346,3 +346,26 @@ def test_discrete_track_low_and_high_frequency_limits(rail):
     assert within(mid[low], above[low], 1.1)
     assert within(mid[freq < 400], cont[freq < 400], 1.5)
     assert within(mid[high], above[high], 1.05)
+
+
+def test_outputs_in_two_groups_are_refused_before_computing(monkeypatch):
+    from dataclasses import replace
+
+    import railfw
+    from railfw.api import resolved_config
+    from railfw.errors import ModelDomainError
+    from railfw.rails.multi_beam import MultiBeamRail
+    from railfw.studies.receptance import ReceptanceStudy
+
+    outputs = MultiBeamRail.outputs
+
+    def two_groups(self):
+        found = list(outputs(self))
+        last = max(i for i, out in enumerate(found) if out.group is not None)
+        found[last] = replace(found[last], group="other_group")
+        return found
+
+    monkeypatch.setattr(MultiBeamRail, "outputs", two_groups)
+    cfg = resolved_config(railfw.compose(["rail=uic60_lateral", "track=ch3_lateral", "frequency.num=10"]))
+    with pytest.raises(ModelDomainError, match="form the groups .*other_group.*one 'output' axis"):
+        ReceptanceStudy().prepare(cfg)

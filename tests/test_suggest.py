@@ -54,3 +54,13 @@ def test_unknown_config_options_get_a_guess_and_the_choices(override, says):
 
     with pytest.raises(ConfigError, match=says):
         check_composition([override])
+
+
+@pytest.mark.parametrize(("choice", "meant"), [
+    ("fig2_12", "thesis/fig2_12"),  # the folder left out
+    ("thesis/fig2_21", "thesis/fig2_12"),  # a typo beside it
+    ("thesis/nope", None),
+])
+def test_closest_key_in_folders(choice, meant):
+    options = ["thesis/fig2_12", "thesis/fig3_12", "thesis/ch5_uniform", "other/fig9_9"]
+    assert closest_key(choice, options, separator="/") == meant

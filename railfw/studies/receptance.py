@@ -32,7 +32,7 @@ from railfw import params as p
 from railfw import validation
 from railfw import vehicle as vehicle_config
 from railfw.analysis import level_db, peaks
-from railfw.errors import ConfigError
+from railfw.errors import ConfigError, ModelDomainError
 from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study, SupportValues
 from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
@@ -185,6 +185,14 @@ def _join(parts: list[TrackResponse]) -> TrackResponse:
     return TrackResponse(*joined, attachment_displacement=attached)
 
 
+def _check_output_groups(rail) -> None:
+    """Refuse a rail whose outputs form more than one group: a result has one ``output`` axis."""
+    groups = list(dict.fromkeys(out.group for out in rail.outputs()[1:] if out.group is not None))
+    if len(groups) > 1:
+        raise ModelDomainError(f"rail model {rail.name!r}: its outputs form the groups {', '.join(groups)}, "
+                               "but a result has one 'output' axis: give them one group")
+
+
 def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
     raw = study.get("positions") or []
     if isinstance(raw, str | bytes) or not isinstance(raw, list | tuple):
@@ -322,6 +330,7 @@ class ReceptanceStudy(Study):
             self._check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
                                            "study.positions": requested})
         chosen = solver_for(problem, **solver)  # rejects impossible solver choices
+        _check_output_groups(problem.rail)
         if isinstance(chosen, WaveScatteringSolver):
             chosen.outer_ports = False  # the study reads the support nearest the excitation only: cost independent of N
         warn_outside_validity(problem.rail, frequency)
@@ -442,7 +451,7 @@ class ReceptanceStudy(Study):
             "frequency": data_array(frequency, ("frequency",), "Hz", "frequency"),
             "position": data_array(positions, ("position",), "m", "distance along the rail from the excitation"),
         }
-        for group, idx in groups.items():  # one output axis: at most one group per rail
+        for group, idx in groups.items():  # at most one (_check_output_groups)
             units = [outputs[i].units for i in idx]
             variables[group] = data_array(
                 point[:, idx].T,
