@@ -35,9 +35,9 @@ def _problem():
 
 def _loop(core: int, repeat: int, start_at: float | None = None) -> list[float]:
     """``repeat`` solves of the chunk on ``core``, s each (the free-rail waves recomputed each time)."""
+    from railfw.parallel.sweep import computing
     from railfw.solvers import WaveScatteringSolver
     from railfw.solvers.wave import clear_wave_cache
-    from railfw.sweep import computing
 
     os.sched_setaffinity(0, {core})
     omega, problem, positions = PROBLEM

@@ -202,9 +202,9 @@ def _interleaved(experiment: str, rounds: int = 9) -> tuple[float, dict[str, np.
     (:class:`_Partner`) in turn in this process, ``rounds`` rounds, wave caches cleared here and in
     the workers before every run, warm pool: the best of each, so that a VM whose speed changes
     from one minute to the next slows all three alike."""
-    import railfw
-
     from bench_receptance import clear_caches
+
+    import railfw
 
     configs = {jobs: railfw.compose([f"+experiment={experiment}", f"n_jobs={jobs}", "progress=false"])
                for jobs in (2, 1)}
@@ -236,10 +236,9 @@ def _solver_only(count: int) -> tuple[float, dict[str, np.ndarray]]:
     """The wave solver alone, all frequencies in one call (no study chunking, no Dataset)."""
     import railfw
     from railfw.api import resolved_config
+    from railfw.parallel.sweep import computing
     from railfw.solvers import WaveScatteringSolver
     from railfw.studies.receptance import ReceptanceStudy
-
-    from railfw.sweep import computing
 
     plan = ReceptanceStudy().prepare(resolved_config(railfw.compose(_chapter5(count, "free"))))
     omega = 2 * np.pi * plan.frequency

@@ -18,13 +18,13 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from railfw.assembly.track import support_positions
 from railfw.interfaces import SupportValues
 from railfw.kernels.preload_laws import SeriesFoundation, ballast_static
 from railfw.kernels.static_beam import support_preloads
-from railfw.rails.timoshenko import TimoshenkoRail
+from railfw.models.rails.timoshenko import TimoshenkoRail
+from railfw.models.supports.preloaded import PreloadedPadSleeperBallast
 from railfw.solvers import DiscreteGreenSolver, TrackProblem
-from railfw.supports.preloaded import PreloadedPadSleeperBallast
-from railfw.track import support_positions
 
 RAIL = dict(E=2.1e11, G=0.77e11, density=8000.0, area=7.69e-3, second_moment=30.55e-6,
             shear_coefficient=0.4, loss_factor=0.01)

@@ -22,18 +22,18 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import railfw
+from railfw.assembly.track import build_track
 from railfw.solvers import DiscreteGreenSolver
-from railfw.track import build_track
 
 OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.tdr=false", "n_jobs=1"]
 
 
 def clear_caches(jobs: int = 2) -> None:
     """Clear the wave solver's cache of free-rail waves here and in every worker of the pool that
-    ``n_jobs = jobs`` uses, started and warm (:func:`railfw.sweep.warm_pool`: runs of under a
+    ``n_jobs = jobs`` uses, started and warm (:func:`railfw.parallel.sweep.warm_pool`: runs of under a
     second use a warm pool only)."""
+    from railfw.parallel.sweep import warm_pool
     from railfw.solvers.wave import clear_wave_cache
-    from railfw.sweep import warm_pool
 
     clear_wave_cache()
     warm_pool(jobs, clear_wave_cache)

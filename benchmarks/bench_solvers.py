@@ -22,11 +22,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from railfw.interfaces import SupportValues
-from railfw.rails.timoshenko import TimoshenkoRail
+from railfw.models.rails.timoshenko import TimoshenkoRail
+from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
 from railfw.solvers.base import TrackProblem
 from railfw.solvers.discrete import DiscreteGreenSolver
 from railfw.solvers.wave import WaveScatteringSolver
-from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
 
 SPACING = 0.6  # m
 OMEGA = 2 * np.pi * np.arange(50.0, 1500.0 + 1e-9, 1.0)  # rad/s, 1451 frequencies
@@ -59,7 +59,7 @@ def loaded_like(track: TrackProblem) -> TrackProblem:
 
 def dense_full_axis(track: TrackProblem, every: int = 16) -> float:
     """Dense solver time for all 1451 frequencies, s, from every ``every``-th one in budget-sized chunks."""
-    from railfw.sweep import frequency_chunks
+    from railfw.parallel.sweep import frequency_chunks
 
     solver = DiscreteGreenSolver()
     omega = OMEGA[::every]

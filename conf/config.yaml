@@ -49,4 +49,4 @@ hydra:
     chdir: false
   callbacks:
     mlflow_sweep:
-      _target_: railfw.hydra_callbacks.SweepCallback
+      _target_: railfw.app.hydra_callbacks.SweepCallback

@@ -17,7 +17,7 @@ __version__ = "0.1.0"
 
 __all__ = ["compose", "run_study", "open_result", "CONFIG_DIR", "__version__"]
 
-_LAZY = {"compose": "railfw.api", "run_study": "railfw.api", "CONFIG_DIR": "railfw.api", "open_result": "railfw.results"}
+_LAZY = {"compose": "railfw.api", "run_study": "railfw.api", "CONFIG_DIR": "railfw.api", "open_result": "railfw.results.netcdf"}
 
 
 def __getattr__(name: str) -> Any:

@@ -1,5 +1,5 @@
 """``python -m railfw [overrides]``: same as the ``railfw`` command."""
 
-from railfw.cli import console_main
+from railfw.app.cli import console_main
 
 console_main()

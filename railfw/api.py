@@ -8,9 +8,10 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from railfw import allocator, registry
+from railfw import registry
+from railfw.config.overrides import screen_overrides
 from railfw.errors import ConfigError
-from railfw.overrides import screen_overrides
+from railfw.parallel import allocator
 
 __all__ = ["CONFIG_DIR", "compose", "run_study", "resolved_config"]
 
@@ -67,12 +68,12 @@ def _raw_value(cfg: Any, key: str) -> Any:
 def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
     """Run the study selected by ``study.name`` and return its :class:`xarray.Dataset`.
 
-    All inputs are validated before any computation (:func:`railfw.validation.validate`: unknown
+    All inputs are validated before any computation (:func:`railfw.config.validation.validate`: unknown
     keys, run settings, then the study's own checks); errors name the offending config key.
     ``study``: the instance to run instead of a new one of the registered class (the command line
     passes the one that already prepared this configuration).
     """
-    from railfw.validation import validate
+    from railfw.config.validation import validate
 
     plain = resolved_config(cfg)
     study_node = plain.get("study")
@@ -83,6 +84,6 @@ def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
         study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
     allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator")
     ds = study.run(plain, progress=progress)
-    from railfw.provenance import stamp
+    from railfw.results.provenance import stamp
 
     return stamp(ds, plain)

@@ -279,6 +279,13 @@ class Study(ABC):
     def run(self, cfg: Any, progress: bool = False) -> Any:
         """Run the study for configuration ``cfg``; return an xarray Dataset (README, "Results")."""
 
+    def plot(self, dataset: Any, path: Any) -> Any:
+        """Draw ``dataset`` into the PNG ``path`` and return the path; None: the receptance plot is used.
+
+        The built-in studies' plots live in :mod:`railfw.results.plots` (a layer above the studies).
+        """
+        return None
+
     def summary(self, dataset: Any) -> dict[str, float]:
         """Scalar summary metrics of a result (logged to MLflow); empty by default."""
         return {}

@@ -18,15 +18,16 @@ from __future__ import annotations
 import functools
 import os
 import warnings
+from collections.abc import Mapping
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 from typing import Any
 
-from railfw.errors import PluginError
+from railfw.errors import ConfigError, PluginError
 
 __all__ = [
     "GROUPS", "BUILTIN_DISTRIBUTION", "SHADOWING_ENV", "available", "load", "refresh", "describe", "distributions",
-    "shadowing", "bundled_plugin", "bundled_plugins", "BUNDLED_PLUGINS",
+    "shadowing", "bundled_plugin", "bundled_plugins", "BUNDLED_PLUGINS", "build_plugin",
 ]
 
 #: short kind -> entry-point group
@@ -242,3 +243,24 @@ def refresh() -> None:
     _discover.cache_clear()
     _load.cache_clear()
     _distributions.cache_clear()
+
+def build_plugin(kind: str, node: Any, prefix: str, base: type) -> Any:
+    """Instantiate the ``kind`` plugin named by ``node["model"]`` with ``node`` as parameters.
+
+    An unknown name, a missing ``model`` or a class that is not a ``base`` is a ConfigError naming
+    ``prefix.model`` and listing the registered names.
+    """
+    key = f"{prefix}.model"
+    if not isinstance(node, Mapping):
+        raise ConfigError(prefix, node, f"a config node with model: one of {', '.join(available(kind))}")
+    name = node.get("model")
+    names = available(kind)
+    if not isinstance(name, str) or name not in names:
+        raise ConfigError(key, name, f"no {kind} model of that name; registered: {', '.join(names) or 'none'}")
+    try:
+        cls = load(kind, name, config_key=key)
+    except PluginError as exc:
+        raise ConfigError(key, name, str(exc)) from None
+    if not (isinstance(cls, type) and issubclass(cls, base)):
+        raise ConfigError(key, name, f"the registered plugin is not a {base.__name__}")
+    return cls(dict(node), prefix)

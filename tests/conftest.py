@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from threadpoolctl import threadpool_limits
 
+from railfw.assembly.track import support_positions
 from railfw.interfaces import SupportValues
-from railfw.rails.timoshenko import TimoshenkoRail
+from railfw.models.rails.timoshenko import TimoshenkoRail
+from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
 from railfw.solvers import TrackProblem
-from railfw.supports.pad_sleeper_ballast import PadSleeperBallast
-from railfw.track import support_positions
 
 CH5_RAIL = dict(E=2.1e11, G=0.77e11, density=8000.0, area=7.69e-3, second_moment=30.55e-6,
                 shear_coefficient=0.4, loss_factor=0.01)

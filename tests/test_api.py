@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 
 import railfw
-from railfw.results import open_result, save_result, validate_dataset
+from railfw.results.netcdf import open_result, save_result, validate_dataset
 
 SMALL = ["frequency.num=120", "frequency.stop=1500"]
 
@@ -88,7 +88,7 @@ def test_periodic_far_field_needs_no_coverage_and_rejects_the_dense_solver():
 
 
 def test_plot_of_a_lateral_result_has_a_cross_receptance_panel(tmp_path):
-    from railfw.plotting import plot_result
+    from railfw.results.plots import plot_result
 
     ds = railfw.run_study(railfw.compose(["n_jobs=1", "rail=uic60_lateral", "frequency.num=40",
                                           "track.pad.rotational_stiffness=0.654e6"]))

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "railfw"
-PURE = ["kernels", "rails", "supports", "solvers", "interfaces.py", "params.py", "analysis.py", "frequency.py"]
+PURE = ["kernels", "models", "solvers", "interfaces.py", "params.py", "assembly/frequency.py"]
 FORBIDDEN = {"mlflow", "hydra", "omegaconf", "joblib", "matplotlib", "xarray", "tqdm"}
 #: the one module allowed to import each infrastructure library
 OWNER = {"mlflow": {"tracking.py"}, "joblib": {"sweep.py"}}

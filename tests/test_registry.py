@@ -62,7 +62,7 @@ def test_unknown_kind_is_rejected():
 
 def test_broken_plugin_is_reported_not_fatal(fake_entry_points):
     fake_entry_points["railfw.rails"] = [
-        EntryPoint("good", "railfw.rails.timoshenko:TimoshenkoRail", "railfw.rails"),
+        EntryPoint("good", "railfw.models.rails.timoshenko:TimoshenkoRail", "railfw.rails"),
         EntryPoint("broken", "no_such_module_xyz:Rail", "railfw.rails"),
     ]
     assert registry.available("rails") == ["broken", "good"]
@@ -75,8 +75,8 @@ def test_broken_plugin_is_reported_not_fatal(fake_entry_points):
 
 def test_duplicate_names_warn_and_keep_the_first(fake_entry_points):
     fake_entry_points["railfw.rails"] = [
-        EntryPoint("beam", "railfw.rails.timoshenko:TimoshenkoRail", "railfw.rails"),
-        EntryPoint("beam", "railfw.rails.multi_beam:MultiBeamRail", "railfw.rails"),
+        EntryPoint("beam", "railfw.models.rails.timoshenko:TimoshenkoRail", "railfw.rails"),
+        EntryPoint("beam", "railfw.models.rails.multi_beam:MultiBeamRail", "railfw.rails"),
     ]
     with pytest.warns(RuntimeWarning, match="registered by"):
         names = registry.available("rails")
@@ -100,9 +100,9 @@ def shadowed(fake_entry_points, monkeypatch):
     """A third-party package that registers ``timoshenko`` before the built-in does."""
     monkeypatch.delenv(registry.SHADOWING_ENV, raising=False)
     fake_entry_points["railfw.rails"] = [
-        _entry("timoshenko", "railfw.rails.multi_beam:MultiBeamRail", "railfw.rails", "evil-rails"),
-        _entry("timoshenko", "railfw.rails.timoshenko:TimoshenkoRail", "railfw.rails", "railfw"),
-        _entry("extra", "railfw.rails.double_timoshenko:DoubleTimoshenkoRail", "railfw.rails", "evil-rails"),
+        _entry("timoshenko", "railfw.models.rails.multi_beam:MultiBeamRail", "railfw.rails", "evil-rails"),
+        _entry("timoshenko", "railfw.models.rails.timoshenko:TimoshenkoRail", "railfw.rails", "railfw"),
+        _entry("extra", "railfw.models.rails.double_timoshenko:DoubleTimoshenkoRail", "railfw.rails", "evil-rails"),
     ]
     return fake_entry_points
 
@@ -115,9 +115,9 @@ def test_a_third_party_package_cannot_replace_a_builtin(shadowed):
     assert registry.shadowing("rails") == [("timoshenko", "evil-rails", False)]
     rows = registry.describe("rails")
     refused = [row for row in rows if row[2].startswith("REFUSED")]
-    assert refused == [("timoshenko", "evil-rails: railfw.rails.multi_beam:MultiBeamRail",
+    assert refused == [("timoshenko", "evil-rails: railfw.models.rails.multi_beam:MultiBeamRail",
                         f"REFUSED (shadows the built-in; set {registry.SHADOWING_ENV}=1 to use it)")]
-    assert ("timoshenko", "railfw: railfw.rails.timoshenko:TimoshenkoRail") in [row[:2] for row in rows]
+    assert ("timoshenko", "railfw: railfw.models.rails.timoshenko:TimoshenkoRail") in [row[:2] for row in rows]
 
 
 def test_shadowing_a_builtin_needs_the_opt_in(shadowed, monkeypatch):
@@ -131,16 +131,16 @@ def test_shadowing_a_builtin_needs_the_opt_in(shadowed, monkeypatch):
 
 
 def test_plugins_listing_shows_refused_shadowing(shadowed, capsys):
-    from railfw.cli import list_plugins_main
+    from railfw.app.cli import list_plugins_main
 
     with pytest.warns(RuntimeWarning):
         list_plugins_main([])
     out = capsys.readouterr().out
-    assert "REFUSED (shadows the built-in" in out and "[evil-rails: railfw.rails.multi_beam:MultiBeamRail]" in out
+    assert "REFUSED (shadows the built-in" in out and "[evil-rails: railfw.models.rails.multi_beam:MultiBeamRail]" in out
 
 
 def test_plugins_listing_names_bundled_packages_that_are_not_installed(monkeypatch, capsys):
-    from railfw.cli import list_plugins_main
+    from railfw.app.cli import list_plugins_main
 
     assert ("railfw.rails", "euler_bernoulli", registry.BUNDLED_PLUGINS / "railfw-euler-bernoulli") in \
         registry.bundled_plugins()

@@ -123,7 +123,7 @@ def random_positions(spacings: ArrayLike, excitation: str) -> NDArray[np.float64
     ``midspan`` (N even): the middle spacing s_c straddles the excitation, supports at -s_c/2 and
     s_c/2, and the spacings before / after it are cumulated outwards to the left / right.
     ``sleeper`` (N odd): a support at 0 and the first / second half of the spacings cumulated to
-    the left / right. Uniform spacings d give the uniform layouts of :func:`railfw.track.support_positions`
+    the left / right. Uniform spacings d give the uniform layouts of :func:`railfw.assembly.track.support_positions`
     (to round-off).
     """
     s = np.asarray(spacings, dtype=float)

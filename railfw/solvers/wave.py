@@ -423,7 +423,7 @@ class WaveScatteringSolver(TrackSolver):
         return 16.0 * (stored + outputs + modes)
 
     def estimated_seconds(self, problem: TrackProblem, positions: NDArray, num_frequencies: int) -> float:
-        """Estimated run time of one solve on one core, s (under :func:`railfw.sweep.computing`): per
+        """Estimated run time of one solve on one core, s (under :func:`railfw.parallel.sweep.computing`): per
         chain node a fixed cost (the stacked operations' overhead) plus, per frequency, a base cost
         and n^2 (n + m); per frequency one eigen-decomposition, growing as (2n)^2 at these sizes."""
         n, m, _, _ = _sizes(problem)

@@ -19,7 +19,7 @@ Config (besides ``rail``, ``track`` with ``track.random.*``, ``frequency``, ``n_
 ``track.num_supports`` supports (thesis N = 80) are random; with the periodic far field the mean
 uniform track continues beyond them (docs/theory/random_track.md#far-field). The uniform track
 for comparison has the mean spacing and the mean values. Samples, not frequencies, are the unit
-of parallel work (:func:`railfw.sweep.map_chunks`).
+of parallel work (:func:`railfw.parallel.sweep.map_chunks`).
 """
 
 from __future__ import annotations
@@ -36,25 +36,25 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railfw import params as p
-from railfw import validation
-from railfw import vehicle as vehicle_config
-from railfw.analysis import find_peaks, level_db
+from railfw.assembly import vehicle as vehicle_config
+from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.layout import layout_kind
+from railfw.assembly.random_layout import UNIFORM, RandomSpec, SampleJob, SampleResult, random_spec, solve_samples
+from railfw.assembly.track import build_track, support_positions
+from railfw.config import validation
 from railfw.errors import ConfigError
-from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study, WheelModel
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
 from railfw.kernels.decay import level_decay_rate
+from railfw.kernels.peaks import find_peaks, level_db
 from railfw.kernels.vibration import roughness_vibration, vibration_positions
 from railfw.kernels.wheels import roughness_contact_force
-from railfw.layout import layout_kind
-from railfw.random_layout import UNIFORM, RandomSpec, SampleJob, SampleResult, random_spec, solve_samples
-from railfw.results import data_array
+from railfw.parallel.sweep import effective_jobs, map_chunks
 from railfw.solvers import TrackProblem, solver_for
 from railfw.solvers.base import Attachments
+from railfw.studies.dataset import data_array
 from railfw.studies.receptance import ReceptanceStudy, solver_options
 from railfw.studies.wheels import vehicle_attrs
-from railfw.sweep import effective_jobs, map_chunks
-from railfw.track import build_track, support_positions
 
 __all__ = ["RandomTrackStudy", "RandomTrackPlan", "pinned_pinned_prominence", "VIBRATION_SPANS", "VIBRATION_SLEEPERS"]
 
@@ -119,7 +119,7 @@ class RandomTrackStudy(Study):
     config_keys: ClassVar[tuple[str, ...]] = (
         "name", "excitation", "samples", "decay_spans", "plot_sample", "vibration", "roughness",
     )
-    #: reads ``track.random.*`` (other studies refuse it, :func:`railfw.validation.validate_keys`)
+    #: reads ``track.random.*`` (other studies refuse it, :func:`railfw.config.validation.validate_keys`)
     reads_random_track: ClassVar[bool] = True
 
     def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
@@ -389,51 +389,6 @@ class RandomTrackStudy(Study):
         metrics["mean_decay_rate"] = float(np.nanmean(dataset["decay_rate_mean"].values))
         metrics["uniform_mean_decay_rate"] = float(np.nanmean(dataset["uniform_decay_rate"].values))
         return {k: v for k, v in metrics.items() if np.isfinite(v)}
-
-    @staticmethod
-    def plot(ds: xr.Dataset, path: str | Path) -> Path:
-        """Like thesis Figs 5.6-5.11: mean +- std with the uniform track; the plotted sample beside it."""
-        from railfw.plotting import new_figure, save_png
-
-        vibration = "rail_vibration" in ds
-        fig, axes = new_figure(6 if vibration else 4)
-        f = ds["frequency"].values
-        k = int(ds.attrs.get("plot_sample", 0))
-
-        def band(ax, name, uniform, ylabel, scale="linear"):
-            mean, std = ds[f"{name}_mean"].values, ds[f"{name}_std"].values
-            ax.plot(f, mean, color="k", lw=1.1, label="mean")
-            ax.plot(f, mean + std, color="k", lw=0.7, ls=":", label="mean +- std")
-            ax.plot(f, mean - std, color="k", lw=0.7, ls=":")
-            if uniform is not None:
-                ax.plot(f, uniform, color="C3", lw=0.8, ls="--", label="uniform track")
-            ax.set_yscale(scale)
-            ax.set_ylabel(ylabel, fontsize=8)
-            ax.legend(fontsize=7)
-
-        band(axes[0], "receptance_level", level_db(ds["uniform_receptance"].values), "level (dB re 1 m/N)")
-        band(axes[1], "decay_rate", ds["uniform_decay_rate"].values, "decay (dB/m)", "log")
-        band(axes[2], "receptance_phase", np.degrees(np.angle(ds["uniform_receptance"].values)), "phase (deg)")
-        axes[3].plot(f, level_db(ds["receptance"].isel(sample=k).values), color="k", lw=0.9, label=f"sample {k}")
-        axes[3].plot(f, level_db(ds["uniform_receptance"].values), color="C3", lw=0.8, ls="--", label="uniform track")
-        axes[3].set_ylabel("level (dB re 1 m/N)", fontsize=8)
-        axes[3].legend(fontsize=7)
-        if vibration:
-            rough = "rail_roughness_vibration" in ds  # the thesis's Fig. 5.11: for the roughness
-            for ax, kind in zip(axes[4:], ("rail", "sleeper"), strict=True):
-                name = f"{kind}_roughness_vibration" if rough else f"{kind}_vibration"
-                band(ax, f"{name}_level", 10 * np.log10(ds[f"uniform_{name}"].values),
-                     f"{kind} (dB, {ds.attrs.get('roughness', 0):g} m roughness)" if rough else f"{kind} (dB, per N^2)")
-        for ax in axes:
-            ax.grid(True, which="both", alpha=0.3)
-        axes[-1].set_xlabel("frequency (Hz)")
-        variables = "; ".join(f"{k.removeprefix('random_')}: {v}" for k, v in ds.attrs.items()
-                              if k.startswith("random_"))
-        fig.suptitle(f"{ds.attrs.get('samples')} random tracks, {ds.attrs.get('num_supports')} supports, "
-                     f"{ds.attrs.get('excitation')}; {variables}", fontsize=8)
-        path = Path(path)
-        save_png(fig, path)
-        return path
 
 
 def _sem(values: NDArray) -> NDArray:

@@ -7,7 +7,7 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 - ``study.decay_spans``: spans n of the thesis decay rate (level drop over n d, divided by n d)
 - ``study.tdr``: also compute the EN 15461-style track decay rate (needs supports beyond 66 bays)
 - ``vehicle.*`` and ``track.preload.*``: with static wheel loads the track is the loaded one (each
-  support's pad and ballast stiffness at its preload, :mod:`railfw.preload`); the Dataset then
+  support's pad and ballast stiffness at its preload, :mod:`railfw.assembly.preload`); the Dataset then
   records the loads (attributes) and the per-support preloads and stiffnesses (dim ``support``)
 - ``vehicle.wheel.*``, ``vehicle.contact.*``: the wheels off z = 0 stand on the rail as passive
   impedances (eq. 6.23-6.35, 7.7-7.11); the Dataset's receptances are then those with the wheels,
@@ -29,15 +29,16 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railfw import params as p
-from railfw import validation
-from railfw import vehicle as vehicle_config
-from railfw.analysis import level_db, peaks
+from railfw.assembly import vehicle as vehicle_config
+from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.track import build_track
+from railfw.config import validation
 from railfw.errors import ConfigError, ModelDomainError
-from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study, SupportValues
 from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
-from railfw.results import data_array
+from railfw.kernels.peaks import level_db, peaks
+from railfw.parallel.sweep import effective_jobs, frequency_chunks, map_chunks, pool_is_warm
 from railfw.solvers import (
     FAR_FIELDS,
     SOLVER_NAMES,
@@ -48,9 +49,8 @@ from railfw.solvers import (
     solver_for,
 )
 from railfw.solvers.chunks import solve_chunk_many
+from railfw.studies.dataset import data_array
 from railfw.studies.wheels import add_wheels, wheel_metrics
-from railfw.sweep import effective_jobs, frequency_chunks, map_chunks, pool_is_warm
-from railfw.track import build_track
 
 __all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solve_tracks", "solver_options"]
 
@@ -68,7 +68,7 @@ _COVERAGE_CAUSES = {
 #: estimated run time (s) above which solve_track warns before starting
 LONG_RUN_WARNING = 60.0
 #: estimated serial run time (s) below which solve_tracks runs in this process only: this process
-#: computes while the workers start (railfw.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
+#: computes while the workers start (railfw.parallel.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
 #: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
 SERIAL_BELOW = 0.3
 #: the same for a pool that has not answered yet in this process (a fresh command line): its
@@ -134,7 +134,7 @@ def solve_tracks(
     """:func:`solve_track` for several (problem, positions, solver, supports) cases in one frequency map.
 
     Each chunk solves every case, so tracks of one rail share its free waves in every process.
-    Chunks follow the solvers' memory estimates (:func:`railfw.sweep.frequency_chunks`): one in a
+    Chunks follow the solvers' memory estimates (:func:`railfw.parallel.sweep.frequency_chunks`): one in a
     serial run, :data:`CHUNKS_PER_PROCESS` per process in a parallel one, about ten per process
     when the estimated run time exceeds :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated
     below :data:`SERIAL_BELOW` s (:data:`COLD_POOL_BELOW` s before the pool's first answer in
@@ -306,7 +306,7 @@ class ReceptanceStudy(Study):
         solver = solver_options(cfg)
         problem = build_track(cfg["rail"], cfg["track"], excitation, solver["far_field"])
         wheels = vehicle_config.wheels(cfg)
-        from railfw.preload import loaded_problem, preload_settings
+        from railfw.assembly.preload import loaded_problem, preload_settings
 
         settings = preload_settings(cfg["track"])  # checked on unloaded runs too
         state = None

@@ -25,18 +25,18 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from railfw import validation
-from railfw import vehicle as vehicle_config
-from railfw.analysis import level_db
+from railfw.assembly import vehicle as vehicle_config
+from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.track import build_track
+from railfw.config import validation
 from railfw.errors import ConfigError
-from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import Study, WheelModel
+from railfw.kernels.peaks import level_db
 from railfw.kernels.wheels import roughness_contact_force
-from railfw.results import data_array
 from railfw.solvers import TrackProblem, TrackSolver, WaveScatteringSolver, solver_for
+from railfw.studies.dataset import data_array
 from railfw.studies.receptance import ReceptanceStudy, _nearest_support, _positions, solve_track, solver_options
 from railfw.studies.wheels import vehicle_attrs
-from railfw.track import build_track
 
 __all__ = ["RoughnessResponseStudy", "RoughnessPlan"]
 
@@ -77,7 +77,7 @@ class RoughnessResponseStudy(Study):
             raise ConfigError("vehicle.wheel.model", vehicle_config.NO_WHEEL_MODEL,
                               "the roughness_response study needs a wheel model for the excited wheel "
                               "(e.g. simple, modal, rigid)")
-        from railfw.preload import loaded_problem, preload_settings
+        from railfw.assembly.preload import loaded_problem, preload_settings
 
         settings = preload_settings(cfg["track"])
         state = None
@@ -172,32 +172,3 @@ class RoughnessResponseStudy(Study):
             "mean_contact_force_db": float(np.mean(level_db(magnitude[finite]))),
         }
         return {k: v for k, v in metrics.items() if np.isfinite(v)}
-
-    @staticmethod
-    def plot(ds: xr.Dataset, path: str | Path) -> Path:
-        """Receptances alpha_W, alpha_C, alpha_R and their sum (Fig. 6.6); contact force and responses per roughness."""
-        from railfw.plotting import new_figure, save_png
-
-        fig, (ax_r, ax_f, ax_u) = new_figure(3)
-        f = ds["frequency"].values
-        ax_r.loglog(f, np.abs(ds["receptance_sum"].values), color="k", label="sum")
-        ax_r.loglog(f, np.abs(ds["wheel_receptance"].values), ls="--", label="wheel")
-        ax_r.loglog(f, np.full(f.shape, abs(float(ds["contact_receptance"].values))), ls="-.", label="contact spring")
-        ax_r.loglog(f, np.abs(ds["receptance"].values), ls=":", label="rail")
-        ax_r.set_ylabel("|receptance| (m/N)")
-        ax_f.loglog(f, np.abs(ds["contact_force"].values), color="k", label="contact force")
-        ax_f.set_ylabel("|F/r| (N/m)")
-        for name in ("rail_response", "wheel_response", "sleeper_response"):
-            if name in ds:
-                ax_u.loglog(f, np.abs(ds[name].values), label=name.replace("_", " "))
-        ax_u.set_ylabel("|u/r|")
-        ax_u.set_xlabel("frequency (Hz)")
-        for ax in (ax_r, ax_f, ax_u):
-            ax.legend(fontsize=7)
-            ax.grid(True, which="both", alpha=0.3)
-        passive = ds.sizes.get("wheel", 0)
-        fig.suptitle(f"roughness response: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} support, "
-                     f"{ds.attrs.get('wheel_model')} wheel, {passive} other wheel(s) on the rail", fontsize=9)
-        path = Path(path)
-        save_png(fig, path)
-        return path

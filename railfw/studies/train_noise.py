@@ -18,7 +18,7 @@ C), ``frequency``, ``solver`` (discrete: ``far_field=free``, the thesis's N supp
   m from each group centre, one wagon length apart; static load per wheel, N)
 - ``passive_wheels``: the other wheels stand on the rail (track types III, IV) or not (I, II)
 - ``per_span``: rail points per span in the window sums
-- ``speed`` (m/s), ``roughness`` (:func:`railfw.roughness.combined.roughness_from_config`),
+- ``speed`` (m/s), ``roughness`` (:func:`railfw.models.roughness.combined.roughness_from_config`),
   ``radiation.rail`` / ``radiation.sleeper`` (``railfw.radiation`` plugins), ``foot_share``
   (share of the rail's radiation carried by the foot's velocity), ``bands`` ([first, last]
   nominal one-third-octave centres, Hz)
@@ -38,10 +38,11 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railfw import params as p
-from railfw import validation
-from railfw import vehicle as vehicle_config
+from railfw.assembly import vehicle as vehicle_config
+from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.track import build_track
+from railfw.config import validation
 from railfw.errors import ConfigError
-from railfw.frequency import frequency_axis, warn_outside_validity
 from railfw.interfaces import RadiationModel, Study, WheelModel
 from railfw.kernels.bands import MIN_BAND_POINTS, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.train_noise import (
@@ -54,15 +55,14 @@ from railfw.kernels.train_noise import (
 )
 from railfw.kernels.weighting import a_weighted_total, power_level
 from railfw.kernels.wheels import roughness_contact_force
-from railfw.plugin_nodes import build_plugin
-from railfw.results import data_array
-from railfw.roughness.combined import Roughness, check_speed, roughness_from_config
+from railfw.models.roughness.combined import Roughness, check_speed, roughness_from_config
+from railfw.parallel.sweep import effective_jobs, frequency_chunks, map_chunks
+from railfw.parameter_tables import number_list
+from railfw.registry import build_plugin
 from railfw.solvers import solver_for
+from railfw.studies.dataset import data_array
 from railfw.studies.receptance import solver_options
-from railfw.sweep import effective_jobs, frequency_chunks, map_chunks
-from railfw.tables import number_list
-from railfw.track import build_track
-from railfw.train_cases import CaseResult, TrainCase, solve_cases
+from railfw.studies.train_cases import CaseResult, TrainCase, solve_cases
 
 __all__ = ["TrainNoiseStudy", "TrainNoisePlan", "COMPONENTS"]
 
@@ -187,7 +187,7 @@ class TrainNoiseStudy(Study):
             log.warning("train_noise: %d band(s) hold fewer than %d frequencies; raise frequency.num (now %d)",
                         int(np.count_nonzero(counts < MIN_BAND_POINTS)), MIN_BAND_POINTS, frequency.size)
 
-        from railfw.preload import loaded_problem, preload_settings
+        from railfw.assembly.preload import loaded_problem, preload_settings
 
         settings = preload_settings(cfg["track"])
         if problem.support == "discrete":
@@ -269,7 +269,7 @@ class TrainNoiseStudy(Study):
 
     # ------------------------------------------------------------------ solve
     def solve(self, plan: TrainNoisePlan, progress: bool = False) -> list[CaseResult]:
-        """Every case on the plan's frequencies, in one parallel frequency map (railfw.sweep)."""
+        """Every case on the plan's frequencies, in one parallel frequency map (railfw.parallel.sweep)."""
         frequency = plan.frequency
         jobs = effective_jobs(plan.n_jobs)
         cost = sum(c.solver.estimated_seconds(c.problem, c.rail_points, frequency.size) for c in plan.cases)
@@ -377,43 +377,3 @@ class TrainNoiseStudy(Study):
         metrics = {f"sound_power_level_a_{c}": float(v)
                    for c, v in zip(values["component"].values, values.values, strict=True)}
         return {k: v for k, v in metrics.items() if np.isfinite(v)}
-
-    @staticmethod
-    def plot(ds: xr.Dataset, path: str | Path) -> Path:
-        """Figs 8.3-8.6 and 8.15: receptance, receptance sum, contact force, velocity sums, band sound power."""
-        from railfw.plotting import new_figure, save_png
-
-        fig, axes = new_figure(5)
-        f = ds["frequency"].values
-        z = ds["wheel_position"].values
-        ref = int(np.argmin(np.where(z > 0, z, np.inf))) if np.any(z > 0) else 0
-        label = f"wheel at {z[ref]:g} m"
-        axes[0].loglog(f, np.abs(ds["receptance"].values[ref]), color="k", label=label)
-        axes[0].set_ylabel("|alpha_R| (m/N)")
-        axes[1].loglog(f, np.abs(ds["receptance_sum"].values[ref]), color="k", label="sum")
-        axes[1].loglog(f, np.abs(ds["wheel_receptance"].values), ls="--", label="wheel")
-        axes[1].loglog(f, np.full(f.shape, float(ds["contact_receptance"].values)), ls="-.", label="contact")
-        axes[1].loglog(f, np.abs(ds["receptance"].values[ref]), ls=":", label="rail")
-        axes[1].set_ylabel("|receptance| (m/N)")
-        axes[2].semilogx(f, 20 * np.log10(np.abs(ds["contact_force"].values[ref]) * 1e-6), color="k", label=label)
-        axes[2].set_ylabel("|F| for 1 um (dB re 1 N)")
-        for name, values in zip(ds["rail_component"].values, ds["rail_velocity_sum"].values, strict=True):
-            axes[3].semilogx(f, 10 * np.log10(values * 1e-12), label=str(name).replace("_", " "))
-        axes[3].semilogx(f, 10 * np.log10(ds["sleeper_velocity_sum"].values * 1e-12), label="sleepers")
-        axes[3].set_ylabel("sum |v|^2 dz, |v_s|^2, 1 um (dB)")
-        centre = ds["band"].values
-        for c, level in zip(ds["component"].values, ds["sound_power_level"].values, strict=True):
-            if c in ("rail", "sleeper"):
-                total = float(ds["sound_power_level_a"].sel(component=c))
-                axes[4].semilogx(centre, level, marker="o", label=f"{c}: {total:.1f} dB(A)")
-        axes[4].set_ylabel("L_W (dB re 1e-12 W)")
-        axes[4].set_xlabel("one-third-octave band centre (Hz)")
-        for ax in axes:
-            ax.legend(fontsize=7)
-            ax.grid(True, which="both", alpha=0.3)
-        fig.suptitle(f"train noise: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} "
-                     f"({ds.attrs.get('excitation')}), track type {ds.attrs.get('track_type')}, "
-                     f"{ds.attrs.get('wheel_load', 0) / 1e3:g} kN", fontsize=9)
-        path = Path(path)
-        save_png(fig, path)
-        return path

@@ -15,14 +15,14 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railfw.kernels.decay import level_decay_rate
-from railfw.results import data_array
 from railfw.solvers.base import TrackResponse
+from railfw.studies.dataset import data_array
 
 __all__ = ["add_wheels", "wheel_metrics", "vehicle_attrs"]
 
 
 def vehicle_attrs(wheels: Any) -> dict[str, Any]:
-    """Dataset attributes of a validated :class:`railfw.vehicle.Wheels`."""
+    """Dataset attributes of a validated :class:`railfw.assembly.vehicle.Wheels`."""
     return {
         "wheel_positions": [float(z) for z in wheels.positions],
         "wheel_loads": [float(f) for f in wheels.loads],

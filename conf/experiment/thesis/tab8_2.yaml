@@ -8,7 +8,7 @@
 #     +tab8_2/position=A,B,C,A_125kN +tab8_2/type=I,II,III,IV
 # (48 cells; the thesis prints the 125 kN cells for types II and IV, where the load matters; I and III at
 # 125 kN equal the 75 kN cells because K_H is fixed.) Print the table beside the thesis's numbers:
-#   python -m railfw.tables8 tab8_2
+#   python -m railfw.app.table8_2 tab8_2
 # The train, track, roughness and radiation are those of thesis/fig8_15 (read its header for what is
 # simplified); the frequency grid is coarser (500 log-spaced frequencies, ~24 per band).
 defaults:

@@ -14,7 +14,7 @@ from railfw import registry
 from railfw.errors import ConfigError, ModelDomainError
 from railfw.interfaces import SectionMatrices
 from railfw.kernels.timoshenko import timoshenko_section
-from railfw.rails.timoshenko import TimoshenkoRail
+from railfw.models.rails.timoshenko import TimoshenkoRail
 
 #: UIC60-type rail (thesis ch. 6); G and shear_coefficient only matter to the Timoshenko rail
 RAIL = dict(E=2.1e11, G=0.77e11, density=7850.0, area=7.69e-3, second_moment=30.55e-6, shear_coefficient=0.4,

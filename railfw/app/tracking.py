@@ -1,0 +1,384 @@
+"""MLflow experiment tracking: the only module that imports mlflow (lazily, on first use).
+
+Default store: an embedded sqlite database ``<runs_dir>/mlflow.db`` with artifacts under
+``<runs_dir>/mlartifacts``; ``tracking.uri`` (or ``MLFLOW_TRACKING_URI``) selects a server
+instead. Creating or migrating a sqlite store, and creating the experiment, happen under an
+exclusive file lock (``<runs_dir>/.mlflow.lock``), so any number of processes may start on a fresh
+store at once; a store left half-migrated is reported, never reused. A sweep gets a parent run;
+every job is a child run tagged with its overrides. Runs carry the pid, process start time and
+host of their process: a run found RUNNING whose process is gone is marked KILLED at the next
+start. A run whose study raises is ended FAILED with the error as a tag, an interrupted one KILLED;
+nothing is logged as a success unless the result was computed and saved. A single command-line
+run does all of this in a forked helper (:mod:`railfw.app.tracking_worker`) while it computes.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import logging
+import os
+import socket
+import sqlite3
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager, nullcontext
+from pathlib import Path
+from typing import Any
+
+from railfw.app.locking import file_lock
+from railfw.app.signals import interrupts_deferred
+from railfw.errors import ConfigError, RailfwError
+
+__all__ = [
+    "StoreError", "resolve_uri", "import_mlflow", "check_store", "prepare_store", "open_run", "log_results",
+    "outcome", "terminate", "end_run", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
+    "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV", "LOCK_FILE",
+]
+
+log = logging.getLogger(__name__)
+
+#: environment variable carrying the sweep's parent run id to the jobs
+PARENT_RUN_ENV = "RAILFW_MLFLOW_PARENT_RUN_ID"
+#: lock file (in the runs directory) serialising store creation, migration and experiment creation
+LOCK_FILE = ".mlflow.lock"
+_MAX_PARAM_LENGTH = 500
+#: runs opened by this process and not yet ended: run id -> tracking URI
+_ACTIVE: dict[str, str] = {}
+
+
+class StoreError(RailfwError):
+    """The MLflow store cannot be used (damaged by an interrupted migration, or not writable)."""
+
+
+def resolve_uri(tracking: Mapping[str, Any], runs_dir: str | Path) -> str:
+    """Tracking URI: ``tracking.uri`` if set, else the sqlite store under ``runs_dir`` (absolute)."""
+    uri = tracking.get("uri")
+    if uri:
+        return str(uri)
+    return f"sqlite:///{Path(runs_dir).resolve() / 'mlflow.db'}"
+
+
+def _artifact_root(uri: str, runs_dir: str | Path) -> str | None:
+    if uri.startswith("sqlite:"):
+        return (Path(runs_dir).resolve() / "mlartifacts").as_uri()
+    return None  # a server decides where artifacts go
+
+
+def import_mlflow(sqlite: bool = True) -> None:
+    """Import what opening, logging and ending a run needs (about 2 s of CPU, most of a run's
+    tracking cost); ``sqlite``: the embedded store's modules too. Errors are left to the real use."""
+    try:
+        from mlflow.entities import Metric, Param  # noqa: F401
+        from mlflow.tracking import MlflowClient  # noqa: F401
+
+        if sqlite:
+            from mlflow.store.artifact.local_artifact_repo import LocalArtifactRepository  # noqa: F401
+            from mlflow.store.tracking.sqlalchemy_store import SqlAlchemyStore  # noqa: F401
+    except Exception:  # noqa: BLE001 - reported by the call that needs the module
+        pass
+
+
+def _client(uri: str) -> Any:
+    from mlflow.tracking import MlflowClient
+
+    return MlflowClient(tracking_uri=uri)
+
+
+def _sqlite_path(uri: str) -> Path | None:
+    return Path(uri[len("sqlite:///"):]) if uri.startswith("sqlite:///") else None
+
+
+def _leftover_tables(db: Path) -> list[str]:
+    """Names of ``_alembic_tmp_*`` tables: traces of a migration that was interrupted."""
+    if not db.exists():
+        return []
+    try:
+        with sqlite3.connect(f"{db.as_uri()}?mode=ro", uri=True, timeout=30) as con:
+            rows = con.execute("SELECT name FROM sqlite_master WHERE type='table' AND name LIKE '\\_alembic\\_tmp\\_%' "
+                               "ESCAPE '\\'").fetchall()
+    except sqlite3.DatabaseError as exc:
+        raise _damaged(db, f"not readable as sqlite: {exc}") from None
+    return [name for (name,) in rows]
+
+
+def _damaged(db: Path, detail: str) -> StoreError:
+    return StoreError(f"the MLflow store {db} is damaged ({detail}); move it aside "
+                      f"(mv {db} {db}.broken, with {db.parent / 'mlartifacts'} if you keep neither) and run again "
+                      "to start a fresh store")
+
+
+def _store_dir(runs_dir: str | Path) -> Path:
+    """The runs directory (created if missing), absolute; ConfigError if it is not writable."""
+    directory = Path(runs_dir).resolve()
+    directory.mkdir(parents=True, exist_ok=True)
+    if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
+        raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
+    return directory
+
+
+def check_store(uri: str, runs_dir: str | Path) -> None:
+    """The quick checks of :func:`prepare_store`, without importing MLflow (milliseconds).
+
+    For a sqlite store: the runs directory is writable, and the file is sqlite without the
+    ``_alembic_tmp_*`` traces of an interrupted migration. The file is read only while the store
+    lock is free: a process migrating the store right now holds it (its temporary tables are no
+    damage), and :func:`prepare_store` checks again under the lock anyway.
+    """
+    db = _sqlite_path(uri)
+    if db is None:
+        return
+    fd = os.open(_store_dir(runs_dir) / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return
+        if leftovers := _leftover_tables(db):
+            raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals: bool = True) -> str:
+    """Create or migrate the store, make sure ``experiment`` exists, mark stale runs; return its id.
+
+    For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``, with
+    SIGINT/SIGTERM held back until it is done (an interrupted migration would damage the store);
+    ``defer_signals=False`` for a process that ignores them anyway (the tracking worker).
+    """
+    db = _sqlite_path(uri)
+    lock: Any = nullcontext()
+    if db is not None:
+        lock = file_lock(_store_dir(runs_dir) / LOCK_FILE)
+    with interrupts_deferred() if defer_signals else nullcontext(), lock:
+        if db is not None and (leftovers := _leftover_tables(db)):
+            raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
+        client = _client(uri)
+        try:
+            found = client.get_experiment_by_name(experiment)  # creates or migrates the store
+        except Exception as exc:
+            if db is None:
+                raise
+            raise _damaged(db, f"opening or migrating it failed: {type(exc).__name__}: {exc}"[:800]) from exc
+        if found is not None:
+            experiment_id = found.experiment_id
+        else:
+            experiment_id = client.create_experiment(experiment, artifact_location=_artifact_root(uri, runs_dir))
+        mark_stale_runs(client, experiment_id)
+    return experiment_id
+
+
+def _process_start(pid: int) -> str:
+    """Start time of process ``pid`` in clock ticks since boot (Linux ``/proc``), '' if unknown."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return ""
+    return stat.rpartition(")")[2].split()[19]
+
+
+def process_tags() -> dict[str, str]:
+    """Tags identifying this process: ``railfw.pid``, ``railfw.pid_start``, ``railfw.host``."""
+    pid = os.getpid()
+    return {"railfw.pid": str(pid), "railfw.pid_start": _process_start(pid), "railfw.host": socket.gethostname()}
+
+
+def _process_gone(tags: Mapping[str, str]) -> bool:
+    try:
+        pid = int(tags["railfw.pid"])
+    except (KeyError, ValueError):
+        return False  # not a railfw run with process tags: leave it alone
+    if tags.get("railfw.host") != socket.gethostname():
+        return False  # another machine's run: its process cannot be checked from here
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        pass  # exists, another user's
+    started = tags.get("railfw.pid_start")
+    return bool(started) and _process_start(pid) not in ("", started)  # pid reused by another process
+
+
+def mark_stale_runs(client: Any, experiment_id: str) -> list[str]:
+    """End KILLED (tag ``railfw.stale``) every RUNNING run of this host whose process is gone."""
+    stale = []
+    runs = client.search_runs([experiment_id], filter_string="attributes.status = 'RUNNING'", max_results=5000)
+    for run in runs:
+        if _process_gone(run.data.tags):
+            note = f"process {run.data.tags['railfw.pid']} on {run.data.tags['railfw.host']} ended without closing it"
+            client.set_tag(run.info.run_id, "railfw.stale", note)
+            client.set_terminated(run.info.run_id, status="KILLED")
+            stale.append(run.info.run_id)
+    if stale:
+        log.warning("marked %d stale run(s) KILLED: %s", len(stale), ", ".join(stale))
+    return stale
+
+
+def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, str]:
+    """Dotted keys -> string values, e.g. {"track.pad.stiffness": "68800000.0"}."""
+    flat: dict[str, str] = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat.update(flatten(value, prefix=f"{name}."))
+        else:
+            flat[name] = str(value)[:_MAX_PARAM_LENGTH]
+    return flat
+
+
+def open_run(
+    config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None,
+    defer_signals: bool = True,
+) -> tuple[Any, str]:
+    """Prepare the store and open a run with its tags and params; return ``(client, run_id)``.
+
+    Tags: ``railfw.study``, this process's (:func:`process_tags`), then ``tags`` (which may
+    replace them: the command line's tracking worker passes its parent's), and the sweep's parent
+    run from :data:`PARENT_RUN_ENV`. Params: the flattened config without ``hydra`` and ``paths``.
+    If logging the params fails the run is ended FAILED and the error raised.
+    """
+    tracking = config.get("tracking", {})
+    uri = resolve_uri(tracking, runs_dir)
+    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir, defer_signals)
+    parent = os.environ.get(PARENT_RUN_ENV)
+    run_tags = {"railfw.study": str(config.get("study", {}).get("name")), **process_tags(), **(tags or {})}
+    if parent:
+        run_tags["mlflow.parentRunId"] = parent
+    client = _client(uri)
+    run_id = client.create_run(experiment_id, run_name=run_name, tags=run_tags).info.run_id
+    _ACTIVE[run_id] = uri
+    try:
+        from mlflow.entities import Param
+
+        params = flatten({k: v for k, v in config.items() if k not in ("hydra", "paths")})
+        items = [Param(k, v) for k, v in params.items()]
+        for start in range(0, len(items), 100):  # MLflow's batch limit
+            client.log_batch(run_id, params=items[start : start + 100])
+    except BaseException as exc:
+        end_run(client, run_id, exc)
+        raise
+    log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
+    return client, run_id
+
+
+def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifacts: list[Path],
+                timestamp_ms: int | None = None) -> None:
+    """Log scalar ``metrics`` (step 0, at ``timestamp_ms``, default now) and copy ``artifacts`` into the run."""
+    from mlflow.entities import Metric
+
+    now = int(time.time() * 1000) if timestamp_ms is None else timestamp_ms
+    batch = [Metric(k, float(v), now, 0) for k, v in metrics.items()]
+    for start in range(0, len(batch), 500):
+        client.log_batch(run_id, metrics=batch[start : start + 500])
+    for path in artifacts:
+        client.log_artifact(run_id, str(path))
+
+
+def outcome(exc: BaseException | None) -> tuple[str, str | None]:
+    """The end status of a run whose body raised ``exc`` and its ``railfw.error`` tag: FINISHED
+    (no tag) if None, KILLED (``interrupted``) for a KeyboardInterrupt, else FAILED with the
+    error's type and message."""
+    if exc is None:
+        return "FINISHED", None
+    if isinstance(exc, KeyboardInterrupt):
+        return "KILLED", "interrupted"
+    return "FAILED", f"{type(exc).__name__}: {exc}"[:5000]
+
+
+def terminate(client: Any, run_id: str, status: str, error: str | None = None) -> None:
+    """End a run with ``status``, tagging ``railfw.error`` first if given."""
+    _ACTIVE.pop(run_id, None)
+    if error is not None:
+        client.set_tag(run_id, "railfw.error", error)
+    client.set_terminated(run_id, status=status)
+
+
+def end_run(client: Any, run_id: str, exc: BaseException | None) -> None:
+    """End a run as its body ended: see :func:`outcome`."""
+    terminate(client, run_id, *outcome(exc))
+
+
+@contextmanager
+def tracked_run(
+    config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str] | None = None
+) -> Iterator[Any]:
+    """An MLflow run around a study: params first; FAILED with the error if the body raises, KILLED if interrupted.
+
+    Yields an object with ``log(metrics, artifacts)``; only the caller's successful completion
+    marks the run FINISHED.
+    """
+    client, run_id = open_run(config, run_name, runs_dir, tags)
+    try:
+        yield _Recorder(client, run_id)
+    except BaseException as exc:
+        end_run(client, run_id, exc)
+        raise
+    end_run(client, run_id, None)
+
+
+class _Recorder:
+    def __init__(self, client: Any, run_id: str) -> None:
+        self.client = client
+        self.run_id = run_id
+
+    def log(self, metrics: Mapping[str, float], artifacts: list[Path]) -> None:
+        log_results(self.client, self.run_id, metrics, artifacts)
+
+
+def start_sweep(config: Any) -> tuple[str, str] | None:
+    """Prepare the store and open the sweep's parent run; its id goes to the jobs via the environment."""
+    from omegaconf import OmegaConf
+
+    tracking = OmegaConf.to_container(config.tracking, resolve=True) if "tracking" in config else {}
+    if not tracking.get("enabled", True):
+        return None
+    runs_dir = OmegaConf.select(config, "paths.runs_dir", default="runs")
+    uri = resolve_uri(tracking, runs_dir)
+    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir)
+    overrides = " ".join(OmegaConf.select(config, "hydra.overrides.task", default=[]) or [])
+    tags = {"railfw.parallel.sweep": overrides, **process_tags()}
+    run = _client(uri).create_run(experiment_id, run_name="sweep", tags=tags)
+    _ACTIVE[run.info.run_id] = uri
+    os.environ[PARENT_RUN_ENV] = run.info.run_id
+    return uri, run.info.run_id
+
+
+def _children(client: Any, run_id: str) -> list[Any]:
+    experiment_id = client.get_run(run_id).info.experiment_id
+    return client.search_runs([experiment_id], filter_string=f"tags.mlflow.parentRunId = '{run_id}'",
+                              max_results=50_000)
+
+
+def finish_sweep(uri: str, run_id: str, failed: list[str]) -> None:
+    """Close the parent run: FAILED (failures as the tag ``railfw.error``) if any job failed."""
+    client = _client(uri)
+    _ACTIVE.pop(run_id, None)
+    os.environ.pop(PARENT_RUN_ENV, None)
+    if failed:
+        client.set_tag(run_id, "railfw.error", f"{len(failed)} job(s) failed: {'; '.join(failed)}"[:5000])
+    client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
+
+
+def end_interrupted() -> None:
+    """After SIGINT/SIGTERM: end this process's open runs, and their RUNNING child runs, KILLED."""
+    for run_id, uri in list(_ACTIVE.items()):
+        client = _client(uri)
+        for child in _children(client, run_id):
+            if child.info.status == "RUNNING":
+                client.set_tag(child.info.run_id, "railfw.error", "interrupted")
+                client.set_terminated(child.info.run_id, status="KILLED")
+        end_run(client, run_id, KeyboardInterrupt())
+
+
+def finished_runs(uri: str, experiment: str) -> list[dict[str, Any]]:
+    """Params and metrics of the FINISHED runs of ``experiment`` (newest first): ``{"params", "metrics", "run_id",
+    "start_time"}`` per run; an unknown experiment gives []."""
+    client = _client(uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return []
+    runs = client.search_runs([found.experiment_id], filter_string="attributes.status = 'FINISHED'",
+                              max_results=50_000, order_by=["attributes.start_time DESC"])
+    return [{"params": dict(r.data.params), "metrics": dict(r.data.metrics), "run_id": r.info.run_id,
+             "start_time": r.info.start_time} for r in runs]

@@ -1,0 +1,176 @@
+"""Assembling a :class:`~railfw.solvers.TrackProblem` from the ``rail`` and ``track`` config nodes.
+
+Support positions are measured from the excitation point (z = 0). Mid-span excitation: N supports
+at z = (n - (N-1)/2) d, N even. Above a sleeper: a support at z = 0 and the layout symmetric,
+so N is odd (an even ``track.num_supports`` gets one more support; the Dataset records the
+actual number).
+
+``track.layout``: ``uniform`` (the above), ``explicit`` (``track.positions``, values from
+``track.*``) or ``file`` (``track.layout_file``, a CSV with per-support values; :mod:`railfw.assembly.layout`).
+An explicit or file layout replaces ``track.spacing`` and ``track.num_supports``; the excitation is
+at its z = 0 and the problem's spacing is the mean spacing. With the periodic far field an
+irregular layout is continued by the mean uniform track (:func:`railfw.assembly.layout.with_mean_far_field`).
+``track.random.*`` is read only by the ``random_track`` study.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw import params as p
+from railfw import registry
+from railfw.assembly import layout as layouts
+from railfw.errors import ConfigError
+from railfw.interfaces import RailModel, SupportLaw, SupportValues
+from railfw.solvers.base import TrackProblem
+
+__all__ = ["build_rail", "build_support_values", "support_positions", "build_track", "EXCITATIONS", "TRACK_KEYS",
+           "RANDOM_KEYS", "check_poisson_ratio", "check_not_random"]
+
+EXCITATIONS = ("midspan", "sleeper")
+
+#: ``track.random.*`` keys (the random_track study; null / unset elsewhere)
+RANDOM_KEYS: tuple[str, ...] = (
+    "random.spacing", "random.ballast_factor", "random.pad_factor", "random.mass_factor", "random.method",
+    "random.table_size",
+)
+#: ``track.*`` keys read by the track builder itself; the support law declares the rest
+#: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
+TRACK_KEYS: tuple[str, ...] = (
+    "support", "law", "spacing", "num_supports",
+    # read by railfw.assembly.preload (PRELOAD_KEYS) for loaded tracks and the preload study
+    "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
+    "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
+    "preload.foundation",
+    "preload.ballast_static_coefficient", "preload.ballast_dynamic_coefficient",
+    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight",
+    # irregular layouts (railfw.assembly.layout)
+    "layout", "positions", "layout_file",
+    # random track: read by the random_track study (railfw.assembly.random_layout)
+    *RANDOM_KEYS,
+)
+
+
+def build_rail(node: Mapping[str, Any]) -> RailModel:
+    """The rail model named by ``rail.model`` with its parameters (validated)."""
+    name = node.get("model")
+    cls = registry.load("rails", str(name), config_key="rail.model")
+    params = {k: v for k, v in node.items() if k != "model"}
+    rail = cls(params)
+    if {"E", "G"} <= set(getattr(cls, "parameter_names", ())):
+        check_poisson_ratio(float(params["E"]), float(params["G"]))  # both validated by the model
+    return rail
+
+
+def check_poisson_ratio(youngs: float, shear: float) -> None:
+    """Refuse ``rail.G`` unless Poisson's ratio E / (2 G) - 1 lies in (0, 0.5) (isotropic, compressible).
+
+    The model classes accept any positive G (e.g. a shear-rigid limit in a numerical study); a
+    configuration must describe a real material.
+    """
+    ratio = youngs / (2.0 * shear) - 1.0
+    if not 0.0 < ratio < 0.5:
+        raise ConfigError(
+            "rail.G", shear,
+            f"gives Poisson's ratio E/(2G) - 1 = {ratio:.3g} with rail.E={youngs:g} Pa; it must lie in (0, 0.5), "
+            f"i.e. G between {youngs / 3:g} and {youngs / 2:g} Pa",
+        )
+
+
+def _sub(node: Mapping[str, Any], key: str) -> Mapping[str, Any]:
+    value = node.get(key)
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"track.{key}", value, "must be a mapping (e.g. stiffness, loss_factor)")
+    return value
+
+
+def build_support_values(node: Mapping[str, Any], count: int) -> SupportValues:
+    """Per-support values (N,) from ``track.pad``, ``track.sleeper``, ``track.ballast`` (per support, SI)."""
+    pad, sleeper, ballast = _sub(node, "pad"), _sub(node, "sleeper"), _sub(node, "ballast")
+    ones = np.ones(count)
+    rotational = 0.0
+    if pad.get("rotational_stiffness") is not None:
+        rotational = p.non_negative(pad, "rotational_stiffness", "track.pad")
+    return SupportValues(
+        pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad"),
+        pad_loss_factor=ones * p.fraction(pad, "loss_factor", "track.pad"),
+        sleeper_mass=ones * p.non_negative(sleeper, "mass", "track.sleeper"),
+        ballast_stiffness=ones * p.positive(ballast, "stiffness", "track.ballast"),
+        ballast_loss_factor=ones * p.fraction(ballast, "loss_factor", "track.ballast"),
+        pad_rotational_stiffness=ones * rotational,
+    )
+
+
+def support_positions(count: int, spacing: float, excitation: str) -> NDArray[np.float64]:
+    """Uniform support positions (m) relative to the excitation point, symmetric about it."""
+    if excitation == "midspan":
+        n = count + count % 2
+        return (np.arange(n) - (n - 1) / 2) * spacing
+    n = count + (1 - count % 2)
+    return (np.arange(n) - (n - 1) // 2) * spacing
+
+
+def check_not_random(track_node: Mapping[str, Any], reader: str = "this study") -> None:
+    """Refuse ``track.random.*`` settings outside the random_track study (they would be ignored)."""
+    node = track_node.get("random")
+    if node is None:
+        return
+    if not isinstance(node, Mapping):
+        raise ConfigError("track.random", node, "must be a mapping (spacing, ballast_factor, ...)")
+    for key in ("spacing", "ballast_factor", "pad_factor", "mass_factor"):
+        if node.get(key) is not None:
+            raise ConfigError(f"track.random.{key}", node.get(key),
+                              f"is read only by study=random_track, not by {reader}; drop it or set study=random_track")
+    from railfw.assembly.random_layout import sampling_settings
+
+    sampling_settings(node)  # checked even where unused
+
+
+def _layout(track_node: Mapping[str, Any], kind: str, spacing: float, count: int, excitation: str,
+            far_field: str) -> tuple[NDArray, SupportValues, float]:
+    """Positions, per-support values and mean spacing of the configured layout."""
+    if kind == "uniform":
+        positions = support_positions(count, spacing, excitation)
+        return positions, build_support_values(track_node, positions.size), spacing
+    if kind == "explicit":
+        positions, columns = layouts.explicit_positions(track_node), {}
+    else:
+        path = track_node.get("layout_file")
+        if not isinstance(path, str) or not path:
+            raise ConfigError("track.layout_file", path, "needs the path of a CSV file (columns position, ...)")
+        positions, columns = layouts.read_layout_file(path)
+    values = build_support_values(track_node, positions.size)
+    if columns:
+        values = SupportValues(**{**values.__dict__, **columns})
+    mean_spacing = float(positions[-1] - positions[0]) / (positions.size - 1)
+    if far_field == "periodic" and not layouts.is_regular(positions, values):
+        positions, values = layouts.with_mean_far_field(positions, values, mean_spacing, values.mean())
+    return positions, values, mean_spacing
+
+
+def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], excitation: str,
+                far_field: str = "periodic") -> TrackProblem:
+    """Validate the rail and track config nodes and assemble the track problem.
+
+    ``far_field``: the solver's (``solver.far_field``); ``periodic`` continues an irregular
+    explicit or file layout with its mean uniform track.
+    """
+    if excitation not in EXCITATIONS:
+        raise ConfigError("study.excitation", excitation, f"must be one of {', '.join(EXCITATIONS)}")
+    rail = build_rail(rail_node)
+    support = p.choice(track_node, "support", ("discrete", "continuous"), "track")
+    kind = layouts.layout_kind(track_node)
+    check_not_random(track_node)
+    if kind != "uniform" and support == "continuous":
+        raise ConfigError("track.layout", kind, "a continuous foundation is uniform: use track.layout=uniform")
+    spacing = p.positive(track_node, "spacing", "track")
+    count = p.integer(track_node, "num_supports", "track")
+    law_name = str(track_node.get("law", "pad_sleeper_ballast"))
+    law_cls = registry.load("supports", law_name, config_key="track.law")
+    law: SupportLaw = law_cls()
+    positions, values, spacing = _layout(track_node, kind, spacing, count, excitation, far_field)
+    return TrackProblem(rail, law, values, positions, support, spacing)

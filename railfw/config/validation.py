@@ -1,0 +1,211 @@
+"""Whole-configuration checks run before any computation: known keys only, run settings, switches.
+
+:func:`validate` is what :func:`railfw.run_study` (and so the CLI) calls on the plain, resolved
+config. Every key must be read by something: the fixed top-level keys and the fixed ``solver``,
+``tracking``, ``paths`` and ``vehicle`` (:func:`railfw.assembly.vehicle.vehicle_keys`: :data:`~railfw.assembly.vehicle.VEHICLE_KEYS`
+and the chosen wheel model's ``wheel.*`` keys) keys below;
+``rail.*`` by the rail model (``parameter_names``);
+``track.*`` by the track builder (:data:`railfw.assembly.track.TRACK_KEYS`) and the support law
+(``parameter_names``); ``study.*`` by the study (``config_keys``); ``frequency.*``
+(:data:`railfw.assembly.frequency.FREQUENCY_KEYS`). A plugin that declares nothing (None) is not checked
+below its node (a debug line says so). An unknown key is refused with the closest valid one.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable, Mapping
+from typing import Any, Literal
+
+from railfw import params as p
+from railfw import registry
+from railfw.assembly.frequency import FREQUENCY_KEYS
+from railfw.assembly.track import TRACK_KEYS, check_not_random
+from railfw.assembly.vehicle import vehicle_keys
+from railfw.errors import ConfigError
+from railfw.suggest import closest_key
+
+__all__ = [
+    "TOP_LEVEL_KEYS", "REQUIRED_NODES", "SOLVER_KEYS", "TRACKING_KEYS", "PATHS_KEYS", "PROGRESS_SETTINGS",
+    "validate", "validate_keys", "tracking_enabled", "progress_setting", "n_jobs", "seed",
+]
+
+log = logging.getLogger(__name__)
+
+#: every key allowed at the top level of a configuration
+TOP_LEVEL_KEYS: tuple[str, ...] = (
+    "rail", "track", "study", "frequency", "vehicle", "n_jobs", "seed", "progress", "solver", "paths", "tracking",
+    "hydra",
+)
+#: nodes every study needs
+REQUIRED_NODES: tuple[str, ...] = ("rail", "track", "study", "frequency")
+#: ``solver.*`` keys (the one list; a new solver option is added here)
+SOLVER_KEYS: tuple[str, ...] = ("name", "far_field", "symmetry")
+#: ``tracking.*`` keys (read by the CLI's MLflow tracking)
+TRACKING_KEYS: tuple[str, ...] = ("enabled", "uri", "experiment")
+#: ``paths.*`` keys
+PATHS_KEYS: tuple[str, ...] = ("runs_dir",)
+#: values of ``progress``
+PROGRESS_SETTINGS: tuple[str, ...] = ("auto", "true", "false")
+
+_NODE_HINTS = {
+    "rail": "e.g. rail=ch5_timoshenko",
+    "track": "e.g. track=ch5_ballasted",
+    "study": "e.g. study=receptance",
+    "frequency": "frequency.start, frequency.stop, frequency.num, frequency.spacing",
+}
+
+
+def _unknown(full: str, value: Any, node_keys: Iterable[str], all_keys: Iterable[str], reader: str) -> ConfigError:
+    """The error for an unknown key, with the closest valid key of its node (else of any node)."""
+    node_keys = list(node_keys)
+    close = closest_key(full, node_keys, all_keys)
+    parent = full.rpartition(".")[0]
+    siblings = [k for k in node_keys if k.rpartition(".")[0] == parent]
+    here = sorted(siblings) or sorted(node_keys)  # the keys beside it, else those of its node
+    hint = f"did you mean {close}?" if close else f"valid keys here: {', '.join(here) or 'none'}"
+    return ConfigError(full, value, f"unknown key, read by no {reader}; {hint} (a typo would otherwise be ignored)")
+
+
+def _walk(node: Mapping[str, Any], prefix: str, allowed: tuple[str, ...]) -> list[tuple[str, Any]]:
+    """(full key, value) of every entry of ``node`` not covered by the dotted ``allowed`` keys."""
+    bad = []
+    for key, value in node.items():
+        rel = f"{prefix}.{key}" if prefix else str(key)
+        if rel in allowed:
+            continue
+        if any(a.startswith(rel + ".") for a in allowed):
+            if isinstance(value, Mapping):
+                bad.extend(_walk(value, rel, allowed))
+            continue  # a non-mapping where a node belongs: the builder names it
+        bad.append((rel, value))
+    return bad
+
+
+def _check(node: Any, name: str, allowed: tuple[str, ...], reader: str, everything: list[str]) -> None:
+    if not isinstance(node, Mapping):
+        return
+    bad = _walk(node, "", allowed)
+    if bad:
+        rel, value = bad[0]
+        raise _unknown(f"{name}.{rel}", value, [f"{name}.{a}" for a in allowed], everything, reader)
+
+
+def _node(plain: Mapping[str, Any], name: str) -> Mapping[str, Any]:
+    node = plain.get(name)
+    if node is None:
+        raise ConfigError(name, None, f"missing config node; restore it ({_NODE_HINTS[name]})")
+    if not isinstance(node, Mapping):
+        raise ConfigError(name, node, f"must be a config node (mapping), {_NODE_HINTS[name]}")
+    return node
+
+
+def _declared(obj: Any, attribute: str, where: str) -> tuple[str, ...] | None:
+    keys = getattr(obj, attribute, None)
+    if keys is None:
+        log.debug("%s does not declare %s; its keys are not checked", where, attribute)
+        return None
+    return tuple(keys)
+
+
+def _plugin(kind: str, name: Any, key: str) -> Any:
+    if not isinstance(name, str) or not name:
+        raise ConfigError(key, name, f"select one of {', '.join(registry.available(kind)) or 'none installed'}")
+    return registry.load(kind, name, config_key=key)
+
+
+def validate_keys(plain: Mapping[str, Any]) -> None:
+    """Refuse every key no model, law, study or the framework reads (naming the closest valid key).
+
+    Also refuses missing ``rail``/``track``/``study``/``frequency`` nodes and unknown plugin names
+    (:class:`~railfw.errors.PluginError`). Computes nothing.
+    """
+    for key, value in plain.items():
+        if key not in TOP_LEVEL_KEYS:
+            raise _unknown(str(key), value, TOP_LEVEL_KEYS, TOP_LEVEL_KEYS, "part of railfw")
+    rail, track, study, frequency = (_node(plain, name) for name in REQUIRED_NODES)
+
+    study_cls = _plugin("studies", study.get("name"), "study.name")
+    rail_cls = _plugin("rails", rail.get("model"), "rail.model")
+    law_cls = _plugin("supports", track.get("law", "pad_sleeper_ballast"), "track.law")
+    check_rail = getattr(study_cls, "check_rail_model", None)
+    if check_rail is not None:  # e.g. the dispersion study needs waveguide matrices
+        check_rail(rail_cls)
+
+    nodes: dict[str, tuple[tuple[str, ...] | None, str]] = {
+        "solver": (SOLVER_KEYS, "solver"),
+        "tracking": (TRACKING_KEYS, "tracking option"),
+        "paths": (PATHS_KEYS, "path option"),
+        "vehicle": (vehicle_keys(plain.get("vehicle")), "vehicle option or wheel model"),
+        "frequency": (FREQUENCY_KEYS, "frequency option"),
+        "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
+    }
+    rail_keys = _declared(rail_cls, "parameter_names", f"rail model {rail_cls.name!r}")
+    ignored = tuple(getattr(rail_cls, "ignored_parameter_names", ()))  # read and deliberately unused
+    nodes["rail"] = (
+        None if rail_keys is None else ("model", *rail_keys, *ignored), f"rail model {rail_cls.name!r}"
+    )
+    law_keys = _declared(law_cls, "parameter_names", f"support law {law_cls.name!r}")
+    nodes["track"] = (
+        None if law_keys is None else (*TRACK_KEYS, *law_keys),
+        f"track builder or support law {law_cls.name!r}",
+    )
+    everything = [f"{name}.{key}" for name, (keys, _) in nodes.items() for key in keys or ()]
+    if law_keys is None and isinstance(track, Mapping):  # still check the builder's flat keys
+        extra = [k for k, v in track.items() if k not in TRACK_KEYS and not isinstance(v, Mapping)]
+        if extra:
+            raise _unknown(f"track.{extra[0]}", track[extra[0]], [f"track.{k}" for k in TRACK_KEYS], everything,
+                           "track builder")
+    for name, (keys, reader) in nodes.items():
+        if keys is not None:
+            _check(plain.get(name), name, keys, reader, everything)
+    if not getattr(study_cls, "reads_random_track", False) and isinstance(track, Mapping):
+        check_not_random(track, f"study={study_cls.name}")  # track.random.* would be ignored
+    for name in ("solver", "tracking", "paths", "vehicle"):
+        if plain.get(name) is not None and not isinstance(plain[name], Mapping):
+            raise ConfigError(name, plain[name], f"must be a config node (keys: {', '.join(nodes[name][0] or ())})")
+
+
+def tracking_enabled(plain: Mapping[str, Any]) -> bool:
+    """``tracking.enabled`` (default true): a boolean or the string true/false, else ConfigError."""
+    node = plain.get("tracking") or {}
+    if not isinstance(node, Mapping):
+        raise ConfigError("tracking", node, f"must be a config node (keys: {', '.join(TRACKING_KEYS)})")
+    return p.boolean(node, "enabled", "tracking", default=True)
+
+
+def progress_setting(plain: Mapping[str, Any]) -> bool | Literal["auto"]:
+    """``progress``: True, False or ``"auto"`` (show a bar when stderr is a terminal; the default)."""
+    value = plain.get("progress", "auto")
+    if value is None or (isinstance(value, str) and value.strip().lower() == "auto"):
+        return "auto"
+    try:
+        return p.boolean(plain, "progress")
+    except ConfigError:
+        raise ConfigError("progress", value, f"must be one of {', '.join(PROGRESS_SETTINGS)}") from None
+
+
+def n_jobs(plain: Mapping[str, Any]) -> int:
+    """``n_jobs``: -1 (all cores) or a count >= 1 of worker processes (default 1)."""
+    if plain.get("n_jobs") is None:
+        return 1
+    value = p.integer(plain, "n_jobs", low=-1, high=1024)
+    if value == 0:
+        raise ConfigError("n_jobs", 0, "must be -1 (all cores) or a number of processes >= 1")
+    return value
+
+
+def seed(plain: Mapping[str, Any]) -> int:
+    """``seed``: an integer >= 0 (default 0) for every random draw of a study."""
+    if plain.get("seed") is None:
+        return 0
+    return p.integer(plain, "seed", low=0, high=2**32 - 1)
+
+
+def validate(plain: Mapping[str, Any]) -> None:
+    """All framework-level checks: :func:`validate_keys`, ``n_jobs``, ``seed``, ``progress``, ``tracking.enabled``."""
+    validate_keys(plain)
+    n_jobs(plain)
+    seed(plain)
+    progress_setting(plain)
+    tracking_enabled(plain)

@@ -1,0 +1,2 @@
+"""Results: NetCDF files with checksums, provenance attributes and the plots of each study.
+"""

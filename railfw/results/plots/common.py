@@ -1,0 +1,204 @@
+"""Plots of study results: matplotlib's object API on the Agg canvas (no pyplot, no layout engine).
+
+Imported only when a plot is written. Margins are fixed in inches, which costs nothing, where
+matplotlib's constrained layout took about a second per figure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "import_matplotlib", "warm_up",
+           "save_png"]
+
+#: resolution of written plots
+DPI = 100
+#: zlib level of the PNG files: 1 encodes a results figure in 5 ms instead of about 30 ms (the
+#: end of the command line's critical path), for files about 7 % larger than at Pillow's default 6
+PNG_COMPRESS_LEVEL = 1
+
+
+#: minor ticks (and grid lines) per decade of a logarithmic axis: 2 and 5 times the power of ten;
+#: matplotlib's default 2..9 made each tick an object of its own, 0.1 s of a 0.32 s results figure
+LOG_MINOR_SUBS = (2.0, 5.0)
+
+
+#: a logarithmic y axis within these limits is labelled in plain numbers (decay rates in dB/m:
+#: 0.5, 1, 2, 5, 10); outside them (receptances in m/N) in powers of ten
+PLAIN_LOG_RANGE = (1e-2, 1e5)
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
+
+
+def _plain_number(value: float, _position: object = None) -> str:
+    return f"{value:g}"
+
+
+def _power_of_ten(value: float, _position: object = None) -> str:
+    """``10⁻⁹`` for 1e-9, ``2×10⁻⁹`` for 2e-9: Unicode superscripts, which the tick text draws
+    directly, where matplotlib's default label is mathtext (parsed and laid out per label, about
+    a sixth of a results figure's drawing time)."""
+    if not np.isfinite(value) or value <= 0:
+        return ""
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0**exponent
+    power = "10" + str(exponent).translate(_SUPERSCRIPT)
+    return power if abs(mantissa - 1) < 1e-6 else f"{mantissa:.3g}\u00d7{power}"
+
+
+def _label_log_axes(ax) -> None:
+    """Minor ticks at :data:`LOG_MINOR_SUBS` on the logarithmic axes of ``ax``; x (frequency):
+    every tick labelled as a plain number (50, 100, 200, 500 Hz); y: plain numbers at every tick
+    within :data:`PLAIN_LOG_RANGE`, else powers of ten (minor ticks labelled too when the axis
+    spans under a decade)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    plain, powers = FuncFormatter(_plain_number), FuncFormatter(_power_of_ten)
+    for axis, limits in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
+        if axis.get_scale() != "log":
+            continue
+        axis.set_minor_locator(LogLocator(subs=LOG_MINOR_SUBS))
+        low, high = sorted(limits())
+        if axis is ax.xaxis or (PLAIN_LOG_RANGE[0] <= low and high <= PLAIN_LOG_RANGE[1]):
+            axis.set_major_formatter(plain)
+            axis.set_minor_formatter(plain)
+        else:
+            axis.set_major_formatter(powers)
+            axis.set_minor_formatter(powers if 0 < low and high / low < 10 else NullFormatter())
+        _align_minor_labels(axis, "x" if axis is ax.xaxis else "y")
+
+
+def _align_minor_labels(axis, name: str) -> None:
+    """Minor tick labels as far from the axis as the major ones (their ticks are shorter)."""
+    from matplotlib import rcParams
+
+    offset = rcParams[f"{name}tick.major.size"] - rcParams[f"{name}tick.minor.size"]
+    axis.set_tick_params(which="minor", pad=rcParams[f"{name}tick.minor.pad"] + offset)
+
+
+def save_png(fig, path, dpi: float = DPI) -> None:
+    """Write ``fig`` as a PNG to ``path`` (a file name or a binary file object), its logarithmic
+    axes labelled as :func:`_label_log_axes` says."""
+    for ax in fig.axes:
+        _label_log_axes(ax)
+    fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+
+
+def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6):
+    """A figure on an Agg canvas with ``rows`` stacked axes sharing x; returns (figure, axes array)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    height = row_height * rows + 0.9
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(rows, 1, sharex=True))
+    fig.subplots_adjust(left=0.9 / width, right=1 - 0.2 / width, bottom=0.55 / height, top=1 - 0.4 / height,
+                        hspace=0.12)
+    return fig, axes
+
+
+def receptance_figure(ds: xr.Dataset, title: str | None = None):
+    """Magnitude and phase of the point receptance (and further point outputs), decay rates.
+
+    Cross receptances (multiple beam) get a panel of their own, one curve per output.
+    """
+    cross = "cross_receptance" in ds
+    fig, axes = new_figure(4 if cross else 3)
+    ax_mag, ax_phase, ax_decay = axes[0], axes[1], axes[-1]
+    f = ds["frequency"].values
+    if cross:
+        ax_cross = axes[2]
+        for name, units in zip(ds["output"].values, ds["output_units"].values, strict=True):
+            ax_cross.loglog(
+                f,
+                np.abs(ds["cross_receptance"].sel(output=name).values),
+                lw=0.9,
+                label=f"{name.replace('_', ' ')} ({units})",
+            )
+        ax_cross.set_ylabel("|cross receptance|")
+        ax_cross.legend(fontsize=7, ncol=2)
+        ax_cross.grid(True, which="both", alpha=0.3)
+    wheels = "receptance_unloaded" in ds
+    ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance" + (", with wheels" if wheels else ""),
+                  color="k")
+    if wheels:
+        ax_mag.loglog(f, np.abs(ds["receptance_unloaded"].values), label="point receptance, without wheels",
+                      color="0.5", ls=":")
+    for name in ("foot_response", "sleeper_receptance"):
+        if name in ds:
+            ax_mag.loglog(f, np.abs(ds[name].values), label=name.replace("_", " "), lw=0.9)
+    shown = [x for x in (0.9, 1.8, 3.6) if x in ds["position"].values]
+    for x in shown:
+        ax_mag.loglog(
+            f, np.abs(ds["transfer_receptance"].sel(position=x).values), lw=0.8, ls="--", label=f"transfer {x:g} m"
+        )
+    ax_mag.set_ylabel("|receptance| (m/N)")
+    ax_mag.legend(fontsize=7, ncol=2)
+    ax_mag.grid(True, which="both", alpha=0.3)
+    ax_phase.semilogx(f, np.degrees(np.angle(ds["receptance"].values)), color="k")
+    ax_phase.set_ylabel("phase (deg)")
+    ax_phase.set_ylim(-185, 5)
+    ax_phase.grid(True, which="both", alpha=0.3)
+    ax_decay.semilogx(f, ds["decay_rate"].values, color="k", label=ds["decay_rate"].attrs["long_name"])
+    if "decay_rate_unloaded" in ds:
+        ax_decay.semilogx(f, ds["decay_rate_unloaded"].values, color="0.5", ls=":", label="without wheels")
+    if "tdr" in ds:
+        ax_decay.step(ds["band"].values, ds["tdr"].values, where="mid", color="C3", label="TDR, one-third octaves")
+    ax_decay.set_yscale("log")
+    ax_decay.set_xlim(f[0], f[-1])  # the axes end where the computed frequencies do (shared x)
+    ax_decay.set_ylabel("decay (dB/m)")
+    ax_decay.set_xlabel("frequency (Hz)")
+    ax_decay.legend(fontsize=7)
+    ax_decay.grid(True, which="both", alpha=0.3)
+    fig.suptitle(title or _title(ds), fontsize=9)
+    return fig
+
+
+def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
+    """Write :func:`receptance_figure` as a PNG to ``path``."""
+    path = Path(path)
+    save_png(receptance_figure(ds, title), path)
+    return path
+
+
+def _title(ds: xr.Dataset) -> str:
+    attrs = ds.attrs
+    n = attrs.get("num_supports")
+    discrete = attrs.get("support") == "discrete"
+    supports = f"{n} discrete supports" if discrete else "continuous support"
+    title = f"{attrs.get('rail_model')} rail, {supports}"
+    if discrete and attrs.get("far_field"):
+        title += f", {attrs['far_field']} far field"
+    if discrete:
+        title += f", excitation {attrs.get('excitation')}"
+    positions = np.atleast_1d(np.asarray(attrs.get("wheel_positions", []), dtype=float))
+    loads = np.atleast_1d(np.asarray(attrs.get("wheel_loads", []), dtype=float))
+    if positions.size:
+        where = ", ".join(f"{z:g}" for z in positions)
+        title += f"; wheels at {where} m"
+        if loads.size and str(attrs.get("wheel_preload", "true")) == "true":
+            title += f", loads {', '.join(f'{p / 1e3:g}' for p in loads)} kN"
+        if attrs.get("wheel_model") not in (None, "none"):
+            title += f" ({attrs.get('wheel_model')} wheel)"
+    return title
+
+
+def import_matplotlib() -> None:
+    """Import the parts of matplotlib that :func:`new_figure` uses (about 0.35 s)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: F401
+    from matplotlib.figure import Figure  # noqa: F401
+
+
+def warm_up() -> None:
+    """Draw a throw-away log-log figure (fonts, tick text, PNG encoder loaded once per process)."""
+    import io
+
+    fig, axes = new_figure(1)
+    axes[0].loglog([50.0, 1500.0], [1e-9, 1e-8], label="warm-up")
+    axes[0].set_xlabel("frequency (Hz)")
+    axes[0].legend()
+    save_png(fig, io.BytesIO())
