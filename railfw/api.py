@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +14,7 @@ from railfw.config.overrides import screen_overrides
 from railfw.errors import ConfigError
 from railfw.parallel import allocator
 
-__all__ = ["CONFIG_DIR", "compose", "run_study", "resolved_config"]
+__all__ = ["CONFIG_DIR", "PreparedStudy", "compose", "prepare", "run_study", "resolved_config"]
 
 #: the project's configuration tree (``conf/`` beside the package)
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "conf"
@@ -65,13 +66,29 @@ def _raw_value(cfg: Any, key: str) -> Any:
         return None
 
 
-def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
-    """Run the study selected by ``study.name`` and return its :class:`xarray.Dataset`.
+@dataclass(frozen=True)
+class PreparedStudy:
+    """A configuration validated once, with its study and the study's plan (nothing computed yet).
 
-    All inputs are validated before any computation (:func:`railfw.config.validation.validate`: unknown
-    keys, run settings, then the study's own checks); errors name the offending config key.
-    ``study``: the instance to run instead of a new one of the registered class (the command line
-    passes the one that already prepared this configuration).
+    :func:`run_study` computes it; its plan can be computed again without validating again.
+    """
+
+    config: dict[str, Any]
+    study: Any
+    plan: Any
+
+    @property
+    def name(self) -> str:
+        """The study's registered name (``study.name``)."""
+        return str(self.config["study"]["name"])
+
+
+def prepare(cfg: Any) -> PreparedStudy:
+    """Validate ``cfg`` (DictConfig or mapping) once and prepare its study's plan; compute nothing.
+
+    Every check runs here (:func:`railfw.config.validation.validate`: unknown keys, run settings,
+    the study's capability flags; then the study's own :meth:`~railfw.interfaces.Study.prepare`);
+    errors are :class:`~railfw.errors.ConfigError` naming the offending key.
     """
     from railfw.config.validation import validate
 
@@ -80,10 +97,20 @@ def run_study(cfg: Any, progress: bool = False, study: Any = None) -> Any:
     if not isinstance(study_node, Mapping) or "name" not in study_node:
         raise ConfigError("study.name", None, f"select a study; registered: {', '.join(registry.available('studies'))}")
     validate(plain)
-    if study is None:
-        study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
+    study = registry.load("studies", str(study_node["name"]), config_key="study.name")()
+    return PreparedStudy(plain, study, study.prepare(plain))
+
+
+def run_study(cfg: Any, progress: bool = False) -> Any:
+    """Run the study selected by ``study.name`` and return its :class:`xarray.Dataset`.
+
+    ``cfg``: a configuration (DictConfig or mapping), validated and prepared first by
+    :func:`prepare`, or a :class:`PreparedStudy` from it (validated already). No tracking, no
+    run directory: the Dataset carries its provenance attributes.
+    """
+    prepared = cfg if isinstance(cfg, PreparedStudy) else prepare(cfg)
     allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator")
-    ds = study.run(plain, progress=progress)
+    ds = prepared.study.compute(prepared.plan, progress=progress)
     from railfw.results.provenance import stamp
 
-    return stamp(ds, plain)
+    return stamp(ds, prepared.config)

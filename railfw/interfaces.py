@@ -8,6 +8,8 @@ parameters (validated, nothing computed in the constructor) and exposes pure arr
 
 from __future__ import annotations
 
+import dataclasses
+
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -180,11 +182,16 @@ class RailModel(ABC):
         return f"{type(self).__name__}({self.params})"
 
 
+#: relative tolerance below which two per-support values count as equal (mirror symmetry, uniformity)
+SUPPORT_VALUE_RTOL = 1e-12
+
+
 @dataclass(frozen=True)
 class SupportValues:
     """Per-support parameters (arrays of length N, SI units per support).
 
     A continuous foundation uses per-length values: per-support value / spacing (docs/theory/conventions.md).
+    A field may hold one value standing for every support (length 1); :meth:`broadcast` expands it.
     """
 
     pad_stiffness: NDArray
@@ -199,9 +206,13 @@ class SupportValues:
         """Number of supports N."""
         return int(np.size(self.pad_stiffness))
 
+    def fields(self) -> dict[str, NDArray]:
+        """The per-support arrays by field name, in declaration order."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
     def mean(self) -> SupportValues:
         """The uniform support whose values are the means over all supports."""
-        return SupportValues(*(np.array([np.mean(v)]) for v in self.__dict__.values()))
+        return SupportValues(*(np.array([np.mean(v)]) for v in self.fields().values()))
 
     def scaled(self, factor: float) -> SupportValues:
         """Stiffnesses and masses times ``factor`` (e.g. 1/spacing for per-length values)."""
@@ -213,6 +224,38 @@ class SupportValues:
             self.ballast_loss_factor,
             self.pad_rotational_stiffness * factor,
         )
+
+    def broadcast(self, count: int | None = None) -> SupportValues:
+        """Every field as an array of ``count`` supports (default :attr:`count`); length-1 fields repeat."""
+        count = self.count if count is None else int(count)
+        return SupportValues(*(np.broadcast_to(np.asarray(v), (count,)) for v in self.fields().values()))
+
+    def take(self, index: Any) -> SupportValues:
+        """The supports at ``index`` (integer indices, a slice or a boolean mask), each field at least 1-D."""
+        return SupportValues(*(np.atleast_1d(np.broadcast_to(np.asarray(v), (self.count,))[index])
+                               for v in self.fields().values()))
+
+    def replace(self, **columns: Any) -> SupportValues:
+        """A copy with the named fields replaced (e.g. ``replace(pad_stiffness=k)``)."""
+        unknown = set(columns) - set(self.fields())
+        if unknown:
+            raise TypeError(f"SupportValues has no field {sorted(unknown)[0]!r}")
+        return dataclasses.replace(self, **columns)
+
+    def concatenate(self, *others: SupportValues) -> SupportValues:
+        """These supports followed by those of ``others``, field by field."""
+        parts = [self, *others]
+        return SupportValues(*(np.concatenate([np.broadcast_to(np.asarray(getattr(v, name)), (v.count,))
+                                               for v in parts]) for name in self.fields()))
+
+    def is_uniform(self, rtol: float = SUPPORT_VALUE_RTOL) -> bool:
+        """True when every field has one value for all supports (to ``rtol``)."""
+        return all(np.allclose(np.asarray(v), np.asarray(v).flat[0], rtol=rtol, atol=0) for v in self.fields().values())
+
+    def is_mirror_symmetric(self, mirror: NDArray, rtol: float = SUPPORT_VALUE_RTOL) -> bool:
+        """True when support ``i`` and support ``mirror[i]`` have the same values (to ``rtol``), for all ``i``."""
+        full = self.broadcast()
+        return all(np.allclose(v, v[mirror], rtol=rtol, atol=0) for v in full.fields().values())
 
 
 class SupportLaw(ABC):
@@ -268,27 +311,56 @@ class WheelModel(ABC):
 
 
 class Study(ABC):
-    """A computation from a composed configuration to an :class:`xarray.Dataset`."""
+    """A computation from a validated configuration to an :class:`xarray.Dataset`, in two steps.
+
+    :meth:`prepare` checks everything the study reads and assembles a *plan* without computing
+    (so every bad input is refused before a run directory or a tracking run exists);
+    :meth:`compute` turns the plan into the Dataset. The configuration reaching :meth:`prepare` is
+    a plain dict that :func:`railfw.config.validation.validate` has checked once already (unknown
+    keys, the run settings, the capability flags below); a study never validates it again.
+    :meth:`run` is the two steps together. The built-in studies are the examples
+    (``railfw/studies/``); the contract is the same for a third-party study (``railfw.studies``
+    entry-point group, docs/design.md).
+    """
 
     name: ClassVar[str]
     description: ClassVar[str]
     #: ``study.*`` keys this study reads (``name`` included); None: undeclared, ``study.*`` not checked
     config_keys: ClassVar[tuple[str, ...] | None] = None
+    #: capability flag: the study reads ``track.random.*`` (a random track); others refuse the node
+    reads_random_track: ClassVar[bool] = False
+
+    @classmethod
+    def check_rail_model(cls, rail_cls: type[RailModel]) -> None:
+        """Refuse (:class:`~railfw.errors.ConfigError` on ``rail.model``) a rail model class this
+        study cannot work with; called by the validator before :meth:`prepare`. Default: any rail."""
 
     @abstractmethod
-    def run(self, cfg: Any, progress: bool = False) -> Any:
-        """Run the study for configuration ``cfg``; return an xarray Dataset (README, "Results")."""
+    def prepare(self, cfg: Mapping[str, Any]) -> Any:
+        """Check what the study reads in ``cfg`` (plain dict) and return its plan; compute nothing.
 
-    def plot(self, dataset: Any, path: Any) -> Any:
-        """Draw ``dataset`` into the PNG ``path`` and return the path; None: the receptance plot is used.
-
-        The built-in studies' plots live in :mod:`railfw.results.plots` (a layer above the studies).
+        Errors are :class:`~railfw.errors.ConfigError` naming the key. The plan is picklable
+        and holds everything :meth:`compute` needs (no reference back to ``cfg`` is required).
         """
-        return None
+
+    @abstractmethod
+    def compute(self, plan: Any, progress: bool = False) -> Any:
+        """The result Dataset of a plan from :meth:`prepare` (README, "Results"); ``progress``
+        shows a progress bar on long runs."""
+
+    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> Any:
+        """:meth:`prepare` then :meth:`compute`."""
+        return self.compute(self.prepare(cfg), progress=progress)
 
     def summary(self, dataset: Any) -> dict[str, float]:
         """Scalar summary metrics of a result (logged to MLflow); empty by default."""
         return {}
+
+    def plot(self, dataset: Any, path: Any) -> Any:
+        """Draw ``dataset`` into the PNG ``path`` and return the path; None (default): the
+        receptance plot is drawn. The built-in studies' plots live in :mod:`railfw.results.plots`
+        (the results layer sits above the studies), so their hook stays None."""
+        return None
 
 
 # --- noise building blocks: roughness and radiation (docs/theory/noise.md) -----------------------

@@ -404,7 +404,7 @@ def main() -> None:
     from railfw.app import reaper
     from railfw.app.signals import interrupts_raise
     from railfw.config.overrides import screen_overrides
-    from railfw.config.precheck import check_composition, composition_error
+    from railfw.app.precheck import check_composition, composition_error
 
     reaper.start()
     global _PLOTTER, _TRACKER

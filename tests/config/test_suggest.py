@@ -49,7 +49,7 @@ def test_closest_key_prefers_the_same_top_level_node():
     ("rail=nonexistent", r"no such config option; available: ch4_timoshenko, "),
 ])
 def test_unknown_config_options_get_a_guess_and_the_choices(override, says):
-    from railfw.config.precheck import check_composition
+    from railfw.app.precheck import check_composition
     from railfw.errors import ConfigError
 
     with pytest.raises(ConfigError, match=says):
