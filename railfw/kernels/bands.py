@@ -23,7 +23,19 @@ _NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 def third_octave_bands(
     f_low: float, f_high: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Centre, lower and upper frequencies (Hz) of the bands whose nominal centres lie in [f_low, f_high]."""
+    """Exact one-third-octave bands (IEC 61260-1, base 10) whose nominal centres lie in [f_low, f_high].
+
+    Parameters
+    ----------
+    f_low, f_high : float
+        Lowest and highest nominal band centre to include (Hz); nominal values such as 50 Hz
+        (exact 50.1 Hz) are accepted within 0.05 of a band index.
+
+    Returns
+    -------
+    centre, lower, upper : ndarray, shape (B,)
+        Exact mid-band frequencies f_m = 1000 * 10^(n/10) and band edges f_m * 10^(-+1/20) (Hz).
+    """
     n_low = int(np.ceil(10 * np.log10(f_low / 1000.0) - 0.05))  # tolerance: nominal 50 Hz is 50.1 Hz
     n_high = int(np.floor(10 * np.log10(f_high / 1000.0) + 0.05))
     centre = 1000.0 * 10.0 ** (np.arange(n_low, n_high + 1) / 10.0)
@@ -31,7 +43,18 @@ def third_octave_bands(
 
 
 def nominal_label(centre: float) -> str:
-    """Nominal band label, e.g. 1000 -> '1000', 3981 -> '4000', 31.6 -> '31.5'."""
+    """Nominal band label of an exact one-third-octave centre, e.g. 1000 -> '1000', 3981 -> '4000', 31.6 -> '31.5'.
+
+    Parameters
+    ----------
+    centre : float
+        Exact (or nominal) band centre (Hz).
+
+    Returns
+    -------
+    str
+        The nominal value of IEC 61260-1 nearest in log frequency, formatted with ``%g``.
+    """
     exponent = int(np.floor(np.log10(centre) + 1e-9))
     mantissa = centre / 10**exponent
     nominal = min(_NOMINAL, key=lambda m: abs(np.log10(m / mantissa))) * 10**exponent
@@ -39,7 +62,20 @@ def nominal_label(centre: float) -> str:
 
 
 def band_counts(frequency: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.int64]:
-    """Number of narrow-band frequencies (Hz) inside each band [lower, upper), (B,)."""
+    """Number of narrow-band frequencies inside each band [lower, upper).
+
+    Parameters
+    ----------
+    frequency : array_like, shape (F,)
+        Narrow-band frequencies (Hz).
+    lower, upper : array_like, shape (B,)
+        Band edges (Hz).
+
+    Returns
+    -------
+    ndarray of int, shape (B,)
+        Points per band (compare with :data:`MIN_BAND_POINTS`).
+    """
     f = np.asarray(frequency, dtype=float)[None, :]
     low = np.asarray(lower, dtype=float)[:, None]
     high = np.asarray(upper, dtype=float)[:, None]
@@ -47,10 +83,22 @@ def band_counts(frequency: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDA
 
 
 def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.float64]:
-    """Mean of ``values`` (..., F) over the narrow-band frequencies inside each band, (..., B).
+    """Arithmetic mean of ``values`` over the narrow-band frequencies inside each band [lower, upper).
 
-    Bands without a frequency point give NaN (callers drop them, see :func:`band_counts`).
-    ``values`` would typically be |A|^2.
+    Parameters
+    ----------
+    frequency : array_like, shape (F,)
+        Narrow-band frequencies (Hz).
+    values : array_like, shape (..., F)
+        Quantity to average, typically |A|^2 (any unit).
+    lower, upper : array_like, shape (B,)
+        Band edges (Hz).
+
+    Returns
+    -------
+    ndarray, shape (..., B)
+        Band means, unit of ``values``; NaN for a band without a frequency point (callers drop them,
+        see :func:`band_counts`). docs/theory/decay.md#band-averaging.
     """
     f = np.asarray(frequency, dtype=float)
     v = np.asarray(values, dtype=float)
@@ -62,7 +110,23 @@ def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, uppe
 
 
 def band_number(centre: ArrayLike) -> NDArray[np.int64]:
-    """Band index n of one-third-octave centres (Hz): f_m = 1000 * 10^(n/10); nominal centres accepted."""
+    """Band index n of one-third-octave centres, f_m = 1000 * 10^(n/10) Hz.
+
+    Parameters
+    ----------
+    centre : array_like
+        Exact or nominal band centres (Hz, finite, > 0).
+
+    Returns
+    -------
+    ndarray of int, shape of ``centre``
+        Band indices (0 at 1 kHz).
+
+    Raises
+    ------
+    ValueError
+        If a centre is not within 0.05 of a band index (nominal labels lie within 1.2 % of exact).
+    """
     c = np.asarray(centre, dtype=float)
     if np.any(~np.isfinite(c)) or np.any(c <= 0):
         raise ValueError("band centres must be finite and > 0 Hz")
@@ -73,6 +137,17 @@ def band_number(centre: ArrayLike) -> NDArray[np.int64]:
 
 
 def band_edges(centre: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Exact centre, lower and upper edge (Hz) of the one-third-octave bands with (nominal) centres ``centre``."""
+    """Exact centre and edges of the one-third-octave bands with (nominal) centres ``centre``.
+
+    Parameters
+    ----------
+    centre : array_like
+        Exact or nominal band centres (Hz).
+
+    Returns
+    -------
+    exact, lower, upper : ndarray, shape of ``centre``
+        Exact centres 1000 * 10^(n/10) and edges exact * 10^(-+1/20) (Hz).
+    """
     exact = 1000.0 * 10.0 ** (band_number(centre) / 10.0)
     return exact, exact * 10 ** (-1 / 20), exact * 10 ** (1 / 20)

@@ -1,32 +1,15 @@
 """Dispersion analysis of waveguide rail models: branch tracking, decay rates, wave labels.
 
-The waveguide engine (:mod:`railfw.kernels.waveguide`) returns, at every frequency, the n
-wavenumbers of the waves towards +z in no particular order (eigenvalue order). To draw
-dispersion curves (thesis Fig. 2.4, 2.6-2.8, 3.x) each wave must be followed across frequency:
+:func:`branch_order` / :func:`track_branches` follow each wave across frequency (Hungarian
+assignment to a linear extrapolation of each branch); :func:`decay_rate_per_wave` is 8.686 |Im k|
+dB/m (eq. 2.24); :func:`energy_fractions` / :func:`dominant_dof` label a wave by the coordinate with
+the largest kinetic-energy share; :func:`tracked_waves` combines them for a waveguide (thesis
+Fig. 2.4, 2.6-2.8, 3.x). Cut-on frequencies: :func:`railfw.kernels.waveguide.cuton_frequencies`.
 
-* :func:`branch_order` / :func:`track_branches` reorder the columns so that column j is one
-  wave at all frequencies. At each frequency step the new roots are assigned to the branches by
-  minimising sum |k_i(f) - k_pred,j| (Hungarian method, ``scipy.optimize.linear_sum_assignment``),
-  where k_pred is the linear extrapolation of each branch from its two previous points. The
-  extrapolation carries branches straight through crossings instead of swapping them.
-* :func:`decay_rate_per_wave`: 8.686 |Im k| dB/m (eq. 2.24), i.e. :func:`railfw.kernels.decay.wave_decay_rate`.
-* :func:`energy_fractions` / :func:`dominant_dof`: which generalised coordinate carries most of
-  the kinetic energy (diag(M) |Q|^2) of each wave -- a label such as "u_f" for foot flapping.
-* :func:`tracked_waves`: wavenumbers and wave shapes of a waveguide, branch-tracked.
+Units: omega rad/s (F,), wavenumbers k 1/m (F, n), shapes (F, n_dof, n), decay rates dB/m.
+Pure numpy plus scipy's assignment solver.
 
-Cut-on frequencies are :func:`railfw.kernels.waveguide.cuton_frequencies` (eq. 2.13).
-
-=========  ===============  ======================================================
-symbol     variable         meaning, unit
-=========  ===============  ======================================================
-omega      ``omega``        angular frequency, rad/s, shape (F,)
-k          ``wavenumbers``  complex wavenumbers, 1/m, shape (F, n)
-Q          ``shapes``       wave shapes (columns), shape (F, n_dof, n)
-Delta      decay rate       dB/m
-=========  ===============  ======================================================
-
-Pure numpy (plus scipy's assignment solver); the loop over frequency steps is bookkeeping on
-n x n problems, O(F n^3).
+Method, symbols and units: docs/theory/rail_models.md#dispersion-curves-branch-tracking-and-wave-labels.
 """
 
 from __future__ import annotations
@@ -51,17 +34,22 @@ __all__ = [
 def branch_order(omega: ArrayLike, wavenumbers: ArrayLike) -> NDArray[np.intp]:
     """Column permutation per frequency that makes each column one continuous wave branch.
 
+    Row 0 keeps the input order. At step i each branch is predicted by linear extrapolation from rows
+    i-1 and i-2 (constant from row 0 at i = 1), and the roots of row i are assigned to the
+    predictions minimising the summed distance |k - k_pred| (Hungarian method;
+    docs/theory/rail_models.md#dispersion-curves-branch-tracking-and-wave-labels).
+
     Parameters
     ----------
-    omega : (F,) frequencies (any unit, monotonic; only their spacing is used).
-    wavenumbers : (F, n) complex wavenumbers, unordered within each row.
+    omega : array_like, shape (F,)
+        Frequencies (any unit, monotonic; only their spacing is used).
+    wavenumbers : array_like, shape (F, n), complex
+        Wavenumbers (1/m), unordered within each row.
 
     Returns
     -------
-    (F, n) integer array ``order`` such that ``take_along_axis(wavenumbers, order, axis=1)`` has
-    branch j in column j. Row 0 keeps the input order; at step i each branch is predicted by
-    linear extrapolation from rows i-1 and i-2 (constant from row 0 at i = 1), and the roots of
-    row i are assigned to the predictions minimising the summed distance |k - k_pred|.
+    ndarray of intp, shape (F, n)
+        ``order`` such that ``take_along_axis(wavenumbers, order, axis=1)`` has branch j in column j.
     """
     from scipy.optimize import linear_sum_assignment  # local import keeps module import cheap
 
@@ -92,7 +80,17 @@ def branch_order(omega: ArrayLike, wavenumbers: ArrayLike) -> NDArray[np.intp]:
 def reorder_waves(array: ArrayLike, order: NDArray[np.intp]) -> NDArray:
     """Apply a :func:`branch_order` permutation to per-wave data on the last axis.
 
-    ``array`` is (F, n) (e.g. wavenumbers) or (F, m, n) (e.g. wave shapes, columns per wave).
+    Parameters
+    ----------
+    array : array_like, shape (F, n) or (F, m, n)
+        Per-wave data, e.g. wavenumbers (1/m) or wave shapes (columns per wave); any unit.
+    order : ndarray of intp, shape (F, n)
+        Permutation from :func:`branch_order`.
+
+    Returns
+    -------
+    ndarray, shape of ``array``
+        The data with wave j of every frequency in column j.
     """
     a = np.asarray(array)
     idx = order if a.ndim == 2 else order[:, None, :]
@@ -100,20 +98,43 @@ def reorder_waves(array: ArrayLike, order: NDArray[np.intp]) -> NDArray:
 
 
 def track_branches(omega: ArrayLike, wavenumbers: ArrayLike) -> NDArray[np.complex128]:
-    """Wavenumbers (F, n) reordered so that each column follows one wave across frequency.
+    """Wavenumbers reordered so that each column follows one wave across frequency.
 
-    See :func:`branch_order` for the method; branches are carried through crossings unswapped.
+    Branches are carried through crossings unswapped (method: :func:`branch_order`).
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Frequencies (any unit, monotonic).
+    wavenumbers : array_like, shape (F, n), complex
+        Wavenumbers (1/m), unordered within each row.
+
+    Returns
+    -------
+    ndarray, shape (F, n), complex
+        Branch-tracked wavenumbers (1/m).
     """
     k = np.asarray(wavenumbers, dtype=complex)
     return reorder_waves(k, branch_order(omega, k))
 
 
 def energy_fractions(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.float64]:
-    """Share of each DOF in the kinetic energy diag(M) |Q|^2 of each wave, (F, n_dof, n).
+    """Share of each coordinate in the kinetic energy diag(M) |Q|^2 of each wave.
 
-    ``shapes`` (F, n_dof, n) has one wave shape per column; ``mass`` is (n_dof, n_dof) or
-    (F, n_dof, n_dof) (only its real diagonal is used, so that translations and rotations
-    are compared in the same unit).
+    Only the real diagonal of ``mass`` is used, so that translations and rotations are compared in the
+    same unit (energy).
+
+    Parameters
+    ----------
+    shapes : array_like, shape (F, n_dof, n)
+        Wave shapes, one per column (m or rad per unit amplitude).
+    mass : array_like, shape (n_dof, n_dof) or (F, n_dof, n_dof)
+        Mass matrix per unit length M (kg/m, kg m).
+
+    Returns
+    -------
+    ndarray, shape (F, n_dof, n)
+        Fractions (-), summing to 1 over the coordinates of each wave.
     """
     q = np.asarray(shapes)
     m = np.real(np.diagonal(np.asarray(mass), axis1=-2, axis2=-1))  # (n_dof,) or (F, n_dof)
@@ -123,17 +144,42 @@ def energy_fractions(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.float64]:
 
 
 def dominant_dof(shapes: ArrayLike, mass: ArrayLike) -> NDArray[np.intp]:
-    """Index of the DOF with the largest kinetic-energy share of each wave, (F, n)."""
+    """Index of the coordinate with the largest kinetic-energy share of each wave (a wave label).
+
+    Parameters
+    ----------
+    shapes, mass : array_like
+        As for :func:`energy_fractions`.
+
+    Returns
+    -------
+    ndarray of intp, shape (F, n)
+        Coordinate index (into the rail's ``dof_names``), e.g. that of u_f for foot flapping.
+    """
     return np.argmax(energy_fractions(shapes, mass), axis=-2)
 
 
 def tracked_waves(
     omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """Branch-tracked wavenumbers (F, n) and wave shapes (F, n_dof, n) of the +z waves.
+    """Branch-tracked wavenumbers and wave shapes of the waves towards +z of a waveguide.
 
     Wavenumbers are those of :func:`railfw.kernels.waveguide.wavenumbers` (k = i lambda, Im k <= 0);
     shapes are the displacement parts of the state eigenvectors, reordered alike.
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
+        M, D, G, K of eq. (2.11) (units: :mod:`railfw.kernels.waveguide`).
+
+    Returns
+    -------
+    wavenumbers : ndarray, shape (F, n), complex
+        k (1/m), one branch per column.
+    shapes : ndarray, shape (F, n, n), complex
+        Wave shapes Q (columns), in the same order.
     """
     from railfw.kernels.waveguide import waveguide_modes
 

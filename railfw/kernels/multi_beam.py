@@ -1,87 +1,19 @@
 """Multiple beam model of a rail for lateral vibration: section matrices (thesis ch. 3, App. B).
 
-The rail head and foot are Timoshenko beams in lateral bending with St Venant torsion; the web is
-a continuum of short vertical Euler-Bernoulli beams (length h_w, bending laterally) that join the
-underside of the head to the top of the foot. Generalised coordinates (eq. 3.5, B10)
+Head and foot are Timoshenko beams in lateral bending with St Venant torsion; the web is a
+continuum of vertical Euler-Bernoulli beams of length h_w joining them rigidly. Coordinates
+q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f) (eq. 3.5, B10; m, rad, rad, m, rad, rad). The free
+rail obeys eq. (3.4)/(3.13), D q'' + G q' + (omega^2 M - K_R) q = 0, with
 
-    q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f)
+    M = M_hf + T^T M_w T  (eq. B1, B6),    K_R = K_s + T^T K_w T  (eq. B2, B9),
+    D  (eq. B7),    G  (eq. B8 completed),
 
-v lateral displacement of the head/foot centre (m), psi the bending rotation of the section about
-the vertical axis (rad), theta the rotation about the rail axis (rad). Sign convention of the
-thesis (Fig. 3.2, eq. 3.3, 3.6, 3.26): a point at height y above the centre of the head (foot)
-moves laterally by v + y theta. Hence
+T the web end coordinates w = T q (eq. 3.3). All matrices are per unit rail length, SI units
+(E, G in Pa; areas m^2; second moments and torsion constants m^4; I_w m^4/m; lengths m).
+Pure numpy.
 
-    top of the head        v_h + (h_h/2) theta_h       (force point, eq. 3.26, B17)
-    underside of the head  v_h - (h_h/2) theta_h       (web top, eq. 3.3)
-    top of the foot        v_f + (h_f/2) theta_f       (web bottom, eq. 3.3)
-    underside of the foot  v_f - (h_f/2) theta_f       (pad, eq. 3.6, 3.27)
-
-Web end coordinates w = (v_h - (h_h/2) theta_h, theta_h, v_f + (h_f/2) theta_f, theta_f) = T q
-(the web end slopes equal the head/foot rotations: the joints are rigid). The equations of motion
-(3.1)-(3.3) combine to (3.4)/(3.13)
-
-    D q'' + G q' + (omega^2 M - K_R) q = 0,   M = M_hf + T^T M_w T,   K_R = K_s + T^T K_w T.
-
-This T^T (.) T form is exactly the thesis's elimination of the web forces V_h, M_h, V_f, M_f
-(eq. B5, B11, B12): the web force -V_h acts on the head at h_h/2 below its centre and so adds the
-moment +V_h h_h/2 to the head torsion equation (3.1c); -V_f acts h_f/2 above the foot centre and
-adds -V_f h_f/2 to (3.2c).
-
-Web element (eq. B1-B2, after Przemieniecki). Cubic Euler-Bernoulli element of length h_w with
-end coordinates ordered (head end displacement, head end slope, foot end displacement, foot end
-slope), slope = dv/dy with y upwards (so it equals theta):
-
-    M_w = rho A_w / 420 * [[ 156,    -22h,    54,     13h  ],
-                           [ -22h,   4h^2,   -13h,   -3h^2 ],
-                           [  54,    -13h,    156,    22h  ],
-                           [  13h,  -3h^2,    22h,   4h^2  ]]
-
-    K_w = E I_w / h^3  * [[  12,    -6h,    -12,    -6h  ],
-                           [ -6h,    4h^2,    6h,    2h^2 ],
-                           [ -12,     6h,     12,     6h  ],
-                           [ -6h,    2h^2,    6h,    4h^2 ]]
-
-with h = h_w. "Per unit length of rail": a strip of web of unit length along the rail is a beam of
-cross-section t_w x 1 m and length h_w, so its mass factor is rho t_w h_w / 420 = rho A_w / 420
-(A_w = t_w h_w is the web's area in the rail cross-section, as B1 prints) and its bending stiffness
-is E t_w^3 / 12 = E I_w with I_w the web's second moment per unit rail length (m^4/m; UIC 60
-simplified: t_w = 19 mm, I_w = 0.5716e-6). B1 and the signs of B2 are these standard matrices with
-the nodes ordered head end first; the prefactor of B2 is garbled in the thesis text ("EI_w/h_w") and
-must be E I_w / h_w^3 -- with it the k = 0 problem gives the web-bending cut-ons of Table 3.1
-(1299 / 3632 Hz for I_w = 0.630e-6, 1237 / 3460 Hz for 0.5716e-6).
-
-Head and foot (eq. B6, B7, B9, and B8 completed):
-
-    M_hf = diag(rho A_h, rho I_h, rho I_ph, rho A_f, rho I_f, rho I_pf)
-    D    = diag(G A_h kappa_h, E I_h, G J_h, G A_f kappa_f, E I_f, G J_f)
-    K_s  = diag(0, G A_h kappa_h, 0, 0, G A_f kappa_f, 0)
-    G    : G[0,1] = -G A_h kappa_h, G[1,0] = +G A_h kappa_h,
-           G[3,4] = -G A_f kappa_f, G[4,3] = +G A_f kappa_f   (B8 as printed lost G[3,4]).
-
-J_h, J_f here are the torsion constants actually used. Multiple beam I/II (ch. 3.2.4) add the web's
-torsion constant, J_h + J_w/3 and J_f + 2 J_w/3, because the web beams carry no twisting stiffness;
-the tuned set of App. C (Table C1) gives the totals directly (see :func:`effective_torsion_constants`).
-
-Symbols and units
------------------
-===========  =================================================================  ==========
-symbol       meaning                                                            unit
-===========  =================================================================  ==========
-E, G         Young's and shear modulus (complex with (1 + i eta_r))              Pa
-rho          density                                                            kg/m^3
-A_h, A_f     head, foot cross-sectional area                                    m^2
-I_h, I_f     head, foot second moment for lateral bending (vertical axis)       m^4
-I_ph, I_pf   head, foot polar moment of area (rotary inertia in torsion)        m^4
-J_h, J_f     head, foot torsion constant (as used)                              m^4
-kappa_h/_f   shear coefficients                                                 -
-A_w          web cross-sectional area (t_w h_w)                                 m^2
-I_w          web second moment per unit rail length (t_w^3 / 12)                m^4/m
-h_w          web height (length of the web beams)                               m
-h_h/2        distance head centre - head underside (web top) = head top         m
-h_f/2        distance foot centre - foot top (web bottom) = foot underside      m
-===========  =================================================================  ==========
-
-All functions are pure numpy.
+Derivation, the web element, the corrections to B2 and B8, symbols and units:
+docs/theory/rail_models.md#multiple-beam-lateral.
 """
 
 from __future__ import annotations
@@ -101,9 +33,23 @@ __all__ = [
 
 
 def web_element_mass(density: float, web_area: float, web_height: float) -> NDArray[np.float64]:
-    """Web mass matrix M_w (4x4, per unit rail length) of eq. (B1), kg/m, kg, kg m.
+    """Web mass matrix M_w per unit rail length, eq. (B1): rho A_w / 420 times the cubic-element matrix.
 
     Coordinates (head-end displacement, head-end slope, foot-end displacement, foot-end slope).
+
+    Parameters
+    ----------
+    density : float
+        rho (kg/m^3).
+    web_area : float
+        A_w = t_w h_w, web area in the rail cross-section (m^2).
+    web_height : float
+        h_w, length of the web beams (m).
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+        M_w (kg/m, kg, kg m by entry).
     """
     h = web_height
     core = np.array(
@@ -118,7 +64,22 @@ def web_element_mass(density: float, web_area: float, web_height: float) -> NDAr
 
 
 def web_element_stiffness(youngs: complex, web_second_moment: float, web_height: float) -> NDArray[np.complex128]:
-    """Web stiffness matrix K_w (4x4, per unit rail length) of eq. (B2) with prefactor E I_w / h_w^3."""
+    """Web stiffness matrix K_w per unit rail length, eq. (B2) with the prefactor E I_w / h_w^3.
+
+    Parameters
+    ----------
+    youngs : complex
+        E (Pa), complex with the rail loss factor.
+    web_second_moment : float
+        I_w = t_w^3 / 12, web second moment per unit rail length (m^4/m).
+    web_height : float
+        h_w (m).
+
+    Returns
+    -------
+    ndarray, shape (4, 4), complex
+        K_w (N/m^2, N/m, N by entry), coordinates as :func:`web_element_mass`.
+    """
     h = web_height
     core = np.array(
         [
@@ -132,7 +93,20 @@ def web_element_stiffness(youngs: complex, web_second_moment: float, web_height:
 
 
 def web_transformation(head_half_height: float, foot_half_height: float) -> NDArray[np.float64]:
-    """T (4x6): web end coordinates w = T q = (v_h - h_h/2 theta_h, theta_h, v_f + h_f/2 theta_f, theta_f)."""
+    """T of the web end coordinates w = T q = (v_h - h_h/2 theta_h, theta_h, v_f + h_f/2 theta_f, theta_f) (eq. 3.3).
+
+    Parameters
+    ----------
+    head_half_height : float
+        h_h/2, head centre to head underside (m).
+    foot_half_height : float
+        h_f/2, foot centre to foot top (m).
+
+    Returns
+    -------
+    ndarray, shape (4, 6)
+        T (entries - or m).
+    """
     t = np.zeros((4, 6))
     t[0, 0], t[0, 2] = 1.0, -head_half_height
     t[1, 2] = 1.0
@@ -144,7 +118,20 @@ def web_transformation(head_half_height: float, foot_half_height: float) -> NDAr
 def effective_torsion_constants(
     head_torsion_constant: float, foot_torsion_constant: float, web_torsion_constant: float, include_web: bool
 ) -> tuple[float, float]:
-    """Torsion constants used in D: (J_h + J_w/3, J_f + 2 J_w/3) if ``include_web`` (ch. 3.2.4), else as given."""
+    """Torsion constants used in D: (J_h + J_w/3, J_f + 2 J_w/3) if ``include_web`` (ch. 3.2.4), else as given.
+
+    Parameters
+    ----------
+    head_torsion_constant, foot_torsion_constant, web_torsion_constant : float
+        J_h, J_f, J_w (m^4).
+    include_web : bool
+        Add the web's share (multiple beam I/II); False for the tuned set of App. C.
+
+    Returns
+    -------
+    (float, float)
+        Head and foot torsion constants (m^4).
+    """
     if include_web:
         head = head_torsion_constant + web_torsion_constant / 3.0
         return head, foot_torsion_constant + 2.0 * web_torsion_constant / 3.0
@@ -171,11 +158,35 @@ def multi_beam_section(
     head_half_height: float,
     foot_half_height: float,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """M, D, G, K_R (each 6x6 complex, per unit rail length) of the multiple beam model.
+    """M, D, G, K_R of the multiple beam model, per unit rail length (eq. 3.4/3.13, B1-B12).
 
-    ``head_torsion_constant`` and ``foot_torsion_constant`` are the values used in D (apply
-    :func:`effective_torsion_constants` first for multiple beam I/II). ``youngs`` and ``shear``
-    may be complex (rail loss factor).
+    Parameters
+    ----------
+    youngs, shear : complex
+        E, G (Pa); may be complex (rail loss factor).
+    density : float
+        rho (kg/m^3).
+    head_area, foot_area, web_area : float
+        A_h, A_f, A_w (m^2).
+    head_second_moment, foot_second_moment : float
+        I_h, I_f for lateral bending (m^4).
+    head_polar_moment, foot_polar_moment : float
+        I_ph, I_pf (m^4).
+    head_torsion_constant, foot_torsion_constant : float
+        J_h, J_f as used in D (m^4); apply :func:`effective_torsion_constants` first for multiple
+        beam I/II.
+    head_shear_coefficient, foot_shear_coefficient : float
+        kappa_h, kappa_f (-).
+    web_second_moment : float
+        I_w (m^4/m).
+    web_height, head_half_height, foot_half_height : float
+        h_w, h_h/2, h_f/2 (m).
+
+    Returns
+    -------
+    mass, d2, d1, stiffness : ndarray, shape (6, 6), complex
+        M (kg/m, kg m), D (N, N m^2), G (N), K_R (N/m^2, N) for
+        q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f).
     """
     shear_h = shear * head_area * head_shear_coefficient
     shear_f = shear * foot_area * foot_shear_coefficient
@@ -197,10 +208,32 @@ def multi_beam_section(
 
 
 def top_of_head_vector(head_half_height: float) -> NDArray[np.float64]:
-    """(1, 0, h_h/2, 0, 0, 0): lateral displacement at the top of the head / force there (eq. 3.26, B17)."""
+    """(1, 0, h_h/2, 0, 0, 0): lateral displacement at the top of the head, and the force there (eq. 3.26, B17).
+
+    Parameters
+    ----------
+    head_half_height : float
+        h_h/2 (m).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        Observation / force vector in q space (entries - and m).
+    """
     return np.array([1.0, 0.0, head_half_height, 0.0, 0.0, 0.0])
 
 
 def foot_underside_vector(foot_half_height: float) -> NDArray[np.float64]:
-    """(0, 0, 0, 1, 0, -h_f/2): lateral displacement at the foot underside, where the pad acts (eq. 3.6, B18)."""
+    """(0, 0, 0, 1, 0, -h_f/2): lateral displacement at the foot underside, where the pad acts (eq. 3.6, B18).
+
+    Parameters
+    ----------
+    foot_half_height : float
+        h_f/2 (m).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        Support-port vector in q space (entries - and m).
+    """
     return np.array([0.0, 0.0, 0.0, 1.0, 0.0, -foot_half_height])

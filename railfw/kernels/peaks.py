@@ -9,7 +9,20 @@ __all__ = ["level_db", "peaks", "troughs", "nearest", "find_peaks"]
 
 
 def level_db(receptance: ArrayLike, reference: float = 1.0) -> NDArray[np.float64]:
-    """20 log10(|receptance| / reference), dB (reference 1 m/N by default)."""
+    """Level 20 log10(|receptance| / reference) (dB).
+
+    Parameters
+    ----------
+    receptance : array_like, complex
+        Any amplitude, typically a receptance (m/N).
+    reference : float, optional
+        Reference amplitude in the unit of ``receptance`` (default 1 m/N).
+
+    Returns
+    -------
+    ndarray, shape of ``receptance``
+        Level (dB).
+    """
     return 20 * np.log10(np.abs(np.asarray(receptance)) / reference)
 
 
@@ -40,7 +53,19 @@ def find_peaks(x: ArrayLike, prominence: float) -> NDArray[np.intp]:
     """Indices of local maxima of ``x`` with prominence >= ``prominence``.
 
     Same result as ``scipy.signal.find_peaks(x, prominence=prominence)[0]`` (plateaus, edges and
-    bases as there), without importing scipy.signal (about 1 s).
+    bases as there), without importing scipy.signal (docs/performance.md, "Lazy scipy imports").
+
+    Parameters
+    ----------
+    x : array_like, shape (F,)
+        Samples (e.g. a level in dB).
+    prominence : float
+        Least height above the higher of the peak's two bases, unit of ``x``.
+
+    Returns
+    -------
+    ndarray of intp
+        Peak indices, ascending.
     """
     x = np.asarray(x, dtype=float)
     candidates = _local_maxima(x)
@@ -52,16 +77,59 @@ def _extrema(frequency: ArrayLike, level: NDArray, prominence_db: float) -> NDAr
 
 
 def peaks(frequency: ArrayLike, receptance: ArrayLike, prominence_db: float = 1.0) -> NDArray[np.float64]:
-    """Frequencies (Hz) of local maxima of |receptance| standing out by ``prominence_db``."""
+    """Frequencies of local maxima of |receptance| standing out by ``prominence_db``.
+
+    Parameters
+    ----------
+    frequency : array_like, shape (F,)
+        Frequencies (Hz).
+    receptance : array_like, shape (F,)
+        Receptance (m/N) or any amplitude.
+    prominence_db : float, optional
+        Least prominence of the level 20 log10 |receptance| (dB).
+
+    Returns
+    -------
+    ndarray
+        Peak frequencies (Hz), ascending.
+    """
     return _extrema(frequency, level_db(receptance), prominence_db)
 
 
 def troughs(frequency: ArrayLike, receptance: ArrayLike, prominence_db: float = 1.0) -> NDArray[np.float64]:
-    """Frequencies (Hz) of local minima of |receptance| deeper than ``prominence_db``."""
+    """Frequencies of local minima of |receptance| deeper than ``prominence_db``.
+
+    Parameters
+    ----------
+    frequency : array_like, shape (F,)
+        Frequencies (Hz).
+    receptance : array_like, shape (F,)
+        Receptance (m/N) or any amplitude.
+    prominence_db : float, optional
+        Least prominence of the inverted level -20 log10 |receptance| (dB).
+
+    Returns
+    -------
+    ndarray
+        Trough frequencies (Hz), ascending.
+    """
     return _extrema(frequency, -level_db(receptance), prominence_db)
 
 
 def nearest(candidates: ArrayLike, target: float) -> float:
-    """The candidate closest to ``target`` (NaN if there is none)."""
+    """The candidate closest to ``target``.
+
+    Parameters
+    ----------
+    candidates : array_like
+        Values, e.g. peak frequencies (Hz).
+    target : float
+        Value to match, same unit.
+
+    Returns
+    -------
+    float
+        The nearest candidate; NaN if there is none.
+    """
     c = np.asarray(candidates, dtype=float)
     return float(c[np.argmin(np.abs(c - target))]) if c.size else float("nan")

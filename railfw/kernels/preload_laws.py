@@ -74,9 +74,18 @@ def _as_float(name: str, value: object, *, positive: bool = True, allow_zero: bo
 class PreloadPad:
     """Preload-dependent rail pad: PCHIP static stiffness table, dynamic = ``dynamic_ratio`` x static.
 
-    ``loads`` (N, strictly increasing, >= 0) and ``static_stiffness`` (N/m, > 0): at least two
-    points. Below the first load the stiffness is the first value (the pad is "roughly constant
-    below 20 kN"); above the last it continues with the interpolant's end slope (never falling).
+    Below the first load the stiffness is the first value (the pad is "roughly constant below
+    20 kN"); above the last it continues with the interpolant's end slope (never falling).
+    docs/theory/preload.md, section 1.
+
+    Parameters
+    ----------
+    loads : ndarray, shape (T,)
+        Pad preloads of the table (N, strictly increasing, >= 0, T >= 2); default Table 4.1.
+    static_stiffness : ndarray, shape (T,)
+        Static stiffness at each load (N/m, > 0).
+    dynamic_ratio : float
+        Dynamic / static stiffness ratio (-), frequency-independent (ch. 4.4.2).
     """
 
     loads: NDArray = field(default_factory=TABLE_4_1_LOADS.copy)
@@ -101,8 +110,8 @@ class PreloadPad:
 
     @property
     def _pchip(self):
-        """The monotone interpolant of the table, built on first use (scipy.interpolate costs 0.8 s to
-        import, which an unloaded run that only validates the pad never needs)."""
+        """The monotone interpolant of the table, built on first use: an unloaded run that only validates
+        the pad never imports scipy.interpolate (docs/performance.md, "Lazy scipy imports")."""
         cached = self.__dict__.get("_pchip_cache")
         if cached is None:
             from scipy.interpolate import PchipInterpolator
@@ -137,7 +146,18 @@ class PreloadPad:
         return half * np.sum(_GAUSS_W / self._pchip(nodes), axis=-1)
 
     def static_stiffness_at(self, load: ArrayLike) -> NDArray:
-        """Static (tangent) stiffness k_s(F), N/m, at pad loads ``load`` (N)."""
+        """Static (tangent) stiffness k_s(F) at pad loads ``load``.
+
+        Parameters
+        ----------
+        load : array_like
+            Pad load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            k_s (N/m).
+        """
         f = np.asarray(load, dtype=float)
         inside = np.clip(f, self.loads[0], self.loads[-1])
         k = self._pchip(inside)
@@ -145,11 +165,33 @@ class PreloadPad:
         return np.where(f > self.loads[-1], self.static_stiffness[-1] + self._end_slope * (f - self.loads[-1]), k)
 
     def dynamic_stiffness(self, load: ArrayLike) -> NDArray:
-        """Dynamic stiffness of the preloaded pad, ratio x k_s(F), N/m."""
+        """Dynamic stiffness of the preloaded pad, ``dynamic_ratio`` x k_s(F).
+
+        Parameters
+        ----------
+        load : array_like
+            Pad load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            Dynamic stiffness (N/m).
+        """
         return self.dynamic_ratio * self.static_stiffness_at(load)
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Pad compression u_p(F) = integral_0^F dF'/k_s(F'), m (linear F/k_0 below the table)."""
+        """Pad compression u_p(F) = integral_0^F dF'/k_s(F') (linear F/k_0 below the table).
+
+        Parameters
+        ----------
+        load : array_like
+            Pad load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            u_p (m).
+        """
         f = np.asarray(load, dtype=float)
         f0, fn, k0, kn = self.loads[0], self.loads[-1], self.static_stiffness[0], self.static_stiffness[-1]
         piece = np.clip(np.searchsorted(self.loads, f, side="right") - 1, 0, self.loads.size - 2)
@@ -166,7 +208,12 @@ class PreloadPad:
 class HertzBallast:
     """Hertz-type ballast: k_b = a F^(1/3) (eq. 4.1), u_b = (1.5/a) F^(2/3) (eq. 4.2).
 
-    ``coefficient`` a in N^(2/3)/m; loads below zero (lift-off) give zero stiffness and deflection.
+    Loads below zero (lift-off) give zero stiffness and deflection.
+
+    Parameters
+    ----------
+    coefficient : float
+        a (N^(2/3)/m, > 0).
     """
 
     coefficient: float
@@ -176,24 +223,68 @@ class HertzBallast:
 
     @classmethod
     def from_reference(cls, stiffness: float, load: float = BALLAST_REFERENCE_LOAD) -> HertzBallast:
-        """The law through ``stiffness`` (N/m) at ``load`` (N): a = k / F^(1/3)."""
+        """The law through ``stiffness`` at ``load``: a = k / F^(1/3).
+
+        Parameters
+        ----------
+        stiffness : float
+            Ballast stiffness at the reference load (N/m).
+        load : float, optional
+            Reference load (N); default 11 kN (Table 4.2).
+
+        Returns
+        -------
+        HertzBallast
+        """
         k = _as_float("ballast.reference_stiffness", stiffness)
         f = _as_float("ballast.reference_load", load)
         return cls(k / np.cbrt(f))
 
     def stiffness(self, load: ArrayLike) -> NDArray:
-        """Tangent stiffness a F^(1/3), N/m (eq. 4.1)."""
+        """Tangent stiffness a F^(1/3) (eq. 4.1).
+
+        Parameters
+        ----------
+        load : array_like
+            Ballast load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            k_b (N/m).
+        """
         return self.coefficient * np.cbrt(np.maximum(np.asarray(load, dtype=float), 0.0))
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Compression (1.5/a) F^(2/3), m (eq. 4.2)."""
+        """Compression (1.5/a) F^(2/3) (eq. 4.2).
+
+        Parameters
+        ----------
+        load : array_like
+            Ballast load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            u_b (m).
+        """
         return 1.5 / self.coefficient * np.cbrt(np.maximum(np.asarray(load, dtype=float), 0.0)) ** 2
 
 
 def ballast_static(stiffness_class: str | float = "medium") -> HertzBallast:
-    """Static ballast law: a = s x 1.3 x 105e6 / 11000^(1/3), s = 0.25 / 0.5 / 1.0 (soft/medium/stiff).
+    """Static ballast law: a = s x 1.3 x 105e6 / 11000^(1/3), s = 0.25 / 0.5 / 1.0 (soft/medium/stiff) (ch. 4.2.3).
 
-    A number is taken as s itself. The 1.3 monobloc factor applies to the static law as well.
+    The 1.3 monobloc factor applies to the static law as well.
+
+    Parameters
+    ----------
+    stiffness_class : {"soft", "medium", "stiff"} or float, optional
+        The class, or the share s (-) of the 50 Hz law itself.
+
+    Returns
+    -------
+    HertzBallast
+        a in N^(2/3)/m.
     """
     if isinstance(stiffness_class, str):
         if stiffness_class not in BALLAST_STATIC_FACTORS:
@@ -206,7 +297,13 @@ def ballast_static(stiffness_class: str | float = "medium") -> HertzBallast:
 
 
 def ballast_dynamic() -> HertzBallast:
-    """Dynamic ballast law for vibration: a = 1.3 x 210e6 / 11000^(1/3) (200 Hz data, monobloc)."""
+    """Dynamic ballast law for vibration: a = 1.3 x 210e6 / 11000^(1/3) (200 Hz data, monobloc; Table 4.2).
+
+    Returns
+    -------
+    HertzBallast
+        a in N^(2/3)/m.
+    """
     return HertzBallast.from_reference(MONOBLOC_FACTOR * BALLAST_STIFFNESS_200HZ)
 
 
@@ -216,9 +313,21 @@ def initial_preloads(
     rail_weight: float = RAIL_WEIGHT,
     sleeper_weight: float = SLEEPER_WEIGHT,
 ) -> tuple[NDArray, NDArray]:
-    """Pad and ballast preloads from the wheel-induced support load P_f (eq. 4.10), N.
+    """Pad and ballast preloads from the wheel-induced support load P_f (eq. 4.10).
 
     P_p = P_f + F_c + W_r, P_b = P_f + W_r + W_s; both clipped at zero (a lifted-off support).
+
+    Parameters
+    ----------
+    foundation_load : array_like
+        P_f per support (N).
+    clip_load, rail_weight, sleeper_weight : float, optional
+        F_c, W_r (rail weight per span), W_s (half sleeper) (N).
+
+    Returns
+    -------
+    pad, ballast : ndarray, shape of ``foundation_load``
+        P_p and P_b (N).
     """
     pf = np.asarray(foundation_load, dtype=float)
     return np.maximum(pf + clip_load + rail_weight, 0.0), np.maximum(pf + rail_weight + sleeper_weight, 0.0)
@@ -233,7 +342,19 @@ class SeriesFoundation:
     on a dense grid of F with the exact slopes (cubic Hermite, monotone by construction up to
     round-off); below the lift-off deflection (ballast, or pad, unloaded completely) the load stays at
     its lift-off value F_min = -min(F_c + W_r, W_r + W_s): the support carries nothing more, no NaN.
-    Above ``max_load`` (N per support) it continues linearly with the end stiffness.
+    Above ``max_load`` it continues linearly with the end stiffness. docs/theory/preload.md, section 3.
+
+    Parameters
+    ----------
+    pad : PreloadPad
+    ballast : HertzBallast
+        Static laws (default :func:`ballast_static`).
+    clip_load, rail_weight, sleeper_weight : float
+        F_c, W_r, W_s (N, >= 0).
+    max_load : float
+        Largest tabulated external load per support (N).
+    table_size : int
+        Points of the graded load grid of the inverse table.
     """
 
     pad: PreloadPad = field(default_factory=PreloadPad)
@@ -273,14 +394,36 @@ class SeriesFoundation:
         object.__setattr__(self, "_inverse_slope", self._inverse.derivative())
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Support deflection u(F), m, under the external load F per support (eq. 4.3-4.4)."""
+        """Support deflection u(F) under the external load F per support (eq. 4.3-4.4).
+
+        Parameters
+        ----------
+        load : array_like
+            External load F (N); below F_min the lift-off value.
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            u (m, downwards positive).
+        """
         f = np.maximum(np.asarray(load, dtype=float), self.lift_off_load)
         pad = self.pad.deflection(f + self._pad0) - self.pad.deflection(self._pad0)
         bal = self.ballast.deflection(f + self._bal0) - self.ballast.deflection(self._bal0)
         return pad + bal
 
     def tangent_stiffness_at_load(self, load: ArrayLike) -> NDArray:
-        """dF/du = 1 / (1/k_p + 1/k_b) at the external load F, N/m (zero at lift-off)."""
+        """dF/du = 1 / (1/k_p + 1/k_b) at the external load F (zero at lift-off).
+
+        Parameters
+        ----------
+        load : array_like
+            External load F (N).
+
+        Returns
+        -------
+        ndarray, shape of ``load``
+            Tangent stiffness (N/m).
+        """
         f = np.maximum(np.asarray(load, dtype=float), self.lift_off_load)
         kp = self.pad.static_stiffness_at(f + self._pad0)
         kb = self.ballast.stiffness(f + self._bal0)
@@ -288,7 +431,20 @@ class SeriesFoundation:
             return np.where((kp > 0) & (kb > 0), kp * kb / np.where(kp + kb > 0, kp + kb, 1.0), 0.0)
 
     def load(self, deflection: ArrayLike) -> NDArray:
-        """Foundation force per support F(u), N (inverse of :meth:`deflection`); F_min below lift-off."""
+        """Foundation force per support F(u), the inverse of :meth:`deflection` (needed by eq. 4.5).
+
+        F_min below the lift-off deflection.
+
+        Parameters
+        ----------
+        deflection : array_like
+            u (m).
+
+        Returns
+        -------
+        ndarray, shape of ``deflection``
+            F (N).
+        """
         u = np.asarray(deflection, dtype=float)
         u_end, f_end, k_end = self._end
         inside = np.clip(u, self.lift_off_deflection, u_end)
@@ -297,7 +453,18 @@ class SeriesFoundation:
         return np.where(u < self.lift_off_deflection, self.lift_off_load, f)
 
     def tangent_stiffness(self, deflection: ArrayLike) -> NDArray:
-        """dF/du at deflection u, N/m (zero where lifted off)."""
+        """dF/du at deflection u (zero where lifted off).
+
+        Parameters
+        ----------
+        deflection : array_like
+            u (m).
+
+        Returns
+        -------
+        ndarray, shape of ``deflection``
+            Tangent stiffness (N/m).
+        """
         u = np.asarray(deflection, dtype=float)
         u_end, _, k_end = self._end
         k = self._inverse_slope(np.clip(u, self.lift_off_deflection, u_end))

@@ -32,22 +32,54 @@ VARIABLES: tuple[str, ...] = ("spacing", "ballast_factor", "pad_factor", "mass_f
 
 
 def sin2_pdf(x: ArrayLike) -> NDArray[np.float64]:
-    """p(x) = 2 sin^2(pi x) on [0, 1], 0 outside (eq. 5.1)."""
+    """Density p(x) = 2 sin^2(pi x) on [0, 1], 0 outside (eq. 5.1).
+
+    Parameters
+    ----------
+    x : array_like
+        Normalised variable (-).
+
+    Returns
+    -------
+    ndarray, shape of ``x``
+        p(x) (-).
+    """
     x = np.asarray(x, dtype=float)
     return np.where((x >= 0) & (x <= 1), 2.0 * np.sin(np.pi * x) ** 2, 0.0)
 
 
 def sin2_cdf(x: ArrayLike) -> NDArray[np.float64]:
-    """P(x) = x - sin(2 pi x) / (2 pi) on [0, 1] (0 below, 1 above)."""
+    """Distribution function P(x) = x - sin(2 pi x) / (2 pi) on [0, 1] (0 below, 1 above).
+
+    Parameters
+    ----------
+    x : array_like
+        Normalised variable (-).
+
+    Returns
+    -------
+    ndarray, shape of ``x``
+        P(x) in [0, 1].
+    """
     x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
     return x - np.sin(2.0 * np.pi * x) / (2.0 * np.pi)
 
 
 def sin2_ppf(u: ArrayLike) -> NDArray[np.float64]:
-    """The exact inverse of :func:`sin2_cdf`: x in [0, 1] with P(x) = u, for u in [0, 1].
+    """The exact inverse of :func:`sin2_cdf`: x in [0, 1] with P(x) = u.
 
     P is strictly increasing, so bisection on [0, 1] converges to the double-precision grid
     (60 halvings, vectorised over ``u``); P(sin2_ppf(u)) = u to about 1e-16.
+
+    Parameters
+    ----------
+    u : array_like
+        Probabilities in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape of ``u``
+        x in [0, 1] (-).
     """
     u = np.asarray(u, dtype=float)
     low, high = np.zeros_like(u), np.ones_like(u)
@@ -60,13 +92,30 @@ def sin2_ppf(u: ArrayLike) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class Sin2:
-    """The 2 sin^2 distribution on [lo, hi] (same units as lo, hi); zero width gives the constant lo."""
+    """The 2 sin^2 distribution on [lo, hi] (same units as lo, hi); zero width gives the constant lo.
+
+    Parameters
+    ----------
+    lo, hi : float
+        Bounds of the variable (its own unit, e.g. m for a spacing, - for a factor).
+    """
 
     lo: float
     hi: float
 
     def ppf(self, u: ArrayLike) -> NDArray[np.float64]:
-        """Inverse CDF on [lo, hi]."""
+        """Inverse CDF on [lo, hi].
+
+        Parameters
+        ----------
+        u : array_like
+            Probabilities in [0, 1].
+
+        Returns
+        -------
+        ndarray, shape of ``u``
+            Values in [lo, hi], unit of lo and hi.
+        """
         return self.lo + (self.hi - self.lo) * sin2_ppf(u)
 
     def mean(self) -> float:
@@ -87,6 +136,18 @@ def table(ppf: Callable[[NDArray], NDArray], size: int) -> NDArray[np.float64]:
 
     Dividing the range of P into ``size`` equal steps and taking the x of each step's middle keeps
     the endpoints (density zero) out of the table.
+
+    Parameters
+    ----------
+    ppf : callable
+        Inverse CDF, probabilities -> values.
+    size : int
+        Table length M.
+
+    Returns
+    -------
+    ndarray, shape (size,)
+        Table values, unit of the variable.
     """
     return np.asarray(ppf((np.arange(size) + 0.5) / size), dtype=float)
 
@@ -97,8 +158,24 @@ def draw(
 ) -> NDArray[np.float64]:
     """``count`` draws of the distribution with inverse CDF ``ppf``.
 
-    ``method``: ``inverse_cdf`` -- ppf(U), U uniform on [0, 1) (exact); ``table`` -- uniformly
-    random entries of :func:`table` (the thesis's method; its distribution is the table's).
+    Parameters
+    ----------
+    ppf : callable
+        Inverse CDF, probabilities -> values.
+    rng : numpy.random.Generator
+        The variable's stream (:func:`sample_stream`).
+    count : int
+        Number of draws.
+    method : {"inverse_cdf", "table"}, optional
+        ``inverse_cdf``: ppf(U), U uniform on [0, 1) (exact); ``table``: uniformly random entries of
+        :func:`table` (the thesis's method, sec. 5.2; its distribution is the table's).
+    table_size : int, optional
+        M for ``table``.
+
+    Returns
+    -------
+    ndarray, shape (count,)
+        Draws, unit of the variable.
     """
     if method == "inverse_cdf":
         return np.asarray(ppf(rng.random(count)), dtype=float)
@@ -108,23 +185,50 @@ def draw(
 
 
 def sample_stream(seed: int, sample: int, variable: str) -> np.random.Generator:
-    """The random generator of ``variable`` (one of :data:`VARIABLES`) in sample ``sample``.
+    """The random generator of ``variable`` in sample ``sample``.
 
-    ``SeedSequence(seed, spawn_key=(sample, j))``: the j-th child of the k-th child of
-    ``SeedSequence(seed)``, independent of how many samples are drawn or where.
+    ``SeedSequence(seed, spawn_key=(sample, j))``, j the index of ``variable`` in :data:`VARIABLES`:
+    the j-th child of the k-th child of ``SeedSequence(seed)``, independent of how many samples are
+    drawn or where (docs/theory/random_track.md).
+
+    Parameters
+    ----------
+    seed : int
+        The study's seed.
+    sample : int
+        Sample index k.
+    variable : str
+        One of :data:`VARIABLES`.
+
+    Returns
+    -------
+    numpy.random.Generator
+        PCG64 generator.
     """
     key = (int(sample), VARIABLES.index(variable))
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence(int(seed), spawn_key=key)))
 
 
 def random_positions(spacings: ArrayLike, excitation: str) -> NDArray[np.float64]:
-    """Ascending support positions (m from the excitation) from N - 1 spacings (m), N = len + 1.
+    """Ascending support positions from N - 1 spacings, cumulated outwards from the excitation (ch. 5).
 
     ``midspan`` (N even): the middle spacing s_c straddles the excitation, supports at -s_c/2 and
     s_c/2, and the spacings before / after it are cumulated outwards to the left / right.
     ``sleeper`` (N odd): a support at 0 and the first / second half of the spacings cumulated to
-    the left / right. Uniform spacings d give the uniform layouts of :func:`railfw.assembly.track.support_positions`
-    (to round-off).
+    the left / right. Uniform spacings d give the uniform layouts of
+    :func:`railfw.assembly.track.support_positions` (to round-off).
+
+    Parameters
+    ----------
+    spacings : array_like, shape (N - 1,)
+        Spacings (m), in layout order.
+    excitation : {"midspan", "sleeper"}
+        Where z = 0 lies.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        Support positions (m from the excitation), ascending.
     """
     s = np.asarray(spacings, dtype=float)
     if excitation == "midspan":

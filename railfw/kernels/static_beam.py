@@ -80,10 +80,28 @@ def winkler_deflection(
     z: ArrayLike, wheel_positions: ArrayLike, wheel_loads: ArrayLike, modulus: float,
     bending_stiffness: float = RAIL_BENDING_STIFFNESS, derivative: int = 0,
 ) -> NDArray:
-    """Deflection of an infinite beam on a linear foundation of ``modulus`` k (N/m^2), eq. 4.7 / 7.4.
+    """Deflection of an infinite beam on a linear foundation of modulus k under point loads (eq. 4.7 / 7.4).
 
     u(z) = sum_j P_j beta/(2k) exp(-beta x)(cos beta x + sin beta x), x = |z - z_j|,
-    beta = (k/(4EI))^(1/4) (eq. 7.5). ``derivative`` 0..3 gives d^n u/dz^n.
+    beta = (k/(4EI))^(1/4) (eq. 7.5).
+
+    Parameters
+    ----------
+    z : array_like
+        Positions along the rail (m).
+    wheel_positions, wheel_loads : array_like, shape (W,)
+        z_j (m, distinct) and P_j (N, > 0).
+    modulus : float
+        Foundation modulus k (N/m^2).
+    bending_stiffness : float, optional
+        EI (N m^2).
+    derivative : {0, 1, 2, 3}, optional
+        Order n of d^n u/dz^n.
+
+    Returns
+    -------
+    ndarray, shape of ``z``
+        u (m, downwards positive), or its n-th derivative (m^(1-n)).
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     beta = (modulus / (4 * bending_stiffness)) ** 0.25
@@ -102,10 +120,11 @@ def winkler_deflection(
 
 @dataclass(frozen=True)
 class StaticBeamSolution:
-    """Deflection of the rail on the non-linear foundation; zero outside ``domain``.
+    """Deflection of the rail on the non-linear foundation (:func:`solve_static_beam`); zero outside ``domain``.
 
-    ``deflection(z)`` m, ``slope``/``curvature``/``third_derivative`` its derivatives,
-    ``reaction(z)`` = F(u(z))/d the foundation force per length, N/m.
+    ``deflection(z)`` (m), ``derivatives(z)`` u, u', u'', u''' and ``reaction(z)`` = F(u(z))/d, the
+    foundation force per length (N/m); z in m. ``domain`` (m, m) is the solved span, ``spacing`` d
+    (m), ``bending_stiffness`` EI (N m^2), ``mesh_size`` the final collocation mesh.
     """
 
     wheel_positions: NDArray
@@ -118,15 +137,15 @@ class StaticBeamSolution:
     mesh_size: int
 
     def derivatives(self, z: ArrayLike) -> NDArray:
-        """u, u', u'', u''' at ``z``, shape (4, *z.shape); zero outside the domain."""
+        """u, u', u'', u''' at ``z`` (m), shape (4, *z.shape): m, -, 1/m, 1/m^2; zero outside the domain."""
         return self._evaluate(np.asarray(z, dtype=float))
 
     def deflection(self, z: ArrayLike) -> NDArray:
-        """Rail deflection u(z), m (downwards positive)."""
+        """Rail deflection u(z), m (downwards positive), at ``z`` (m)."""
         return self.derivatives(z)[0]
 
     def reaction(self, z: ArrayLike) -> NDArray:
-        """Foundation reaction per length F(u(z))/d, N/m; zero outside the domain."""
+        """Foundation reaction per length F(u(z))/d, N/m, at ``z`` (m); zero outside the domain."""
         z = np.asarray(z, dtype=float)
         inside = (z >= self.domain[0]) & (z <= self.domain[1])
         return np.where(inside, self.foundation.load(self.deflection(z)) / self.spacing, 0.0)
@@ -142,14 +161,42 @@ def solve_static_beam(
     tol: float = 1e-5,
     max_nodes: int = 20000,
 ) -> StaticBeamSolution:
-    """Beam on the non-linear foundation under point loads (eq. 4.5-4.6, 7.1-7.3), via ``solve_bvp``.
+    """Beam on the non-linear foundation under point loads, EI u'''' = -F(u)/d (eq. 4.5-4.6, 7.1-7.3).
 
-    ``domain_length`` L: distance from the outermost loads to where u = u' = 0 is imposed (the
-    thesis used L = 4 m; L >= 6 m balances the load within 0.5 %, the default 8 m within 0.2 %).
-    The problem is scaled by the linear (Winkler) solution with the foundation's tangent modulus at
-    a third of the largest wheel load, which is also the initial guess. ``tol`` is solve_bvp's
-    relative collocation tolerance on the scaled problem: 1e-5 puts the support loads within 1e-3 N
-    of a 1e-8 solution. Raises ModelDomainError if the solver does not converge.
+    One boundary-value problem over [min(wheels) - L, max(wheels) + L] (scipy ``solve_bvp``): the span is
+    cut at the loads into segments that share one mapped mesh; u, u', u'' are continuous at a load
+    and u''' jumps by P/EI (a single symmetric load reproduces eq. 4.6: u'(0) = 0, u'''(0+) = P/(2EI));
+    u = u' = 0 at both far ends (eq. 4.6c-d, 7.2-7.3 imposed at the finite distance L). The problem
+    is scaled by the linear (Winkler) solution with the foundation's tangent modulus at a third of
+    the largest wheel load, which is also the initial guess. docs/theory/preload.md, section 4.
+
+    Parameters
+    ----------
+    wheel_positions, wheel_loads : array_like, shape (W,)
+        z_j (m, distinct) and static loads P_j (N, > 0).
+    foundation : SeriesFoundation
+        Load-deflection law F(u) of one support (N, m).
+    spacing : float, optional
+        Sleeper spacing d (m).
+    bending_stiffness : float, optional
+        EI (N m^2).
+    domain_length : float, optional
+        L (m), from the outermost loads to where u = u' = 0 is imposed (the thesis used L = 4 m;
+        L >= 6 m balances the load within 0.5 %, the default 8 m within 0.2 %).
+    tol : float, optional
+        solve_bvp's relative collocation tolerance on the scaled problem (-): 1e-5 puts the support
+        loads within 1e-3 N of a 1e-8 solution.
+    max_nodes : int, optional
+        solve_bvp's mesh limit.
+
+    Returns
+    -------
+    StaticBeamSolution
+
+    Raises
+    ------
+    ModelDomainError
+        If the solver does not converge.
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
@@ -238,12 +285,28 @@ def tributary_preloads(
     reaction: Callable[[NDArray], NDArray], support_positions: ArrayLike, spacing: float = SPAN,
     breakpoints: ArrayLike = (),
 ) -> NDArray:
-    """Wheel-induced load per support P_f = integral over its cell of the reaction per length (eq. 4.9), N.
+    """Wheel-induced load per support P_f = integral over its cell of the reaction per length (eq. 4.9).
 
     Each support takes the rail from half way to its left neighbour to half way to its right one
     (the outermost ones d/2 beyond), which for spacing d is Fig. 4.8: above a sleeper, support 0
-    takes [-d/2, d/2]; at mid-span, support n takes [(n-1)d, nd]. ``reaction(z)`` in N/m; cells are
-    split at ``breakpoints`` (the wheel positions, where u''' jumps) for 24-point Gauss quadrature.
+    takes [-d/2, d/2]; at mid-span, support n takes [(n-1)d, nd]. Cells are split at
+    ``breakpoints`` for 24-point Gauss quadrature.
+
+    Parameters
+    ----------
+    reaction : callable
+        Reaction per length F(u(z))/d (N/m) of positions z (m), vectorised.
+    support_positions : array_like, shape (N,)
+        Distinct support positions (m), any order.
+    spacing : float, optional
+        d (m), for the outer cells.
+    breakpoints : array_like, optional
+        Positions where the reaction has kinks (m): the wheel positions, where u''' jumps.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        P_f (N), in the order of ``support_positions``.
     """
     order, lo, hi = _cells(support_positions, spacing)
     cuts = np.sort(np.asarray(breakpoints, dtype=float))
@@ -263,7 +326,22 @@ def tributary_preloads(
 def equal_deflection_modulus(
     load: float, deflection: float, bending_stiffness: float = RAIL_BENDING_STIFFNESS,
 ) -> float:
-    """Modulus k (N/m^2) whose single-load Winkler deflection u(0) = P beta/(2k) equals ``deflection`` (eq. 4.8)."""
+    """Modulus k whose single-load Winkler deflection u(0) = P beta/(2k) equals ``deflection`` (eq. 4.8).
+
+    Parameters
+    ----------
+    load : float
+        P (N, > 0).
+    deflection : float
+        u(0) (m, > 0), e.g. of the exact non-linear solution.
+    bending_stiffness : float, optional
+        EI (N m^2).
+
+    Returns
+    -------
+    float
+        k (N/m^2).
+    """
     p = _positive("load", load)
     u0 = _positive("deflection", deflection)
     return float((p / (2 * u0 * (4 * bending_stiffness) ** 0.25)) ** (4 / 3))
@@ -278,11 +356,30 @@ def equivalent_linear_modulus(
     fit_half_length: float | None = None,
     points: int = 2801,
 ) -> float:
-    """Modulus k (N/m^2) minimising integral_{c-L}^{c+L} (k u - F_nl(u)/d)^2 dz, u from eq. 7.4 (eq. 7.6).
+    """Modulus k minimising integral_{c-L}^{c+L} (k u - F_nl(u)/d)^2 dz, u from eq. 7.4 (eq. 7.6).
 
-    c is the centre of the wheel group; L = ``fit_half_length`` must reach past the outer wheels.
-    By default L = max(7 m, 3.4 m beyond the outer wheels): the thesis's 7 m for its four wheels
-    at +-1.8 and +-3.6 m. Bounded scalar search in log k over 1e5..1e10 N/m^2.
+    c is the centre of the wheel group. Bounded scalar search in log k over 1e5..1e10 N/m^2.
+
+    Parameters
+    ----------
+    wheel_positions, wheel_loads : array_like, shape (W,)
+        z_j (m) and P_j (N).
+    foundation : SeriesFoundation
+        Non-linear law F_nl(u) of one support (N, m).
+    spacing : float, optional
+        d (m).
+    bending_stiffness : float, optional
+        EI (N m^2).
+    fit_half_length : float, optional
+        L (m); must reach past the outer wheels. Default max(7 m, 3.4 m beyond the outer wheels):
+        the thesis's 7 m for its four wheels at +-1.8 and +-3.6 m.
+    points : int, optional
+        Trapezoidal points of the integral.
+
+    Returns
+    -------
+    float
+        k (N/m^2).
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
@@ -325,12 +422,12 @@ def _symmetrised(values: NDArray, supports: NDArray, wheels: NDArray, loads: NDA
 
 @dataclass(frozen=True)
 class SupportPreloads:
-    """Static state of the loaded track.
+    """Static state of the loaded track (:func:`support_preloads`, :func:`uniform_foundation_preload`).
 
-    Per support (order of ``support_positions``): ``foundation_load`` P_f, ``pad_preload`` and
+    Per support (order of ``support_positions``, m): ``foundation_load`` P_f, ``pad_preload`` and
     ``ballast_preload`` (N, eq. 4.10). On ``positions`` (m): ``deflection`` (m) and ``reaction``
     (N/m). ``equivalent_modulus`` (N/m^2): the eq. 7.6 fit (``method`` "uniform", the loaded
-    continuous foundation: the modulus it used, eq. 4.8 or 7.6). ``load_balance``: sum of P_f over
+    continuous foundation: the modulus it used, eq. 4.8 or 7.6). ``load_balance`` (-): sum of P_f over
     the supports / sum of wheel loads (uniform: integral of the reaction / sum of wheel loads).
     """
 
@@ -363,9 +460,33 @@ def support_preloads(
     ``method="exact"``: the beam on the non-linear foundation (:func:`solve_static_beam`, far ends
     ``domain_length`` beyond the outer wheels). ``"equivalent_linear"``: the deflection of the
     eq. 7.6 equivalent linear foundation, with the reaction from the non-linear law at that
-    deflection (it carries only about 96 % of the loads). Either way P_f by eq. 4.9.
-    The dynamic stiffnesses follow from the pad and ballast laws at these preloads. Wheels must
-    stand on the modelled track (within d/2 of its outer supports).
+    deflection (it carries only about 96 % of the loads). Either way P_f by eq. 4.9. The dynamic
+    stiffnesses follow from the pad and ballast laws at these preloads.
+
+    Parameters
+    ----------
+    wheel_positions, wheel_loads : array_like, shape (W,)
+        z_j (m) and P_j (N); wheels must stand on the modelled track (within d/2 of its outer
+        supports).
+    support_positions : array_like, shape (N,)
+        Support positions (m).
+    foundation : SeriesFoundation
+        Law of one support.
+    spacing : float, optional
+        d (m).
+    method : {"exact", "equivalent_linear"}, optional
+    domain_length : float, optional
+        L (m), see :func:`solve_static_beam`.
+    bending_stiffness : float, optional
+        EI (N m^2).
+    fit_half_length : float, optional
+        L of the eq. 7.6 fit (m), see :func:`equivalent_linear_modulus`.
+    grid_step : float, optional
+        Step of the output grid ``positions`` (m).
+
+    Returns
+    -------
+    SupportPreloads
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)
@@ -411,15 +532,38 @@ def uniform_foundation_preload(
 ) -> SupportPreloads:
     """Preload of a loaded continuous foundation made uniform (eq. 4.7-4.8, 7.4-7.6, 4.10).
 
-    The rail rests on the equivalent linear foundation of modulus k (N/m^2): for one wheel the
+    The rail rests on the equivalent linear foundation of modulus k: for one wheel the
     equal-deflection modulus of eq. 4.8 (u(0) from the exact non-linear solution,
     :func:`solve_static_beam` with ``domain_length``), for several the eq. 7.6 fit. The wheel
-    nearest ``at`` (m; the excitation point) defines the uniform foundation: its support load is
-    the non-linear law at the linear deflection there, P_f = F(u(z_w)) (as the thesis's
-    equivalent-linear method takes its reactions), and the pad and ballast preloads follow by
-    eq. 4.10. The result has one "support", at z_w; ``deflection`` / ``reaction`` are the linear
-    deflection and F(u)/d on a grid, ``equivalent_modulus`` is k and ``load_balance`` the
-    integral of F(u)/d over the grid / sum of the loads.
+    nearest ``at`` defines the uniform foundation: its support load is the non-linear law at the
+    linear deflection there, P_f = F(u(z_w)) (as the thesis's equivalent-linear method takes its
+    reactions), and the pad and ballast preloads follow by eq. 4.10.
+
+    Parameters
+    ----------
+    wheel_positions, wheel_loads : array_like, shape (W,)
+        z_j (m) and P_j (N).
+    foundation : SeriesFoundation
+        Law of one support.
+    spacing : float, optional
+        d (m).
+    at : float, optional
+        The excitation point (m).
+    domain_length : float, optional
+        L (m): exact solve for one wheel, and the grid's reach beyond the outer wheels.
+    bending_stiffness : float, optional
+        EI (N m^2).
+    fit_half_length : float, optional
+        L of the eq. 7.6 fit (m).
+    grid_step : float, optional
+        Step of the output grid (m).
+
+    Returns
+    -------
+    SupportPreloads
+        One "support", at z_w; ``deflection`` / ``reaction`` are the linear deflection (m) and
+        F(u)/d (N/m) on the grid, ``equivalent_modulus`` is k (N/m^2) and ``load_balance`` the
+        integral of F(u)/d over the grid / sum of the loads (-).
     """
     zw, pw = _wheels(wheel_positions, wheel_loads)
     d = _positive("track.preload.spacing", spacing)

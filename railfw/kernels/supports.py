@@ -1,25 +1,13 @@
 """Pad-sleeper-ballast support dynamic stiffness (thesis eq. 4.14, 2.21/2.37, 3.7, 3.28).
 
 The pad is split over the rail's translational ports (fractions phi_i, sum 1) and joins them to
-one sleeper mass M_s, which rests on the ballast K_b. Condensing the sleeper gives the port
-stiffness matrix
+one sleeper mass M_s on the ballast K_b; condensing the sleeper gives the port stiffness matrix
+Z = diag(k) - k k^T / (sum(k) + K_b' - M_s omega^2), k_i = phi_i K_p', primes marking complex
+stiffnesses K (1 + i eta). One port is eq. (4.14), two ports with phi = 1/2 eq. (2.37); a
+rotational port gets the grounded K_pr (1 + i eta_p) (eq. 3.28).
 
-    Z = diag(k) - k k^T / (sum(k) + K_b' - M_s omega^2),   k_i = phi_i K_p',
-
-where primes mark complex stiffnesses K (1 + i eta). One port reproduces eq. (4.14),
-Z_s = K_p'(K_b' - M_s w^2) / (K_p' + K_b' - M_s w^2); two ports with phi = 1/2 give eq. (2.37).
-A rotational port gets the pad's rotational stiffness K_pr (1 + i eta_p), grounded (eq. 3.28).
-
-=========  ==========================  ===========================================
-symbol     variable                    unit (per support; per metre if continuous)
-=========  ==========================  ===========================================
-K_p        ``pad_stiffness``           N/m (N/m^2)
-eta_p      ``pad_loss_factor``         -
-M_s        ``sleeper_mass``            kg (kg/m)
-K_b        ``ballast_stiffness``       N/m (N/m^2)
-eta_b      ``ballast_loss_factor``     -
-K_pr       ``pad_rotational``          N m/rad (N m/rad per m)
-=========  ==========================  ===========================================
+Units per support (per metre for a continuous foundation): K_p, K_b N/m (N/m^2), M_s kg (kg/m),
+K_pr N m/rad (N m/rad per m), loss factors -. Derivation and symbols: docs/theory/supports.md.
 """
 
 from __future__ import annotations
@@ -51,15 +39,36 @@ def pad_sleeper_ballast_stiffness(
     rotational_mask: ArrayLike | None = None,
     pad_rotational: ArrayLike | None = None,
 ) -> NDArray[np.complex128]:
-    """Port dynamic stiffness matrices Z, shape (F, N, p, p), eq. (4.14)/(2.37)/(3.28).
+    """Port dynamic stiffness matrices Z of pad-sleeper-ballast supports, eq. (4.14)/(2.37)/(3.28).
+
+    Z = diag(k) - k k^T / (sum(k) + K_b' - M_s omega^2), k_i = phi_i K_p'
+    (docs/theory/supports.md#pad-split-over-several-ports); a rotational port adds K_pr (1 + i eta_p).
 
     Parameters
     ----------
-    omega : (F,) rad/s.
-    pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor : (N,).
-    pad_fractions : (p,) share of the pad under each port (0 for rotational ports).
-    rotational_mask : (p,) bool, ports that carry the pad rotational stiffness.
-    pad_rotational : (N,) pad rotational stiffness K_pr, N m/rad.
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    pad_stiffness : array_like, shape (N,)
+        K_p (N/m per support; N/m^2 per length for a continuous foundation).
+    pad_loss_factor : array_like, shape (N,)
+        eta_p (-).
+    sleeper_mass : array_like, shape (N,)
+        M_s (kg; kg/m).
+    ballast_stiffness : array_like, shape (N,)
+        K_b (N/m; N/m^2).
+    ballast_loss_factor : array_like, shape (N,)
+        eta_b (-).
+    pad_fractions : array_like, shape (p,)
+        Share phi_i of the pad under each port (-, 0 for rotational ports).
+    rotational_mask : array_like of bool, shape (p,), optional
+        Ports that carry the pad rotational stiffness.
+    pad_rotational : array_like, shape (N,), optional
+        K_pr (N m/rad; N m/rad per m).
+
+    Returns
+    -------
+    ndarray, shape (F, N, p, p), complex
+        Z (N/m, N m/rad on rotational ports; per m for a continuous foundation).
     """
     fractions = np.asarray(pad_fractions, dtype=float)
     pad, sleeper = _sleeper_terms(
@@ -86,7 +95,22 @@ def sleeper_displacement_ratio(
     ballast_loss_factor: ArrayLike,
     pad_fractions: ArrayLike,
 ) -> NDArray[np.complex128]:
-    """Sleeper displacement per unit port displacement, (F, N, p): k_i / (sum k + K_b' - M_s w^2), eq. (2.19)."""
+    """Sleeper displacement per unit port displacement, k_i / (sum k + K_b' - M_s omega^2) (eq. 2.19).
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor : array_like, shape (N,)
+        As for :func:`pad_sleeper_ballast_stiffness`.
+    pad_fractions : array_like, shape (p,)
+        phi_i (-).
+
+    Returns
+    -------
+    ndarray, shape (F, N, p), complex
+        Ratio (m/m, -).
+    """
     fractions = np.asarray(pad_fractions, dtype=float)
     pad, sleeper = _sleeper_terms(
         omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor

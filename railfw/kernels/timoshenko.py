@@ -27,7 +27,27 @@ __all__ = ["timoshenko_section", "timoshenko_green_closed_form"]
 def timoshenko_section(
     youngs: complex, shear: complex, density: float, area: float, second_moment: float, kappa: float
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """M, D, G, K_R of one Timoshenko beam, q = (u, Phi) (eq. 2.4-2.7 restricted to one beam)."""
+    """M, D, G, K_R of one Timoshenko beam, q = (u, Phi) (eq. 2.4-2.7 restricted to one beam).
+
+    Parameters
+    ----------
+    youngs, shear : complex
+        E, G (Pa), complex with the loss factor.
+    density : float
+        rho (kg/m^3).
+    area : float
+        A (m^2).
+    second_moment : float
+        I (m^4).
+    kappa : float
+        Shear coefficient (-).
+
+    Returns
+    -------
+    mass, d2, d1, stiffness : ndarray, shape (2, 2), complex
+        M = diag(rho A, rho I) (kg/m, kg m), D = diag(G A kappa, E I) (N, N m^2),
+        G = [[0, -G A kappa], [G A kappa, 0]] (N), K_R = diag(0, G A kappa) (N).
+    """
     shear_stiffness = shear * area * kappa
     mass = np.diag([density * area, density * second_moment]).astype(complex)
     d2 = np.diag([shear_stiffness, youngs * second_moment]).astype(complex)
@@ -40,10 +60,32 @@ def timoshenko_green_closed_form(
     omega: ArrayLike, separation: ArrayLike, youngs: complex, shear: complex, density: float,
     area: float, second_moment: float, kappa: float,
 ) -> NDArray[np.complex128]:
-    """Receptance g(z, z') (m/N) of a free infinite Timoshenko beam, eq. (4.11)-(4.13).
+    """Receptance g(z, z') of a free infinite Timoshenko beam in closed form, eq. (4.11)-(4.13).
 
-    Returns shape (F, P) for ``omega`` (F,) rad/s and ``separation`` (P,) m. The e^{i omega t}
-    factor is omitted; loss is included through complex ``youngs`` and ``shear``.
+    A propagating wave e^{-i k1 |z|} plus a near-field wave e^{-k2 |z|}; eq. 4.13 corrected as in
+    docs/theory/rail_models.md#single-timoshenko-beam. The e^{i omega t} factor is omitted.
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s, > 0).
+    separation : array_like, shape (P,)
+        z - z' (m).
+    youngs, shear : complex
+        E, G (Pa); loss through their imaginary parts.
+    density : float
+        rho (kg/m^3).
+    area : float
+        A (m^2).
+    second_moment : float
+        I (m^4).
+    kappa : float
+        Shear coefficient (-).
+
+    Returns
+    -------
+    ndarray, shape (F, P), complex
+        Displacement per unit force (m/N).
     """
     w = np.asarray(omega, dtype=float)[:, None]
     z = np.abs(np.asarray(separation, dtype=float))[None, :]

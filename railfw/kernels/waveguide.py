@@ -1,37 +1,17 @@
 """Generic waveguide engine for beam-type rail models (thesis eq. 2.11-2.17, 2.26-2.34, 3.13).
 
-Every rail model is written as
+Every rail model is written as D q'' + G q' + (omega^2 M - K(omega)) q = -f delta(z - z')
+(eq. 2.11, 2.25), q the n generalised coordinates, f a generalised force. The waves are the
+eigenpairs of the state matrix A of X' = A X, X = (q, q'), lambda = -ik (eq. 2.12, 2.14-2.17),
+or of the half-size pencil in lambda^2 where the coordinates split into mirror classes. The
+Green's function g(z) (response q(z) per unit generalised force at z = 0) is the sum of residues
+of (sI - A)^-1 at the poles that decay away from the load (eq. 2.31), taken from the right and left
+eigenvectors (equivalent to the Cramer's-rule determinants of eq. 2.29-2.34, better conditioned).
 
-    D q'' + G q' + (omega^2 M - K(omega)) q = -f delta(z - z')                 (eq. 2.11, 2.25)
+Units: omega rad/s, shape (F,); M kg/m etc., D N or N m^2, G N, K N/m^2 etc., each (n, n) or
+(F, n, n); lambda, k 1/m. Pure numpy, vectorised over the leading frequency axis.
 
-with ``q`` the vector of generalised coordinates (n of them), ``f`` a generalised force.
-With q = Q exp(-ikz) this is the quadratic eigenvalue problem (eq. 2.12)
-
-    [-k^2 D - ik G + omega^2 M - K] Q = 0,
-
-solved through the state-space form X' = A X, X = (q, q'),
-A = [[0, I], [-D^-1 (omega^2 M - K), -D^-1 G]], lambda = -ik (eq. 2.14-2.17).
-
-The Green's function matrix g(z) -- the response q(z) to a unit generalised force at z = 0 --
-is the sum of residues of (sI - A)^-1 at the poles that decay away from the load (eq. 2.31);
-the residues are taken from the right and left eigenvectors of A, which is equivalent to the
-thesis's Cramer's-rule determinants (eq. 2.29-2.34) and better conditioned.
-
-Symbols and units
------------------
-=========  ==============  ====================================================
-symbol     variable        meaning
-=========  ==============  ====================================================
-omega      ``omega``       angular frequency, rad/s, shape (F,)
-M          ``mass``        mass matrix per unit length, (F, n, n) or (n, n), kg/m etc.
-D          ``d2``          coefficient of q'' (e.g. GA kappa, EI), N or N m^2
-G          ``d1``          coefficient of q' (e.g. +-GA kappa), N
-K          ``stiffness``   stiffness per unit length incl. foundation, N/m^2 etc.
-lambda     ``exponents``   spatial exponents exp(lambda z), 1/m, lambda = -ik
-k          wavenumber      1/m; decay rate 8.686 |Im k| dB/m (eq. 2.24)
-=========  ==============  ====================================================
-
-All functions are pure numpy, vectorised over the leading frequency axis.
+Derivation, symbols and units: docs/theory/rail_models.md#waveguide-form.
 """
 
 from __future__ import annotations
@@ -53,18 +33,37 @@ __all__ = [
     "wavenumbers",
 ]
 
-#: largest entry of the reduced matrix over its smallest eigenvalue |mu| (mu = lambda^2) up to which
-#: the half-size eigenproblem is used: the small mu carry errors of order 1e-16 of the entries,
-#: magnified by the matrix's non-normality, so beyond this ratio the frequency is solved in the 2n
-#: state space (thesis rails: 40-2000 for Timoshenko, 1600-16 000 double, 8500 at 50 Hz multiple
-#: beam, growing towards low frequency; a near shear-rigid section reaches 1e7)
+#: largest entry of the reduced matrix over its smallest eigenvalue |mu| (mu = lambda^2, 1/m^2), -,
+#: up to which the half-size eigenproblem is used; beyond it the frequency is solved in the 2n state
+#: space (the small mu lose accuracy; the thesis rails' ratios: docs/theory/rail_models.md,
+#: "Half-size eigenproblem")
 HALF_SIZE_MAX_RATIO = 1e4
 #: relative size of Re(lambda) below which a pole counts as undamped (propagating)
 _UNDAMPED_TOLERANCE = 1e-9
 
 
 def stack_matrix(matrix: ArrayLike, num_frequencies: int, size: int) -> NDArray[np.complex128]:
-    """An (n, n) or (F, n, n) matrix as a complex (F, n, n) stack (broadcast, not copied)."""
+    """An (n, n) or (F, n, n) matrix as a complex (F, n, n) stack (broadcast, not copied).
+
+    Parameters
+    ----------
+    matrix : array_like, shape (n, n) or (F, n, n)
+        Any unit.
+    num_frequencies : int
+        F.
+    size : int
+        n.
+
+    Returns
+    -------
+    ndarray, shape (F, n, n), complex
+        A read-only broadcast view where ``matrix`` is (n, n).
+
+    Raises
+    ------
+    ValueError
+        If the shape fits neither.
+    """
     array = np.asarray(matrix, dtype=complex)
     if array.shape == (size, size):
         array = np.broadcast_to(array, (num_frequencies, size, size))
@@ -74,10 +73,21 @@ def stack_matrix(matrix: ArrayLike, num_frequencies: int, size: int) -> NDArray[
 
 
 def supported_stiffness(stiffness: ArrayLike, ports: ArrayLike, foundation: ArrayLike) -> NDArray[np.complex128]:
-    """K = K_R + B Z B^T of a continuously supported rail, (F, n, n) (eq. 2.23, 3.20).
+    """K = K_R + B Z B^T of a continuously supported rail (eq. 2.23, 3.20).
 
-    ``stiffness`` (n, n) or (F, n, n) rail K_R; ``ports`` (n, p) support-port vectors as columns;
-    ``foundation`` (F, p, p) per-length port dynamic stiffness (N/m^2).
+    Parameters
+    ----------
+    stiffness : array_like, shape (n, n) or (F, n, n)
+        Rail stiffness K_R (N/m^2 etc.).
+    ports : array_like, shape (n, p)
+        Support-port vectors B as columns (- or m).
+    foundation : array_like, shape (F, p, p), complex
+        Per-length port dynamic stiffness Z (N/m^2).
+
+    Returns
+    -------
+    ndarray, shape (F, n, n), complex
+        K (N/m^2 etc.).
     """
     b = np.asarray(ports, dtype=float)
     z = np.asarray(foundation, dtype=complex)
@@ -85,12 +95,19 @@ def supported_stiffness(stiffness: ArrayLike, ports: ArrayLike, foundation: Arra
 
 
 def state_matrix(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike) -> NDArray:
-    """State matrix A of eq. (2.15), shape (F, 2n, 2n).
+    """State matrix A of X' = A X, X = (q, q'), eq. (2.15): A = [[0, I], [-D^-1 (omega^2 M - K), -D^-1 G]].
 
     Parameters
     ----------
-    omega : (F,) angular frequency, rad/s.
-    mass, d2, d1, stiffness : (n, n) or (F, n, n) matrices M, D, G, K of eq. (2.11).
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
+        M (kg/m etc.), D (N, N m^2), G (N), K (N/m^2 etc.) of eq. (2.11).
+
+    Returns
+    -------
+    ndarray, shape (F, 2n, 2n), complex
+        A, with X' = A X for X = (q, q').
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     num = omega.size
@@ -111,17 +128,20 @@ def state_matrix(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike
 
 @dataclass(frozen=True)
 class WaveguideModes:
-    """Waves of a uniform waveguide at each frequency, split by direction of decay.
+    """Waves of a uniform waveguide at each frequency, split by direction of decay (eq. 2.17, 2.31).
 
     Attributes
     ----------
-    exponents_right : (F, n) exponents lambda of the waves present for z > 0 (Re lambda < 0, or
-        Re lambda = 0 and Im lambda < 0: outgoing, eq. 2.31), 1/m.
-    shapes_right : (F, n, n) displacement parts of their eigenvectors (columns).
-    amplitudes_right : (F, n, n) rows: modal amplitude per unit generalised force, such that
-        g(z > 0) = -shapes_right @ diag(exp(lambda z)) @ amplitudes_right.
-    exponents_left, shapes_left, amplitudes_left : the same for z < 0 with
-        g(z < 0) = +shapes_left @ diag(exp(lambda z)) @ amplitudes_left.
+    exponents_right : ndarray, shape (F, n), complex
+        Exponents lambda of the waves present for z > 0 (Re lambda < 0, or Re lambda = 0 and
+        Im lambda < 0: outgoing, eq. 2.31), 1/m.
+    shapes_right : ndarray, shape (F, n, n), complex
+        Displacement parts of their eigenvectors (columns).
+    amplitudes_right : ndarray, shape (F, n, n), complex
+        Rows: modal amplitude per unit generalised force, such that
+        g(z > 0) = -shapes_right @ diag(exp(lambda z)) @ amplitudes_right (m/N for displacements).
+    exponents_left, shapes_left, amplitudes_left : ndarray
+        The same for z < 0 with g(z < 0) = +shapes_left @ diag(exp(lambda z)) @ amplitudes_left.
     """
 
     exponents_right: NDArray[np.complex128]
@@ -149,9 +169,19 @@ def parity_classes(mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: Arr
 
     A uniform rail is mirror-symmetric: each generalised coordinate is even (displacements,
     torsion) or odd (bending rotations) under z -> -z, so G couples only even with odd coordinates
-    and D, M, K only coordinates of one kind (docs/theory/rail_models.md, "Half-size eigenproblem").
-    Found by two-colouring the coupling graph of the matrices' nonzero pattern; None where no
-    colouring fits (then the 2n state-space problem is solved as it is).
+    and D, M, K only coordinates of one kind (docs/theory/rail_models.md#half-size-eigenproblem).
+    Found by two-colouring the coupling graph of the matrices' nonzero pattern.
+
+    Parameters
+    ----------
+    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
+        M, D, G, K of eq. (2.11); only their nonzero patterns are used.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,), or None
+        True for the odd coordinates; None where no colouring fits (then the 2n state-space
+        problem is solved as it is).
     """
     same = sum(np.abs(np.asarray(x, dtype=complex)).reshape(-1, *np.shape(x)[-2:]).sum(axis=0)
                for x in (mass, d2, stiffness)) > 0
@@ -216,14 +246,28 @@ def waveguide_modes(
     omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike,
     half_size: bool = True,
 ) -> WaveguideModes:
-    """Eigen-decomposition of A (eq. 2.17) sorted into right- and left-going waves.
+    """Eigen-decomposition of A (eq. 2.17) sorted into right- and left-going waves (eq. 2.31).
 
     The residue of (sI - A)^-1 at lambda_j is v_j w_j^T with V = [v_j], W = V^-1 (rows w_j);
     the source term is P = (0, -D^-1 f) (eq. 2.27a), so only the q' columns of W are kept.
-    ``half_size``: solve the n x n problem in lambda^2 where the coordinates split into mirror
-    classes (:func:`parity_classes`; about 5x cheaper than the 2n x 2n one), else A itself; the
-    left-going waves are then the mirror images of the right-going ones (index j of both sets is
-    one pair), else the eigenvectors' own left-going set.
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
+        M (kg/m etc.), D (N, N m^2), G (N), K (N/m^2 etc.) of eq. (2.11).
+    half_size : bool, optional
+        Solve the n x n problem in lambda^2 where the coordinates split into mirror classes
+        (:func:`parity_classes`; timings: docs/performance.md, "Half-size eigenproblem"), else A
+        itself. With the mirror classes the left-going waves are the mirror images of the
+        right-going ones (index j of both sets is one pair), else the eigenvectors' own left-going
+        set (docs/theory/rail_models.md#mirror-image-waves).
+
+    Returns
+    -------
+    WaveguideModes
+        Exponents (1/m), shapes and amplitudes per unit generalised force.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     size = np.shape(d2)[-1]
@@ -264,16 +308,21 @@ def green_matrix(
 
     Parameters
     ----------
-    modes : waves from :func:`waveguide_modes` for F frequencies.
-    separation : (P,) or scalar, z - z' in m (response minus force position).
-    outputs : optional (n, a) observation vectors C; the result is C^T g.
-    inputs : optional (n, b) generalised-force vectors B; the result is g B.
+    modes : WaveguideModes
+        Waves from :func:`waveguide_modes` for F frequencies.
+    separation : array_like, shape (P,) or scalar
+        z - z' (m), response minus force position.
+    outputs : array_like, shape (n, a), optional
+        Observation vectors C; the result is C^T g.
+    inputs : array_like, shape (n, b), optional
+        Generalised-force vectors B; the result is g B.
 
     Returns
     -------
-    (F, P, a, b) complex (a = b = n without projections); entry [..., i, j] is the response of
-    observable i to a unit generalised force j (m/N for displacement per force). At z = 0 the
-    right-hand limit is used; the displacement DOFs are continuous there.
+    ndarray, shape (F, P, a, b), complex
+        a = b = n without projections; entry [..., i, j] is the response of observable i to a unit
+        generalised force j (m/N for displacement per force). At z = 0 the right-hand limit is
+        used; the displacement coordinates are continuous there.
     """
     z = np.atleast_1d(np.asarray(separation, dtype=float))
     eye = np.eye(modes.size)
@@ -299,18 +348,40 @@ def green_matrix(
 
 
 def wavenumbers(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike, stiffness: ArrayLike) -> NDArray:
-    """Wavenumbers k = i lambda (1/m) of the waves travelling/decaying towards +z, shape (F, n).
+    """Wavenumbers k = i lambda of the waves travelling or decaying towards +z.
 
     These are the n roots of eq. (2.12) with Im k <= 0 (and Re k >= 0 when undamped), one per wave.
+
+    Parameters
+    ----------
+    omega : array_like, shape (F,)
+        Angular frequency (rad/s).
+    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
+        M, D, G, K of eq. (2.11).
+
+    Returns
+    -------
+    ndarray, shape (F, n), complex
+        k (1/m), in eigenvalue order (branch tracking: :mod:`railfw.kernels.dispersion`).
     """
     modes = waveguide_modes(omega, mass, d2, d1, stiffness)
     return 1j * modes.exponents_right
 
 
 def cuton_frequencies(mass: ArrayLike, stiffness_rail: ArrayLike) -> NDArray[np.float64]:
-    """Cut-on frequencies (Hz) from the k = 0 problem (omega^2 M - K_R) Q = 0, eq. (2.13).
+    """Cut-on frequencies from the k = 0 problem (omega^2 M - K_R) Q = 0, eq. (2.13).
 
-    Zero eigenvalues (rigid-body waves) are returned as 0. Sorted ascending.
+    Parameters
+    ----------
+    mass : array_like, shape (n, n)
+        M (kg/m etc.); its real part is used.
+    stiffness_rail : array_like, shape (n, n)
+        K_R of the free rail (N/m^2 etc.); its real part is used.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Cut-on frequencies (Hz), ascending; zero eigenvalues (rigid-body waves) are returned as 0.
     """
     mass_ = np.asarray(mass, dtype=complex).real
     stiff_ = np.asarray(stiffness_rail, dtype=complex).real

@@ -2,7 +2,8 @@
 
 The A-weighting is the analytic form of IEC 61672-1 (Annex E): four real poles f_1..f_4 and the
 1 kHz normalisation, so that A(1000 Hz) = 0 dB. Levels are 10 lg(W / W_ref) with W_ref = 1e-12 W;
-band levels are combined on an energy basis. See docs/theory/noise.md#a-weighting.
+band levels are combined on an energy basis.
+See docs/theory/noise.md#6-one-third-octave-bands-sound-power-levels-and-a-weighting.
 """
 
 from __future__ import annotations
@@ -33,7 +34,18 @@ A_WEIGHTING_1KHZ = float(_a_unnormalised(np.array(1000.0)))
 
 
 def a_weighting(frequency: ArrayLike) -> NDArray[np.float64]:
-    """A-weighting A(f) in dB at frequencies ``frequency`` (Hz, > 0), normalised to 0 dB at 1 kHz."""
+    """A-weighting A(f) of IEC 61672-1 (Annex E), normalised to 0 dB at 1 kHz.
+
+    Parameters
+    ----------
+    frequency : array_like
+        f (Hz, finite, > 0).
+
+    Returns
+    -------
+    ndarray, shape of ``frequency``
+        A (dB).
+    """
     f = np.asarray(frequency, dtype=float)
     if np.any(~np.isfinite(f)) or np.any(f <= 0):
         raise ValueError("A-weighting needs finite frequencies > 0 Hz")
@@ -41,14 +53,40 @@ def a_weighting(frequency: ArrayLike) -> NDArray[np.float64]:
 
 
 def power_level(power: ArrayLike, reference: float = REFERENCE_POWER) -> NDArray[np.float64]:
-    """Sound power level 10 lg(W / reference) in dB (re 1e-12 W by default); -inf for zero power."""
+    """Sound power level 10 lg(W / reference); -inf for zero power.
+
+    Parameters
+    ----------
+    power : array_like
+        W (W).
+    reference : float, optional
+        Reference power (W); default 1e-12 W.
+
+    Returns
+    -------
+    ndarray, shape of ``power``
+        Level (dB re ``reference``).
+    """
     w = np.asarray(power, dtype=float)
     with np.errstate(divide="ignore"):
         return 10.0 * np.log10(w / reference)
 
 
 def level_sum(levels: ArrayLike, axis: int = -1) -> NDArray[np.float64]:
-    """Energy sum 10 lg(sum 10^(L/10)) of levels (dB) along ``axis``; -inf levels contribute nothing."""
+    """Energy sum 10 lg(sum 10^(L/10)) of levels along ``axis``; -inf levels contribute nothing.
+
+    Parameters
+    ----------
+    levels : array_like
+        Levels (dB).
+    axis : int, optional
+        Axis to sum over.
+
+    Returns
+    -------
+    ndarray
+        Total level (dB), ``axis`` removed.
+    """
     lv = np.asarray(levels, dtype=float)
     peak = np.max(lv, axis=axis, keepdims=True)
     peak = np.where(np.isfinite(peak), peak, 0.0)
@@ -58,9 +96,23 @@ def level_sum(levels: ArrayLike, axis: int = -1) -> NDArray[np.float64]:
 
 
 def a_weighted_total(levels: ArrayLike, band_centres: ArrayLike, axis: int = -1) -> NDArray[np.float64]:
-    """A-weighted total level (dB(A)) of band levels ``levels`` (dB) at band centres (Hz) along ``axis``.
+    """A-weighted total level L_A = 10 lg sum_b 10^((L_b + A(f_b))/10) of band levels.
 
-    L_A = 10 lg sum_b 10^((L_b + A(f_b))/10), A evaluated at the exact (base-10) band centres.
+    A is evaluated at the exact (base-10) band centres.
+
+    Parameters
+    ----------
+    levels : array_like
+        Band levels L_b (dB), bands along ``axis``.
+    band_centres : array_like, shape (B,)
+        Band centres f_b (Hz).
+    axis : int, optional
+        Band axis of ``levels``.
+
+    Returns
+    -------
+    ndarray
+        L_A (dB(A)), ``axis`` removed.
     """
     lv = np.moveaxis(np.asarray(levels, dtype=float), axis, -1)
     weights = a_weighting(band_centres)

@@ -29,16 +29,39 @@ __all__ = [
 
 
 def wheel_dynamic_stiffness(wheel_receptance: ArrayLike, contact_receptance: ArrayLike) -> NDArray[np.complex128]:
-    """Z_w = 1 / (alpha_W + alpha_C), N/m (eq. 6.25): wheel and contact spring in series."""
+    """Z_w = 1 / (alpha_W + alpha_C) (eq. 6.25): wheel and contact spring in series.
+
+    Parameters
+    ----------
+    wheel_receptance, contact_receptance : array_like, complex
+        alpha_W, alpha_C (m/N), broadcastable.
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        Z_w (N/m).
+    """
     return 1.0 / (np.asarray(wheel_receptance, dtype=complex) + np.asarray(contact_receptance, dtype=complex))
 
 
 def one_wheel_force(transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, z_w: ArrayLike) -> NDArray[np.complex128]:
-    """Interaction force P/F of one passive wheel (eq. 6.4, 6.10), dimensionless, positive along F.
+    """Interaction force P/F of one passive wheel (eq. 6.4, 6.10), positive along F.
 
-    ``transfer_to_wheel``: alpha_F^RT(a), the bare rail at the wheel per unit force at z = 0;
-    ``wheel_point``: alpha_P^R, the bare point receptance at the wheel (m/N); ``z_w``: Z_w (N/m).
-    P/F = -alpha_F^RT(a) / (alpha_W + alpha_C + alpha_P^R).
+    P/F = -alpha_F^RT(a) / (alpha_W + alpha_C + alpha_P^R), written with Z_w in the numerator.
+
+    Parameters
+    ----------
+    transfer_to_wheel : array_like, shape (F, ...), complex
+        alpha_F^RT(a): the bare rail at the wheel per unit force at z = 0 (m/N).
+    wheel_point : array_like, complex
+        alpha_P^R: the bare point receptance at the wheel (m/N).
+    z_w : array_like, complex
+        Z_w (N/m).
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        P/F (-).
     """
     z = np.asarray(z_w, dtype=complex)
     return -z * np.asarray(transfer_to_wheel) / (1.0 + z * np.asarray(wheel_point))
@@ -47,12 +70,24 @@ def one_wheel_force(transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, z_w: A
 def one_wheel_receptance(
     direct: ArrayLike, transfer_to_wheel: ArrayLike, from_wheel: ArrayLike, wheel_point: ArrayLike, z_w: ArrayLike
 ) -> NDArray[np.complex128]:
-    """Rail receptance at x with one passive wheel at a (eq. 6.5-6.7, 6.11-6.12), m/N.
+    """Rail receptance at x with one passive wheel at a (eq. 6.5-6.7, 6.11-6.12).
 
-    ``direct``: alpha(x, 0) of the bare track; ``from_wheel``: alpha(x, a), the bare rail at x
-    per unit force at the wheel; ``transfer_to_wheel``, ``wheel_point``, ``z_w`` as in
-    :func:`one_wheel_force`. alpha_w(x) = alpha(x, 0) + (P/F) alpha(x, a); at x = 0, with
-    reciprocity alpha(0, a) = alpha(a, 0), this is eq. 6.7: alpha^R - alpha^RT(a)^2 / (alpha_W + alpha_C + alpha^R).
+    alpha_w(x) = alpha(x, 0) + (P/F) alpha(x, a); at x = 0, with reciprocity alpha(0, a) = alpha(a, 0),
+    this is eq. 6.7: alpha^R - alpha^RT(a)^2 / (alpha_W + alpha_C + alpha^R).
+
+    Parameters
+    ----------
+    direct : array_like, complex
+        alpha(x, 0) of the bare track (m/N).
+    transfer_to_wheel, wheel_point, z_w : array_like, complex
+        As for :func:`one_wheel_force` (m/N, m/N, N/m).
+    from_wheel : array_like, complex
+        alpha(x, a): the bare rail at x per unit force at the wheel (m/N).
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        alpha_w(x) (m/N).
     """
     force = one_wheel_force(transfer_to_wheel, wheel_point, z_w)
     return np.asarray(direct) + force * np.asarray(from_wheel)
@@ -61,12 +96,27 @@ def one_wheel_receptance(
 def two_wheel_force(
     transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, between_wheels: ArrayLike, z_w: ArrayLike
 ) -> NDArray[np.complex128]:
-    """Force P/F on each of two equal wheels at z = -a and +a (eq. 6.19), dimensionless.
+    """Force P/F on each of two equal wheels at z = -a and +a (eq. 6.19).
 
-    ``transfer_to_wheel``: alpha^RT(a); ``wheel_point``: alpha^R at a wheel; ``between_wheels``:
-    alpha^RT(2a), the bare rail at one wheel per unit force at the other. Valid where the bare
-    track is symmetric about z = 0 (continuous track; discrete with the force and both wheels at
-    mid-span or above sleepers): P/F = -alpha^RT(a) / (alpha_W + alpha_C + alpha^R + alpha^RT(2a)).
+    Valid where the bare track is symmetric about z = 0 (continuous track; discrete with the force
+    and both wheels at mid-span or above sleepers):
+    P/F = -alpha^RT(a) / (alpha_W + alpha_C + alpha^R + alpha^RT(2a)).
+
+    Parameters
+    ----------
+    transfer_to_wheel : array_like, complex
+        alpha^RT(a) (m/N).
+    wheel_point : array_like, complex
+        alpha^R at a wheel (m/N).
+    between_wheels : array_like, complex
+        alpha^RT(2a): the bare rail at one wheel per unit force at the other (m/N).
+    z_w : array_like, complex
+        Z_w (N/m).
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        P/F (-).
     """
     z = np.asarray(z_w, dtype=complex)
     return -z * np.asarray(transfer_to_wheel) / (1.0 + z * (np.asarray(wheel_point) + np.asarray(between_wheels)))
@@ -76,24 +126,49 @@ def two_wheel_receptance(
     direct: ArrayLike, from_left: ArrayLike, from_right: ArrayLike, transfer_to_wheel: ArrayLike,
     wheel_point: ArrayLike, between_wheels: ArrayLike, z_w: ArrayLike,
 ) -> NDArray[np.complex128]:
-    """Rail receptance at x with two wheels at -a and +a (eq. 6.20-6.21), m/N.
+    """Rail receptance at x with two wheels at -a and +a (eq. 6.20-6.21).
 
-    ``direct``: alpha(x, 0); ``from_left``, ``from_right``: alpha(x, -a), alpha(x, a) of the bare
-    track (alpha^RT(x + a), alpha^RT(x - a) on a uniform track); the rest as in
-    :func:`two_wheel_force`. At x = 0: alpha^R + 2 (P/F) alpha^RT(a) (eq. 6.21).
+    At x = 0: alpha^R + 2 (P/F) alpha^RT(a) (eq. 6.21).
+
+    Parameters
+    ----------
+    direct : array_like, complex
+        alpha(x, 0) (m/N).
+    from_left, from_right : array_like, complex
+        alpha(x, -a), alpha(x, a) of the bare track (alpha^RT(x + a), alpha^RT(x - a) on a uniform
+        track), m/N.
+    transfer_to_wheel, wheel_point, between_wheels, z_w : array_like, complex
+        As for :func:`two_wheel_force`.
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        alpha_w(x) (m/N).
     """
     force = two_wheel_force(transfer_to_wheel, wheel_point, between_wheels, z_w)
     return np.asarray(direct) + force * (np.asarray(from_left) + np.asarray(from_right))
 
 
 def wheel_forces(receptances: ArrayLike, excitation: ArrayLike, z_w: ArrayLike) -> NDArray[np.complex128]:
-    """Interaction forces P_n/F of M passive wheels (eq. 6.23-6.26, 6.30-6.34), (F, M), dimensionless.
+    """Interaction forces P_n/F of M passive wheels (eq. 6.23-6.26, 6.30-6.34).
 
-    ``receptances`` (F, M, M): alpha(z_m, z_n) of the bare track between the wheel positions
-    (the point receptances on the diagonal); ``excitation`` (F, M): alpha(z_m, 0), the bare rail at
-    each wheel per unit force at z = 0; ``z_w`` (F, M) (or broadcastable): each wheel's Z_w, N/m.
     Solves u_m + sum_n alpha(z_m, z_n) Z_n u_n = alpha(z_m, 0) for the wheel displacements u and
     returns P_n/F = -Z_n u_n. One stacked solve over frequency.
+
+    Parameters
+    ----------
+    receptances : array_like, shape (F, M, M), complex
+        alpha(z_m, z_n) of the bare track between the wheel positions (point receptances on the
+        diagonal), m/N.
+    excitation : array_like, shape (F, M), complex
+        alpha(z_m, 0): the bare rail at each wheel per unit force at z = 0 (m/N).
+    z_w : array_like, shape (F, M) or broadcastable, complex
+        Each wheel's Z_w (N/m).
+
+    Returns
+    -------
+    ndarray, shape (F, M), complex
+        P_n/F (-).
     """
     alpha = np.asarray(receptances, dtype=complex)
     rhs = np.asarray(excitation, dtype=complex)
@@ -106,9 +181,22 @@ def wheel_forces(receptances: ArrayLike, excitation: ArrayLike, z_w: ArrayLike) 
 
 
 def receptance_with_wheels(direct: ArrayLike, from_wheels: ArrayLike, forces: ArrayLike) -> NDArray[np.complex128]:
-    """Rail receptance at P points with M wheels on the track (eq. 6.27-6.29, 6.35), (F, P), m/N.
+    """Rail receptance at P points with M wheels on the track (eq. 6.27-6.29, 6.35).
 
-    ``direct`` (F, P): alpha(x, 0) of the bare track; ``from_wheels`` (F, P, M): alpha(x, z_n);
-    ``forces`` (F, M): P_n/F from :func:`wheel_forces`. alpha_w(x) = alpha(x, 0) + sum_n (P_n/F) alpha(x, z_n).
+    alpha_w(x) = alpha(x, 0) + sum_n (P_n/F) alpha(x, z_n).
+
+    Parameters
+    ----------
+    direct : array_like, shape (F, P), complex
+        alpha(x, 0) of the bare track (m/N).
+    from_wheels : array_like, shape (F, P, M), complex
+        alpha(x, z_n) (m/N).
+    forces : array_like, shape (F, M), complex
+        P_n/F from :func:`wheel_forces` (-).
+
+    Returns
+    -------
+    ndarray, shape (F, P), complex
+        alpha_w(x) (m/N).
     """
     return np.asarray(direct) + np.einsum("fpm,fm->fp", np.asarray(from_wheels), np.asarray(forces))

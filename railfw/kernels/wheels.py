@@ -23,15 +23,42 @@ HERTZ_REFERENCE_LOAD = 50e3
 
 
 def rigid_wheel_receptance(omega: ArrayLike, mass: float) -> NDArray[np.complex128]:
-    """alpha_W = -1 / (M_w omega^2): the unsprung mass alone, m/N, shape of ``omega`` (rad/s, > 0)."""
+    """alpha_W = -1 / (M_w omega^2): the unsprung mass alone (rigid wheel).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency (rad/s, > 0).
+    mass : float
+        M_w (kg).
+
+    Returns
+    -------
+    ndarray, shape of ``omega``, complex
+        alpha_W (m/N).
+    """
     w = np.asarray(omega, dtype=float)
     return (-1.0 / (mass * w**2)).astype(complex)
 
 
 def simple_wheel_receptance(omega: ArrayLike, mass: float, modal_stiffness: float) -> NDArray[np.complex128]:
-    """alpha_W = 1/K_M - 1/(M_w omega^2) (eq. 6.9): mass M_w (kg) on the modal spring K_M (N/m), m/N.
+    """alpha_W = 1/K_M - 1/(M_w omega^2) (eq. 6.9): mass M_w on the modal spring K_M.
 
     Zero at omega = sqrt(K_M / M_w) (430 Hz for 600 kg and 4.39e9 N/m).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency (rad/s, > 0).
+    mass : float
+        M_w (kg).
+    modal_stiffness : float
+        K_M (N/m).
+
+    Returns
+    -------
+    ndarray, shape of ``omega``, complex
+        alpha_W (m/N).
     """
     return 1.0 / modal_stiffness + rigid_wheel_receptance(omega, mass)
 
@@ -41,9 +68,21 @@ def modal_wheel_receptance(
 ) -> NDArray[np.complex128]:
     """alpha_W = sum_n 1 / (m_n (omega_n^2 - omega^2 + i eta_n omega_n^2)) (eq. 6.8, radial point receptance).
 
-    ``natural_frequency`` omega_n (rad/s, M modes; 0 is a rigid-body mode: -1/(m_n omega^2)),
-    ``modal_mass`` m_n (kg, mode shapes normalised to 1 at the contact), ``loss_factor`` eta_n.
-    Returns the shape of ``omega`` (rad/s), m/N.
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency (rad/s).
+    natural_frequency : array_like, shape (M,)
+        omega_n (rad/s); 0 is a rigid-body mode: -1/(m_n omega^2).
+    modal_mass : array_like, shape (M,)
+        m_n (kg), mode shapes normalised to 1 at the contact.
+    loss_factor : array_like, shape (M,)
+        eta_n (-).
+
+    Returns
+    -------
+    ndarray, shape of ``omega``, complex
+        alpha_W (m/N).
     """
     w = np.asarray(omega, dtype=float)[..., None]
     wn = np.asarray(natural_frequency, dtype=float)
@@ -56,19 +95,44 @@ def hertz_stiffness(
     load: ArrayLike, reference_stiffness: float = HERTZ_REFERENCE_STIFFNESS,
     reference_load: float = HERTZ_REFERENCE_LOAD,
 ) -> NDArray[np.float64]:
-    """Linearised Hertz contact stiffness K_H = K_ref (P / P_ref)^(1/3), N/m, at static loads P (N, > 0).
+    """Linearised Hertz contact stiffness K_H = K_ref (P / P_ref)^(1/3) (ch. 6.2.3).
 
-    The Hertz law delta ~ P^(2/3) gives the tangent stiffness dP/d delta ~ P^(1/3) (6.2.3).
+    The Hertz law delta ~ P^(2/3) gives the tangent stiffness dP/d delta ~ P^(1/3).
+
+    Parameters
+    ----------
+    load : array_like
+        Static wheel load P (N, > 0).
+    reference_stiffness : float, optional
+        K_ref (N/m); default 1.14e9 N/m.
+    reference_load : float, optional
+        P_ref (N); default 50 kN.
+
+    Returns
+    -------
+    ndarray, shape of ``load``
+        K_H (N/m).
     """
     return reference_stiffness * np.cbrt(np.asarray(load, dtype=float) / reference_load)
 
 
 def wheel_dynamic_stiffness(wheel_receptance: ArrayLike, contact_receptance: ArrayLike) -> NDArray[np.complex128]:
-    """Z_w = 1 / (alpha_W + alpha_C) (eq. 6.25), N/m: the wheel with its contact spring, seen from the rail.
+    """Z_w = 1 / (alpha_W + alpha_C) (eq. 6.25): the wheel with its contact spring, seen from the rail.
 
-    Broadcasts, e.g. (F, 1) wheel receptances against (W,) contact receptances to (F, W). At the
-    anti-resonance alpha_W + alpha_C = 0 (195.5 Hz for the thesis wheel) Z_w is infinite: the
+    At the anti-resonance alpha_W + alpha_C = 0 (195.5 Hz for the thesis wheel) Z_w is infinite: the
     wheel pins the rail.
+
+    Parameters
+    ----------
+    wheel_receptance : array_like, complex
+        alpha_W (m/N), e.g. (F, 1).
+    contact_receptance : array_like
+        alpha_C = 1/K_H (m/N), e.g. (W,); broadcasts against ``wheel_receptance``.
+
+    Returns
+    -------
+    ndarray, broadcast shape (e.g. (F, W)), complex
+        Z_w (N/m); inf where the sum vanishes.
     """
     total = np.asarray(wheel_receptance, dtype=complex) + np.asarray(contact_receptance, dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -78,11 +142,23 @@ def wheel_dynamic_stiffness(wheel_receptance: ArrayLike, contact_receptance: Arr
 def roughness_contact_force(
     wheel_receptance: ArrayLike, contact_receptance: ArrayLike, rail_receptance: ArrayLike
 ) -> NDArray[np.complex128]:
-    """Contact force per unit roughness F / r = -1 / (alpha_W + alpha_C + alpha_R) (eq. 5.7, 6.1, 8.6), N/m.
+    """Contact force per unit roughness F / r = -1 / (alpha_W + alpha_C + alpha_R) (eq. 5.7, 6.1, 8.6).
 
-    ``rail_receptance`` alpha_R is the rail's point receptance at the contact, of the track with
-    every other wheel standing on it. With it the rail moves alpha_R F, the wheel -alpha_W F and
-    the contact spring compresses alpha_C F, so that u_W - u_R - alpha_C F = r.
+    With it the rail moves alpha_R F, the wheel -alpha_W F and the contact spring compresses
+    alpha_C F, so that u_W - u_R - alpha_C F = r (docs/theory/wheels.md#roughness-excitation).
+
+    Parameters
+    ----------
+    wheel_receptance, contact_receptance : array_like, complex
+        alpha_W, alpha_C (m/N), broadcastable.
+    rail_receptance : array_like, complex
+        alpha_R (m/N), the rail's point receptance at the contact, of the track with every other
+        wheel standing on it.
+
+    Returns
+    -------
+    ndarray, broadcast shape, complex
+        F / r (N/m).
     """
     total = (np.asarray(wheel_receptance, dtype=complex) + np.asarray(contact_receptance, dtype=complex)
              + np.asarray(rail_receptance, dtype=complex))

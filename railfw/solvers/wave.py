@@ -1,94 +1,20 @@
 """Rail on discrete supports by wave scattering: O(N) work per frequency (thesis ch. 2.5, 4.5).
 
-The physical model is that of :class:`~railfw.solvers.discrete.DiscreteGreenSolver`: an infinite
-uniform rail whose support n at z_n pushes on it with the port force -Z_n y_n, y_n = B^T q(z_n)
-(eq. 2.36, 4.14-4.15). Instead of superposing Green's functions in one dense system
-(eq. 2.42-2.43, 4.16-4.18) the supports are treated as point scatterers of the rail's free waves;
-no symmetry is needed (the folding of eq. 2.41-2.47 has no counterpart here).
+The model is that of :class:`~railfw.solvers.discrete.DiscreteGreenSolver` (support n pushes on
+the rail with -Z_n y_n, y_n = B^T q(z_n); eq. 2.36, 4.14-4.15), solved without the dense
+superposition of eq. 2.42-2.43, 4.16-4.18. The excitation (eq. 2.27b), the supports and the
+attachments (wheels, eq. 6.23-6.35, 7.7-7.11) are point scatterers of the free rail's waves
+(eq. 2.14-2.17, 2.25, 2.31). Each half of the track is swept from its outer end inwards with
+bounded reflection matrices (Riccati / Redheffer star-product form), solved at z = 0 and
+back-substituted outwards: O(N (n^3 + m^3)) per frequency, m = max(p, q) ports per node.
+Far field "free" (the finite layout) or "periodic" (:mod:`railfw.solvers.wave_far_field`);
+uniform tails of a periodic layout are left to the far field (:mod:`railfw.solvers.wave_chain`).
 
-Free waves
-----------
-Between supports the rail is free: q(z) is a sum of n right-going waves (exponents lambda_R,
-Re < 0, shapes Phi_R) and n left-going waves (lambda_L, Phi_L) of the waveguide (eq. 2.14-2.17).
-In every span the right-going amplitudes are referenced at the span's left end and the left-going
-ones at its right end, so every propagation factor exp(lambda_R L), exp(-lambda_L L) has modulus
-<= 1: growing exponentials are never formed.
+Units: omega rad/s, positions m, port dynamic stiffness Z N/m, responses m/N. Arrays inside this
+module keep the frequency axis last, (..., F); the public interface uses (F, ...).
 
-Point scatterers
-----------------
-An applied generalised force s at z_s makes q' jump by -D^-1 s (eq. 2.25, 2.27a). Projected on
-the waves (the residues of eq. 2.31) the amplitudes leaving z_s are
-
-    a_out^R = a_in^R - P_R s,        a_out^L = a_in^L + P_L s,
-
-with P_R, P_L the modal amplitudes per unit generalised force of
-:func:`~railfw.kernels.waveguide.waveguide_modes`. The excitation applies s = f (eq. 2.27b), a
-support s = -B Z y with y = B^T q(z_s), an attachment (a wheel on the rail head: thesis ch. 6,
-eq. 6.23-6.35, 7.7-7.11) s = -C Z_w y with y = C^T q(z_s) and its own port vectors C (n, q).
-With u = P B (wave amplitude per port force) and v = B^T Phi (port displacement per wave
-amplitude), or P C and C^T Phi, everything below is in m x m or n x n blocks. Every node of the
-chain has a *kind* (support or attachment: its port vectors) and a row of one stiffness table;
-the port count is padded to m = max(p, q) with zero ports of zero stiffness, so that both sweeps
-keep equal shapes and an attachment may stand anywhere, between supports or at a support.
-
-Sweeps
-------
-Seen from the excitation, each half of the track is swept from its outer end inwards. Call the
-waves travelling towards the excitation *forward* (right-going on the left half) and the others
-*backward*; rho maps backward to forward amplitudes at one point (the reflection of everything
-further out). At a node, with w = v_b + v_f rho (port displacement per backward amplitude) and
-the signed gains g_f = (u_R, -u_L), g_b = (-u_L, u_R) for the (left, right) half,
-
-    y = (I - w g_b Z)^-1 w a_b,           rho <- rho + (g_f + rho g_b) Z (I - w g_b Z)^-1 w,
-
-and across a span of length L, rho <- E_f rho E_b with the decaying factors E = diag exp(...).
-(On the left half g_b = -u_L, so y = (I + w u_L Z)^-1 w a_L.)
-Both halves are swept together, stacked on a leading "side" axis; while the nodes the two
-halves meet are mirror images (a symmetric layout, from the outer ends inwards) and the rail's
-waves are mirror images of each other, the two inward sweeps are the same arithmetic, and only
-one is computed (docs/theory/rail_models.md, "Mirror-image waves"; bitwise the same result).
-At z = 0 the excitation gives (I - rho sigma) a^R = (rho P_L - P_R) f,
-a^L = sigma a^R + P_L f (rho, sigma: left and right half), and the stored sweep quantities give,
-outwards, every port displacement and the wave amplitudes of every span, from which the field
-follows anywhere. Each node costs an m x m solve and a few n x n products: O(N (n^3 + m^3)) per
-frequency against O((N p)^3) for the dense solve. This is the Riccati (Redheffer star-product)
-form of the transfer-matrix method, stable for any N because only the bounded reflection matrices
-are propagated.
-
-Far field
----------
-``far_field="free"``: no waves come in from beyond the outermost nodes -- exactly the finite
-layout of the Green's function superposition. ``far_field="periodic"``: the layout continues
-beyond each end with infinitely many supports at the outer spacing carrying the outermost
-support's values (no truncation; :mod:`railfw.solvers.wave_far_field`). Attachments must then
-stand within the supports' extent (the far field is supports only).
-
-Uniform tails
--------------
-With a periodic far field the outer supports of a layout often continue the far field already:
-equal values at the end spacing (a uniform track, or a loaded track whose preloaded supports lie
-near the wheels). Such tails belong to the far field, so the chain holds only the central region
--- the other supports, the attachments, the excitation and the evaluation points, the latter's
-reach taken on both sides (the halves are swept side by side, so the shorter costs nothing, and
-a symmetric track then shares its inward sweep) -- and one tail support beyond it on each side
-(:mod:`railfw.solvers.wave_chain`). The port displacements of the
-tail supports beyond the chain follow by marching one periodic cell outwards,
-a_j = M a_j-1 with M = (I + g_b Z Y) E_b (every such support sees the far-field reflection
-outside it), applied by doubling. Cost is independent of the tails' length but for filling the
-(F, N, p) port displacements; equal to the full periodic sweep to round-off (tests).
-
-Cost
-----
-The Python loop runs once per node pair (both halves stacked), each step a few stacked
-small-matrix operations over all frequencies of the chunk: g_b Z and g_f Z are tabulated once
-per distinct support (uniform tracks: one) and per attachment. Wave amplitudes that have decayed
-below 1e-250 of their value at the excitation are set to zero, which keeps long tracks out of subnormal
-arithmetic (about 100 times slower). The free rail's waves are remembered per process for the
-same rail and frequencies (several layouts of one rail, with or without wheels, decompose each
-frequency once).
-
-Arrays inside this module keep the frequency axis last, (..., F), so that the many tiny matrix
-products vectorise over frequency; the public interface uses (F, ...) as elsewhere in railfw.
+Derivation: docs/theory/solvers.md#wave-scattering (free waves, point scatterers, sweeps, far
+field, cost), #uniform-tails; timings: docs/performance.md.
 """
 
 from __future__ import annotations
@@ -453,18 +379,14 @@ class WaveScatteringSolver(TrackSolver):
         return periodic_reflection(waves, outermost, chain.far_spacing, self.tolerance, self.max_doublings)
 
 
-#: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s, fitted on one thread on
-#: 2026-12-17 (kept heap and small ufunc buffer) to the mid-span solves of thesis/fig2_12 (n = 4,
-#: 0.22-0.24 s), thesis/fig3_12 (n = 6, 0.34-0.36 s) and chapter 5 N = 201 free / N = 2000 periodic
-#: (n = 2, 0.035 / 0.040-0.060 s): eigen-decompositions 5.1 / 15.4 / 31.9 us per frequency for
-#: n = 2 / 4 / 6, sweep 0.095 / 0.24 / 0.44 us per node and frequency, about 80 us per node for
-#: n = 4 whatever the frequencies
-_WAVE_STEP_OVERHEAD = 1.6e-5
-_WAVE_STEP_BASE = 8.0e-8
-_WAVE_STEP_COST = 1.4e-9
-_WAVE_MODES_BASE = 2.2e-6
-_WAVE_MODES_COST = 2.06e-7
-_WAVE_MARCH_COST = 1.3e-9
+#: cost constants of :meth:`WaveScatteringSolver.estimated_seconds`, s, one thread; fit and
+#: measurements: docs/performance.md, "Wave solver cost constants"
+_WAVE_STEP_OVERHEAD = 1.6e-5  # s per chain node and (n + 1), whatever the frequencies
+_WAVE_STEP_BASE = 8.0e-8  # s per chain node and frequency
+_WAVE_STEP_COST = 1.4e-9  # s per chain node and frequency, times n^2 (n + m)
+_WAVE_MODES_BASE = 2.2e-6  # s per frequency: eigen-decomposition of the free rail
+_WAVE_MODES_COST = 2.06e-7  # s per frequency, times (2n)^2
+_WAVE_MARCH_COST = 1.3e-9  # s per frequency and support, times n (n + m): the port outputs
 
 
 def _sizes(problem: TrackProblem) -> tuple[int, int, int, int]:

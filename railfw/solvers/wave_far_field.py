@@ -20,8 +20,8 @@ from railfw.solvers.wave_base import RailWaves, SweepWaves, cross, forward_backw
 
 __all__ = ["periodic_reflection", "march_tails", "NEGLIGIBLE"]
 
-#: relative size below which decayed wave amplitudes are set to zero (far below round-off, far above
-#: the subnormal range, whose arithmetic is ~100 times slower): a 5000 dB decay
+#: relative size below which decayed wave amplitudes are set to zero (-): a 5000 dB decay, far below
+#: round-off and far above the subnormal range (docs/performance.md, "Wave scattering solver: fixed costs")
 NEGLIGIBLE = 1e-250
 
 

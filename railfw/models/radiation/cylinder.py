@@ -21,7 +21,8 @@ class CylinderRail(RadiationModel):
 
     Parameters: ``radius`` a (m, default 0.08), ``monopole_fraction`` mu (0..1, default 0: vertical
     motion is a dipole), ``perimeter`` L (m, default pi a), ``air_density``, ``sound_speed``.
-    P = rho c L [(1 - mu) sigma_1(ka) + mu sigma_0(ka)] (docs/theory/noise.md#rail-cylinder-model).
+    P = rho c L [(1 - mu) sigma_1(ka) + mu sigma_0(ka)];
+    docs/theory/noise.md#4-rail-vibrating-cylinder-of-equivalent-radius-cylinder.
     """
 
     name: ClassVar[str] = "cylinder"

@@ -1,37 +1,13 @@
-"""Double Timoshenko beam rail for vertical vibration (thesis ch. 2, eq. 2.1-2.8; docs/theory/rail_models.md#double-timoshenko-beam).
+"""Double Timoshenko beam rail for vertical vibration (thesis ch. 2, eq. 2.1-2.8).
 
-The rail head (with the web) and the rail foot are two Timoshenko beams along the rail, joined by
-a distributed spring k_f (N/m^2) that represents foot flapping (the foot bending as a cantilever
-in the cross-section). With q = (u_h, Phi_h, u_f, Phi_f) the free rail obeys eq. (2.11)
+The rail head (with the web) and the rail foot are two Timoshenko beams joined by a distributed
+spring k_f (N/m^2) that represents foot flapping. q = (u_h, Phi_h, u_f, Phi_f); M, D, G, K_R of
+eq. (2.4)-(2.7), free rail eq. (2.11). Rail damping: E, G and k_f times (1 + i eta_r) (ch. 2.5.1).
+The unit force acts on the head, (1, 0, 0, 0) (eq. 2.27b); the pad is split in halves under u_h and
+u_f (two translational ports, pad fraction 1/2: Z_11, Z_13, Z_33 of eq. 2.21/2.37). Parameters
+``rail.*`` in SI units (listed on :class:`DoubleTimoshenkoRail`).
 
-    D q'' + G q' + (omega^2 M - K_R) q = 0,
-
-    M   = rho diag(A_h, I_h, A_f, I_f)                                            (eq. 2.4)
-    D   = diag(G A_h kappa_h, E I_h, G A_f kappa_f, E I_f)                        (eq. 2.5)
-    G   = blockdiag([[0, -G A_h kappa_h], [G A_h kappa_h, 0]], same for the foot)  (eq. 2.6)
-    K_R = [[k_f, 0, -k_f, 0], [0, G A_h kappa_h, 0, 0],
-           [-k_f, 0, k_f, 0], [0, 0, 0, G A_f kappa_f]]                            (eq. 2.7)
-
-Rail damping makes E, G and k_f complex with (1 + i eta_r) (ch. 2.5.1). The unit vertical force
-acts on the head, F = (1, 0, 0, 0) (eq. 2.27b). The pad is split in halves under the head (u_h)
-and the foot (u_f) (eq. 2.18-2.21, 2.37): two translational support ports with pad fraction 1/2,
-so the generic pad-sleeper-ballast law yields exactly Z_11, Z_13, Z_33 of eq. (2.21)/(2.37).
-
-=========  ==============================  ==================================
-symbol     parameter (``rail.*``)          unit
-=========  ==============================  ==================================
-E          ``E``                           Pa
-G          ``G``                           Pa
-rho        ``density``                     kg/m^3
-eta_r      ``loss_factor``                 -
-A_h        ``head_area``                   m^2 (head and web)
-I_h        ``head_second_moment``          m^4
-kappa_h    ``head_shear_coefficient``      -
-A_f        ``foot_area``                   m^2 (equivalent flapping area)
-I_f        ``foot_second_moment``          m^4 (about the foot's own axis)
-kappa_f    ``foot_shear_coefficient``      -
-k_f        ``foot_stiffness``              N/m^2 (foot-flapping spring per length)
-=========  ==============================  ==================================
+Matrices, parameter table and units: docs/theory/rail_models.md#double-timoshenko-beam.
 """
 
 from __future__ import annotations
@@ -92,10 +68,11 @@ def double_timoshenko_section(
 class DoubleTimoshenkoRail(RailModel):
     """Head (+web) and foot Timoshenko beams joined by a foot-flapping spring, q = (u_h, Phi_h, u_f, Phi_f).
 
-    Parameters (``rail.*``, SI): ``E``, ``G``, ``density``, ``loss_factor`` (eta_r on E, G and
-    k_f), ``head_area``, ``head_second_moment``, ``head_shear_coefficient``, ``foot_area``,
-    ``foot_second_moment``, ``foot_shear_coefficient``, ``foot_stiffness`` (k_f, N/m^2).
-    See :data:`UIC60_DOUBLE` for the thesis's UIC 60 values.
+    Parameters (``rail.*``): ``E``, ``G`` (Pa), ``density`` (kg/m^3), ``loss_factor`` (eta_r on E, G
+    and k_f), ``head_area`` (m^2, head and web), ``head_second_moment`` (m^4),
+    ``head_shear_coefficient`` (-), ``foot_area`` (m^2, equivalent flapping area),
+    ``foot_second_moment`` (m^4, about the foot's own axis), ``foot_shear_coefficient`` (-),
+    ``foot_stiffness`` (k_f, N/m^2). See :data:`UIC60_DOUBLE` for the thesis's UIC 60 values.
     """
 
     name: ClassVar[str] = "double_timoshenko"

@@ -1,40 +1,14 @@
-"""Multiple beam rail model for lateral vibration (thesis ch. 3, App. B, App. C; docs/theory/rail_models.md#multiple-beam-lateral).
+"""Multiple beam rail model for lateral vibration (thesis ch. 3, App. B, App. C).
 
 Head and foot are Timoshenko beams in lateral bending with torsion; the web is a continuum of
 vertical beams bending laterally between them. q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f);
-the matrices are built by :func:`railfw.kernels.multi_beam.multi_beam_section`.
-
-Parameters (``rail.*``, SI units)
----------------------------------
-=========================  ======  ==========================================================
-key                        unit    meaning
-=========================  ======  ==========================================================
-``E``                      Pa      Young's modulus (made complex with (1 + i loss_factor))
-``G``                      Pa      shear modulus (made complex with (1 + i loss_factor))
-``density``                kg/m^3  density rho
-``loss_factor``            -       rail loss factor eta_r
-``head_area``              m^2     A_h, head cross-sectional area
-``head_second_moment``     m^4     I_h, head second moment for lateral bending
-``head_polar_moment``      m^4     I_ph, head polar moment of area (torsional rotary inertia)
-``head_torsion_constant``  m^4     J_h, head torsion constant (before the web share, see below)
-``foot_area``              m^2     A_f
-``foot_second_moment``     m^4     I_f
-``foot_polar_moment``      m^4     I_pf
-``foot_torsion_constant``  m^4     J_f
-``head_shear_coefficient`` -       kappa_h
-``foot_shear_coefficient`` -       kappa_f
-``web_area``               m^2     A_w = t_w h_w, web area in the rail cross-section
-``web_second_moment``      m^4/m   I_w = t_w^3/12, web second moment per unit rail length
-``web_torsion_constant``   m^4     J_w, used only if ``include_web_torsion``
-``web_height``             m       h_w, length of the web beams
-``head_half_height``       m       h_h/2, head centre to head top (force) and to web top
-``foot_half_height``       m       h_f/2, foot centre to web bottom and to foot underside (pad)
-``include_web_torsion``    bool    true: torsion constants J_h + J_w/3, J_f + 2 J_w/3 (ch. 3,
-                                   multiple beam I/II); false: J_h, J_f used as given (App. C)
-=========================  ======  ==========================================================
+the matrices are built by :func:`railfw.kernels.multi_beam.multi_beam_section`. Parameters
+``rail.*`` in SI units (listed on :class:`MultiBeamRail`).
 
 Presets: :data:`UIC60_LATERAL` (multiple beam I, I_w + 10 %), :data:`UIC60_LATERAL_IW`
 (multiple beam II, I_w as is), :data:`UIC60_LATERAL_TUNED` (App. C, Table C1, tuned version).
+
+Model, parameter table and corrections: docs/theory/rail_models.md#multiple-beam-lateral.
 """
 
 from __future__ import annotations
@@ -105,6 +79,14 @@ class MultiBeamRail(RailModel):
     q = (v_h, psi_h, theta_h, v_f, psi_f, theta_f) (eq. 3.5). The external force acts laterally at
     the top of the head (B17); the pad acts at the foot underside (translational port) and through
     its rotational stiffness on theta_f (rotational port), eq. 3.6-3.7, 3.27-3.28.
+
+    Parameters (``rail.*``): ``E``, ``G`` (Pa), ``density`` (kg/m^3), ``loss_factor`` (eta_r, on E
+    and G); ``head_area``, ``foot_area``, ``web_area`` (m^2); ``head_second_moment``,
+    ``foot_second_moment``, ``head_polar_moment``, ``foot_polar_moment``, ``head_torsion_constant``,
+    ``foot_torsion_constant``, ``web_torsion_constant`` (m^4); ``web_second_moment`` (m^4/m);
+    ``head_shear_coefficient``, ``foot_shear_coefficient`` (-); ``web_height``,
+    ``head_half_height``, ``foot_half_height`` (m); ``include_web_torsion`` (bool: add J_w/3 and
+    2 J_w/3 to J_h and J_f). Meanings: docs/theory/rail_models.md#parameters.
     """
 
     name: ClassVar[str] = "multi_beam"

@@ -1,4 +1,7 @@
-"""Single Timoshenko beam rail for vertical vibration (thesis ch. 4-7, docs/theory/rail_models.md#single-timoshenko-beam)."""
+"""Single Timoshenko beam rail for vertical vibration (thesis ch. 4-7).
+
+Model, closed form and corrections: docs/theory/rail_models.md#single-timoshenko-beam.
+"""
 
 from __future__ import annotations
 

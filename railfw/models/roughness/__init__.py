@@ -3,5 +3,5 @@
 ``tabulated`` (config lists or a CSV file), ``iso3095_limit`` (ISO 3095 rail roughness limit),
 ``cnossos_wheel`` and ``cnossos_rail`` (CNOSSOS-EU tables); :mod:`railfw.models.roughness.combined`
 combines a wheel and a rail spectrum, maps them to frequency bands for a train speed and applies
-the optional contact filter. Theory: docs/theory/noise.md#roughness.
+the optional contact filter. Theory: docs/theory/noise.md#1-roughness.
 """

@@ -6,7 +6,7 @@ The config node (e.g. ``study.roughness``)::
     rail: {model: iso3095_limit}                        # any railfw.roughness plugin, or null
     contact_filter: {model: none}                       # none | correlated | isotropic (radius m, exponent)
 
-docs/theory/noise.md#roughness. Speeds are m/s.
+docs/theory/noise.md#1-roughness. Speeds are m/s.
 """
 
 from __future__ import annotations

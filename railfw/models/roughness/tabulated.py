@@ -1,4 +1,4 @@
-"""A roughness spectrum given as a table: config lists or a CSV file (docs/theory/noise.md#roughness)."""
+"""A roughness spectrum given as a table: config lists or a CSV file (docs/theory/noise.md#1-roughness)."""
 
 from __future__ import annotations
 
