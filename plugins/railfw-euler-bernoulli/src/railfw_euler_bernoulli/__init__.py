@@ -7,7 +7,7 @@ as ``euler_bernoulli`` in the ``railfw.rails`` entry-point group; select it with
 
 from __future__ import annotations
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 from railfw_euler_bernoulli.rail import EulerBernoulliRail  # noqa: E402
 
