@@ -230,9 +230,15 @@ def _run_batch(side: str, tree: Path, meta: Path, batch: list[Case], folder: Pat
 # --------------------------------------------------------------------------------------------------
 
 
-def relative_difference(a, b) -> tuple[float, str]:
-    """max |a - b| / max(|a|, |b|) over the entries, and a problem ('' if none): shapes, NaN places,
-    non-numeric values that differ (then the difference is inf)."""
+def relative_difference(a, b, measure: str = "entry") -> tuple[float, str]:
+    """The relative difference of two arrays and a problem ('' if none): shapes, NaN places,
+    non-numeric values that differ (then the difference is inf).
+
+    ``measure``: ``entry``, max over the entries of |a - b| / max(|a|, |b|) (every entry to the
+    tolerance, the strictest); ``variable``, max |a - b| / max |a| over the whole variable (the
+    difference against the variable's scale: a transfer receptance 200 dB below the point
+    receptance may differ in its last digits by summation order without counting).
+    """
     import numpy as np
 
     a, b = np.asarray(a), np.asarray(b)
@@ -255,10 +261,13 @@ def relative_difference(a, b) -> tuple[float, str]:
         scale = np.maximum(np.abs(a), np.abs(b))
         rel = np.where(equal, 0.0, np.abs(a - b) / scale)
     rel = np.where(np.isnan(rel), np.inf, rel)  # an infinity against a finite value
+    if measure == "variable" and rel.size and np.all(np.isfinite(scale)):
+        top = float(scale.max())
+        return (float(np.abs(a - b).max()) / top if top > 0 else 0.0), ""
     return (float(rel.max()) if rel.size else 0.0), ""
 
 
-def compare(case: Case, base: dict, now: dict, tolerance: float) -> Outcome:
+def compare(case: Case, base: dict, now: dict, tolerance: float, measure: str = "entry") -> Outcome:
     outcome = Outcome(case)
     if "error" in base or "error" in now:
         outcome.status = "ERROR"
@@ -274,7 +283,7 @@ def compare(case: Case, base: dict, now: dict, tolerance: float) -> Outcome:
             outcome.variables[name] = float("inf")
             outcome.problems.append(f"{name}: dims {old[name]['dims']} vs {new[name]['dims']}")
             continue
-        diff, problem = relative_difference(old[name]["values"], new[name]["values"])
+        diff, problem = relative_difference(old[name]["values"], new[name]["values"], measure)
         outcome.variables[name] = diff
         if problem:
             outcome.problems.append(f"{name}: {problem}")
@@ -285,9 +294,10 @@ def compare(case: Case, base: dict, now: dict, tolerance: float) -> Outcome:
     return outcome
 
 
-def report(outcomes: list[Outcome], tolerance: float, verbose: bool, base: str, now: str) -> None:
+def report(outcomes: list[Outcome], tolerance: float, verbose: bool, base: str, now: str,
+           measure: str = "entry") -> None:
     width = max([6, *(len(o.case.label) for o in outcomes)])
-    print(f"base {base} against {now}; tolerance {tolerance:g} relative")
+    print(f"base {base} against {now}; tolerance {tolerance:g} relative (to each {measure})")
     print(f"{'preset':<{width}}  {'vars':>4}  {'max rel diff':>12}  {'worst variable':<28}  status")
     for o in outcomes:
         worst = max(o.variables, key=o.variables.get) if o.variables else ""
@@ -319,6 +329,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--override", nargs="+", default=[], metavar="KEY=VALUE",
                         help="more overrides for every case (e.g. solver.symmetry=off)")
     parser.add_argument("--tolerance", type=float, default=TOLERANCE, help=f"relative (default {TOLERANCE:g})")
+    parser.add_argument("--measure", choices=("entry", "variable"), default="entry",
+                        help="relative to each entry (default, strictest) or to the variable's largest magnitude")
     parser.add_argument("--jobs", type=int, default=2, choices=(1, 2), help="child processes at once (default 2)")
     parser.add_argument("--verbose", action="store_true", help="list every variable's difference")
     parser.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
@@ -349,12 +361,12 @@ def main(argv: list[str] | None = None) -> int:
                 side, i = futures[future]
                 results[side][i * BATCH:i * BATCH + len(batches[i])] = future.result()
                 print(f"  {side}: batch {i + 1} of {len(batches)} done", file=sys.stderr, flush=True)
-    outcomes = [compare(c, b, n, args.tolerance)
+    outcomes = [compare(c, b, n, args.tolerance, args.measure)
                 for c, b, n in zip(selected, results["base"], results["now"], strict=True)]
     outcomes += [Outcome(c, problems=[f"no conf/experiment/thesis/{_preset(c)}.yaml at {args.base}"], status="new")
                  for c in new_presets]
     outcomes.sort(key=lambda o: o.case.label)
-    report(outcomes, args.tolerance, args.verbose, args.base, args.against or "the working tree")
+    report(outcomes, args.tolerance, args.verbose, args.base, args.against or "the working tree", args.measure)
     return 0 if all(o.status in ("ok", "new") for o in outcomes) else 1
 
 

@@ -1,4 +1,4 @@
-"""Random tracks from ``track.random.*``: the distributions, sample k's track, and a sample worker's unit of work.
+"""Random tracks from ``track.random.*``: the distributions and sample k's track.
 
 A variable is ``null`` (not random), ``[lo, hi]`` (the thesis's 2 sin^2 distribution on the
 interval, eq. 5.1) or a mapping ``{distribution: <name>, ...}`` with ``sin2`` and ``interval``, or
@@ -6,6 +6,7 @@ any continuous ``scipy.stats`` distribution and its parameters (e.g. ``{distribu
 a: -2, b: 2, loc: 0.6, scale: 0.05}``). ``spacing`` is in m; ``ballast_factor``, ``pad_factor``,
 ``mass_factor`` multiply ``track.ballast.stiffness``, ``track.pad.stiffness``, ``track.sleeper.mass``.
 Draws use each sample's own streams (:func:`railfw.kernels.random_track.sample_stream`).
+The solve of a sample is the random_track study's (:mod:`railfw.studies.random_track_samples`).
 
 Kept free of xarray and the study so a worker process imports little (like
 :mod:`railfw.solvers.chunks`).
@@ -26,14 +27,9 @@ from railfw.assembly.layout import is_regular, with_mean_far_field
 from railfw.errors import ConfigError
 from railfw.interfaces import SupportLaw, SupportValues
 from railfw.kernels import random_track as rt
-from railfw.kernels.vibration import rail_vibration_sum, sleeper_vibration_sum
-from railfw.parallel.sweep import frequency_chunks
-from railfw.solvers.base import Attachments, TrackProblem, TrackResponse, TrackSolver
+from railfw.solvers.base import Attachments, TrackProblem
 
-__all__ = [
-    "Variable", "RandomSpec", "random_spec", "sampling_settings", "SampleJob", "SampleResult", "solve_layout",
-    "solve_samples", "METHODS",
-]
+__all__ = ["Variable", "RandomSpec", "random_spec", "sampling_settings", "RandomTrack", "METHODS"]
 
 METHODS = ("inverse_cdf", "table")
 #: random factor -> the SupportValues field it multiplies
@@ -177,20 +173,17 @@ def sampling_settings(node: Mapping[str, Any]) -> tuple[str, int]:
 
 
 # -----------------------------------------------------------------------------------------------
-# sample k's track and the worker's unit of work
+# sample k's track
 # -----------------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class SampleJob:
-    """Everything a worker needs to build and solve samples (picklable).
+class RandomTrack:
+    """The random track of every sample (picklable): sample k's layout and support values, its problem.
 
     ``base``: per-support values (count N, uniform) the factors multiply; ``uniform_positions``:
-    the layout of the non-random spacing; ``positions``: response points (m) solved besides the
-    point receptance, ``decay_index`` the one of the decay rate; ``vibration``: (first index of
-    the eq. 5.8 points in ``positions``, their dz, indices of the sleepers) or None;
-    ``attachments``: passive wheels standing on the rail of every sample (and of the uniform
-    track) at fixed positions from the excitation point, or None.
+    the layout of the non-random spacing (m); ``attachments``: passive wheels standing on the rail
+    of every sample (and of the uniform track) at fixed positions from the excitation point, or None.
     """
 
     spec: RandomSpec
@@ -201,19 +194,13 @@ class SampleJob:
     uniform_positions: NDArray
     excitation: str
     far_field: str
-    solver: TrackSolver
-    frequency: NDArray
-    positions: NDArray
-    decay_index: int
-    vibration: tuple[int, float, int] | None = None
     attachments: Attachments | None = None
 
     def mean_values(self) -> SupportValues:
         """The mean track's support values (count 1)."""
-        fields = dict(self.base.mean().__dict__)
-        for factor, field in _FACTOR_FIELDS.items():
-            fields[field] = fields[field] * self.spec.mean(factor, 1.0)
-        return SupportValues(**fields)
+        mean = self.base.mean()
+        return mean.replace(**{field: getattr(mean, field) * self.spec.mean(factor, 1.0)
+                               for factor, field in _FACTOR_FIELDS.items()})
 
     def mean_spacing(self) -> float:
         """Mean spacing (m)."""
@@ -224,68 +211,19 @@ class SampleJob:
         count = self.uniform_positions.size
         spacings = self.spec.draw("spacing", sample, count - 1)
         positions = self.uniform_positions if spacings is None else rt.random_positions(spacings, self.excitation)
-        fields = dict(self.base.__dict__)
-        for factor, field in _FACTOR_FIELDS.items():
-            drawn = self.spec.draw(factor, sample, count)
-            if drawn is not None:
-                fields[field] = np.broadcast_to(fields[field], (count,)) * drawn
-        return positions, SupportValues(**fields)
+        drawn = {field: self.spec.draw(factor, sample, count) for factor, field in _FACTOR_FIELDS.items()}
+        return positions, self.base.replace(**{field: np.broadcast_to(getattr(self.base, field), (count,)) * factors
+                                               for field, factors in drawn.items() if factors is not None})
+
+    def uniform_layout(self) -> tuple[NDArray, SupportValues]:
+        """The uniform track of mean spacing and mean values: positions (m) and per-support values."""
+        count = self.uniform_positions.size
+        values = SupportValues(*(np.broadcast_to(np.asarray(v).reshape(-1)[:1], (count,)).copy()
+                                 for v in self.mean_values().fields().values()))
+        return self.uniform_positions, values
 
     def problem(self, positions: NDArray, values: SupportValues) -> TrackProblem:
         """The track problem of a layout, with the passive wheels; an irregular one gets the mean track as far field."""
         if self.far_field == "periodic" and not is_regular(positions, values):
             positions, values = with_mean_far_field(positions, values, self.mean_spacing(), self.mean_values())
         return TrackProblem(self.rail, self.law, values, positions, "discrete", self.mean_spacing(), self.attachments)
-
-
-@dataclass(frozen=True)
-class SampleResult:
-    """One sample's outputs per unit force: point receptance (with the passive wheels), decay-point transfer, sums."""
-
-    positions: NDArray
-    values: SupportValues
-    point: NDArray
-    decay_transfer: NDArray
-    rail_vibration: NDArray | None
-    sleeper_vibration: NDArray | None
-
-
-def solve_layout(job: SampleJob, positions: NDArray, values: SupportValues) -> SampleResult:
-    """Solve one layout at all of the job's frequencies (chunks within the solver's memory budget)."""
-    problem = job.problem(positions, values)
-    omega = 2 * np.pi * job.frequency
-    chunks = frequency_chunks(omega.size, job.solver.bytes_per_frequency(problem, job.positions.size, job.positions))
-    parts = [job.solver.solve(omega[c], problem, job.positions) for c in chunks]
-    response = parts[0] if len(parts) == 1 else TrackResponse(
-        *(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "transfer", "port_displacement")))
-    rail = sleeper = None
-    if job.vibration is not None:
-        first, dz, sleepers = job.vibration
-        rail = rail_vibration_sum(omega, response.transfer[:, first:], dz)
-        order = np.argsort(np.abs(problem.positions), kind="stable")[:sleepers]
-        chosen = SupportValues(*(np.broadcast_to(v, problem.positions.shape)[order]
-                                 for v in problem.values.__dict__.values()))
-        ratio = problem.support_law.sleeper_transfer(omega, chosen, problem.rail.support_ports())  # (F, S, p)
-        displacement = np.einsum("fsp,fsp->fs", ratio, response.port_displacement[:, order])
-        sleeper = sleeper_vibration_sum(omega, displacement)
-    return SampleResult(positions, values, response.point[:, 0], response.transfer[:, job.decay_index], rail, sleeper)
-
-
-#: sample index that stands for the uniform (mean) track in :func:`solve_samples`
-UNIFORM = -1
-
-
-def uniform_layout(job: SampleJob) -> tuple[NDArray, SupportValues]:
-    """The uniform track of mean spacing and mean values: positions (m) and per-support values."""
-    mean = job.mean_values()
-    count = job.uniform_positions.size
-    values = SupportValues(*(np.broadcast_to(np.asarray(v).reshape(-1)[:1], (count,)).copy()
-                             for v in mean.__dict__.values()))
-    return job.uniform_positions, values
-
-
-def solve_samples(job: SampleJob, samples: NDArray) -> list[SampleResult]:
-    """The unit of work of a sample worker: build and solve samples ``samples`` (indices; UNIFORM: the
-    uniform track, solved in a worker beside the samples rather than after them)."""
-    return [solve_layout(job, *(uniform_layout(job) if int(k) == UNIFORM else job.layout(int(k))))
-            for k in np.asarray(samples)]

@@ -6,7 +6,7 @@ with a fresh ``mmap`` and hands the top of the heap back to the system once more
 that lies free, so the same pages are mapped, zero-filled and faulted in over and over: on the
 thesis/fig2_12 study 25-30 % of its run time (docs/performance.md, "Allocator"). :func:`tune`
 fixes the mmap threshold at :data:`MMAP_THRESHOLD` and keeps up to :data:`TRIM_THRESHOLD` of
-free heap (about the working memory of one frequency chunk, railfw.parallel.sweep.MEMORY_BUDGET), once
+free heap (about the working memory of one frequency chunk, railfw.parallel.policy.MEMORY_BUDGET), once
 per process, before the first computation (:func:`railfw.api.run_study`, and every chunk of
 :func:`railfw.parallel.sweep.map_chunks`, so in each worker too).
 

@@ -1,11 +1,9 @@
 """Frequency-chunked evaluation over joblib worker processes.
 
-The only module that imports joblib. Chunking rule (:func:`frequency_chunks`): as few chunks as
-the chosen solver's working memory allows (:data:`MEMORY_BUDGET` per chunk), at least one per
-worker, and about ten for long runs (progress); a serial short run is one chunk, so fixed
-per-chunk costs (the solver's per-support steps, the waves) are paid once. Every frequency is
-computed independently (numerics act per frequency), so results are identical for any
-``n_jobs`` and any chunking (tested bitwise).
+The only module that imports joblib. Which chunks a study maps and on how many processes is
+decided by :mod:`railfw.parallel.policy`; this module runs them. Every frequency is computed
+independently (numerics act per frequency), so results are identical for any ``n_jobs`` and any
+chunking (tested bitwise).
 
 BLAS is held to one thread per process: stacked small solves are faster that way, and
 parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
@@ -33,7 +31,6 @@ import concurrent.futures
 import contextlib
 import functools
 import logging
-import math
 import os
 import sys
 import threading
@@ -46,32 +43,16 @@ from numpy.typing import NDArray
 
 from railfw.parallel import allocator
 
-__all__ = ["frequency_chunks", "map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool",
-           "computing", "MEMORY_BUDGET", "UFUNC_BUFFER"]
+__all__ = ["map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool", "computing", "UFUNC_BUFFER"]
 
 T = TypeVar("T")
 
 log = logging.getLogger(__name__)
 
-#: working memory (bytes) of one chunk, per process, as estimated by the solver
-MEMORY_BUDGET = 256 * 2**20
 #: seconds between progress log lines when no progress bar is shown
 PROGRESS_INTERVAL = 10.0
 #: seconds an idle worker process waits for more chunks before it ends
 WORKER_TIMEOUT = 300.0
-
-
-def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: int = 1) -> list[slice]:
-    """Contiguous slices covering ``num_frequencies``: the fewest within :data:`MEMORY_BUDGET`, at least ``parts``.
-
-    Chunk sizes differ by at most one frequency (balanced workers).
-    """
-    if num_frequencies <= 0:
-        return []
-    by_memory = max(1, int(MEMORY_BUDGET // max(float(bytes_per_frequency), 1.0)))
-    count = min(num_frequencies, max(int(parts), 1, math.ceil(num_frequencies / by_memory)))
-    bounds = [i * num_frequencies // count for i in range(count + 1)]
-    return [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
 
 def effective_jobs(n_jobs: int) -> int:
@@ -105,7 +86,7 @@ def pool_is_warm(n_jobs: int) -> bool:
     workers are still alive (they end after :data:`WORKER_TIMEOUT` s idle). Starts nothing.
 
     A cold pool's worker costs the other core 0.3-0.6 s of start-up (and a little of this one's
-    time), which only a run of about a second or more wins back (callers choose serial below).
+    time), which only a run of about a second or more wins back (:mod:`railfw.parallel.policy`).
     """
     executor = _ANSWERED.get(effective_jobs(n_jobs))
     processes = getattr(executor, "_processes", None)  # loky's table of its worker processes

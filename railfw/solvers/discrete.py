@@ -45,7 +45,7 @@ from railfw.solvers.base import _DENSE_ENTRY_COST, _DENSE_LU_COST, TrackProblem,
 
 __all__ = [
     "DiscreteGreenSolver", "PointSet", "attachment_set", "mirror_index", "observe", "roundoff_limited",
-    "solve_superposition", "unknown_count",
+    "solve_superposition", "support_mirror", "unknown_count",
 ]
 
 #: positions closer than this (m) count as equal when looking for repeated separations
@@ -72,11 +72,24 @@ def _green_at(green: GreenFunction, separations: NDArray, outputs: NDArray, inpu
     Returns shape (F, *separations.shape, a, b). Uniform layouts have only O(N) distinct
     separations, so the exponentials cost O(N) instead of O(N^2) per frequency.
     """
-    keys = np.round(separations / _POSITION_RESOLUTION).astype(np.int64)
-    unique_keys, inverse = np.unique(keys.ravel(), return_inverse=True)
-    values = green(unique_keys * _POSITION_RESOLUTION, outputs, inputs)
+    values, inverse = _green_distinct(green, separations, outputs, inputs)
     gathered = values[:, inverse]
     return gathered.reshape(values.shape[0], *separations.shape, *values.shape[2:])
+
+
+def _green_by_output(green: GreenFunction, separations: NDArray, outputs: NDArray, inputs: NDArray) -> NDArray:
+    """:func:`_green_at` laid out by output first: shape (F, a, *separations.shape, b), contiguous."""
+    values, inverse = _green_distinct(green, separations, outputs, inputs)
+    gathered = np.take(values.transpose(0, 2, 1, 3), inverse, axis=2)  # a new C-contiguous array (F, a, M, b)
+    return gathered.reshape(values.shape[0], values.shape[2], *separations.shape, values.shape[3])
+
+
+def _green_distinct(green: GreenFunction, separations: NDArray, outputs: NDArray,
+                    inputs: NDArray) -> tuple[NDArray, NDArray]:
+    """The projected Green's function (F, U, a, b) at the U distinct separations, and each separation's index."""
+    keys = np.round(separations / _POSITION_RESOLUTION).astype(np.int64)
+    unique_keys, inverse = np.unique(keys.ravel(), return_inverse=True)
+    return green(unique_keys * _POSITION_RESOLUTION, outputs, inputs), inverse
 
 
 def mirror_index(positions: NDArray) -> NDArray[np.intp] | None:
@@ -91,9 +104,16 @@ def mirror_index(positions: NDArray) -> NDArray[np.intp] | None:
     return np.array(mirror, dtype=np.intp)
 
 
-def _values_symmetric(problem: TrackProblem, mirror: NDArray[np.intp]) -> bool:
-    values = problem.values
-    return all(np.array_equal(arr, arr[mirror]) for arr in values.__dict__.values())
+def support_mirror(problem: TrackProblem) -> NDArray[np.intp] | None:
+    """Mirror index of the supports when their layout and values are symmetric about z = 0, else None.
+
+    Values count as equal within :data:`railfw.interfaces.SUPPORT_VALUE_RTOL`
+    (:meth:`~railfw.interfaces.SupportValues.is_mirror_symmetric`).
+    """
+    mirror = mirror_index(np.asarray(problem.positions, dtype=float))
+    if mirror is None or not problem.values.broadcast(mirror.size).is_mirror_symmetric(mirror):
+        return None
+    return mirror
 
 
 def _green_even(green: GreenFunction, probe: float, outputs: NDArray, inputs: NDArray) -> bool:
@@ -240,12 +260,17 @@ def observe(
 ) -> NDArray:
     """Outputs (F, P, o) at ``at``: C^T g(x) f - sum_t C^T g(x - z_t) V_t Z_t y_t (eq. 2.42, 4.15, 6.35).
 
-    ``forces``: Z_t y_t (F, K, p) per point set, the force each point takes up from the rail.
+    ``forces``: Z_t y_t (F, K, p) per point set, the force each point takes up from the rail. The
+    sum over the points is one batched matrix product per output (BLAS).
     """
-    result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
+    result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o), a fresh array
+    num_f, num_p, num_o = result.shape
     for s, taken in zip(sets, forces, strict=True):
-        from_points = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, K, o, p)
-        result = result - np.einsum("fxnop,fnp->fxo", from_points, taken)
+        size = taken.shape[1] * taken.shape[2]  # K p
+        flat = taken.reshape(num_f, size, 1)
+        from_points = _green_by_output(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, o, P, K, p)
+        for k in range(num_o):
+            result[..., k] -= np.matmul(from_points[:, k].reshape(num_f, num_p, size), flat)[..., 0]
     return result
 
 
@@ -318,19 +343,14 @@ class DiscreteGreenSolver(TrackSolver):
 
     def _foldable_layout(self, problem: TrackProblem) -> bool:
         """Whether supports and attachments are symmetric about z = 0 (the Green's function test aside)."""
-        if self.symmetry != "auto":
-            return False
-        mirror = mirror_index(np.asarray(problem.positions, dtype=float))
-        if mirror is None or not _values_symmetric(problem, mirror):
+        if self.symmetry != "auto" or support_mirror(problem) is None:
             return False
         attached = attachment_set(2 * np.pi * np.array([100.0, 1000.0]), problem)  # probe frequencies
         return attached is None or _attachments_symmetric(attached) is not None
 
     def _mirrors(self, problem, green, sets, force, outputs) -> list[NDArray[np.intp]] | None:
-        if self.symmetry == "off":
-            return None
-        mirror = mirror_index(sets[0].positions)
-        if mirror is None or not _values_symmetric(problem, mirror):
+        mirror = None if self.symmetry == "off" else support_mirror(problem)
+        if mirror is None:
             return None
         mirrors = [mirror]
         for extra in sets[1:]:

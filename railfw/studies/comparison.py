@@ -1,9 +1,10 @@
 """Excitation comparison: the receptance study at mid-span and above a sleeper, side by side.
 
 Thesis Fig. 2.12-2.13 (double beam) and 3.12-3.15 (multiple beam): the same discretely supported
-track excited at mid-span and above a sleeper. Each excitation is one run of
-:class:`~railfw.studies.receptance.ReceptanceStudy` (its validation, solvers and variables
-unchanged); the Datasets are concatenated along a new ``excitation`` dimension.
+track excited at mid-span and above a sleeper. Each excitation is one plan of
+:class:`~railfw.studies.receptance.ReceptanceStudy` (its checks, solvers and variables unchanged;
+every plan is prepared before any is computed, and plans on one frequency axis are solved in one
+frequency map); the Datasets are concatenated along a new ``excitation`` dimension.
 
 Config: everything the receptance study reads (``study.positions``, ``study.decay_spans``,
 ``study.tdr``, ``track.*``, ...) plus
@@ -19,20 +20,19 @@ mid-span excitation has 80 supports and excitation above a sleeper 81, as in the
 from __future__ import annotations
 
 from collections.abc import Mapping
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
 
 from railfw.assembly.track import EXCITATIONS
-from railfw.config.validation import validate_keys
 from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.studies.dataset import data_array
-from railfw.studies.receptance import ReceptanceStudy
+from railfw.studies.receptance import ReceptancePlan, ReceptanceStudy
 
-__all__ = ["ExcitationComparisonStudy", "DEFAULT_EXCITATIONS"]
+__all__ = ["ExcitationComparisonStudy", "ComparisonPlan", "DEFAULT_EXCITATIONS"]
 
 DEFAULT_EXCITATIONS = ("midspan", "sleeper")
 
@@ -83,6 +83,14 @@ def _stacked(parts: list[xr.Dataset]) -> xr.Dataset | None:
     return xr.Dataset(variables, coords=first.coords, attrs=dict(first.attrs))
 
 
+@dataclass(frozen=True)
+class ComparisonPlan:
+    """One prepared receptance plan per excitation, in the order of ``excitations``."""
+
+    excitations: tuple[str, ...]
+    plans: tuple[ReceptancePlan, ...]
+
+
 class ExcitationComparisonStudy(Study):
     """Receptance study for several excitation positions, concatenated along ``excitation``."""
 
@@ -90,22 +98,25 @@ class ExcitationComparisonStudy(Study):
     description: ClassVar[str] = "receptance study at mid-span and above a sleeper in one Dataset (2.5.3, 3.5.3)"
     config_keys: ClassVar[tuple[str, ...]] = (*ReceptanceStudy.config_keys, "excitations")
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        validate_keys(cfg)
+    def prepare(self, cfg: Mapping[str, Any]) -> ComparisonPlan:
+        """The receptance study's plan for every excitation (each one checked); computes nothing."""
         study = cfg["study"]
         excitations = _excitations(study)
         if study.get("excitation") is not None:
             raise ConfigError("study.excitation", study.get("excitation"),
                               "is not used by the excitation_comparison study; set study.excitations instead")
         single = ReceptanceStudy()
-        plans = [single.prepare(self._config(cfg, e)) for e in excitations]  # all validated before computing
-        same_grid = all(np.array_equal(plan.frequency, plans[0].frequency) and plan.n_jobs == plans[0].n_jobs
-                        for plan in plans)
+        return ComparisonPlan(tuple(excitations), tuple(single.prepare(self._config(cfg, e)) for e in excitations))
+
+    def compute(self, plan: ComparisonPlan, progress: bool = False) -> xr.Dataset:
+        """Every excitation's receptance Dataset, stacked along ``excitation``."""
+        single, plans = ReceptanceStudy(), list(plan.plans)
+        same_grid = all(np.array_equal(p.frequency, plans[0].frequency) and p.n_jobs == plans[0].n_jobs for p in plans)
         if same_grid:  # one frequency map: each chunk solves every excitation (shared free waves)
             parts = single.compute_many(plans, progress=progress)
         else:
-            parts = [single.compute(plan, progress=progress) for plan in plans]
-        return self._combine(parts, excitations)
+            parts = [single.compute(p, progress=progress) for p in plans]
+        return self._combine(parts, list(plan.excitations))
 
     @staticmethod
     def _config(cfg: Mapping[str, Any], excitation: str) -> dict[str, Any]:

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
@@ -48,17 +48,16 @@ from railfw import params as p
 from railfw import registry
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_rail, build_track
-from railfw.config.validation import validate_keys
 from railfw.errors import ConfigError, ModelDomainError, PluginError
 from railfw.interfaces import RailModel, Study
 from railfw.kernels.dispersion import branch_order, decay_rate_per_wave, energy_fractions, reorder_waves
 from railfw.kernels.waveguide import cuton_frequencies, stack_matrix, supported_stiffness, waveguide_modes
-from railfw.parallel.sweep import frequency_chunks
+from railfw.parallel.policy import frequency_chunks
 from railfw.solvers.base import TrackProblem
 from railfw.solvers.continuous import foundation_stiffness
 from railfw.studies.dataset import data_array
 
-__all__ = ["DispersionStudy", "SUPPORTS", "roman"]
+__all__ = ["DispersionStudy", "DispersionPlan", "SUPPORTS", "roman"]
 
 SUPPORTS = ("free", "supported")
 _ROMAN = ((10, "X"), (9, "IX"), (5, "V"), (4, "IV"), (1, "I"))
@@ -251,6 +250,22 @@ def _wave_order(k_ref: NDArray) -> NDArray[np.intp]:
     return np.lexsort((secondary, ~propagating))
 
 
+@dataclass(frozen=True)
+class DispersionPlan:
+    """A checked dispersion computation: the rail (and its foundation, or None: free), frequencies (Hz).
+
+    ``ref_index``: the frequency where the waves are numbered; ``label_index``: where they are
+    labelled (None: where each starts to propagate).
+    """
+
+    rail: RailModel
+    problem: TrackProblem | None
+    damped: bool
+    frequency: NDArray
+    ref_index: int
+    label_index: int | None
+
+
 class DispersionStudy(Study):
     """Branch-tracked complex wavenumbers, decay rate per wave and cut-on frequencies of a rail."""
 
@@ -264,8 +279,8 @@ class DispersionStudy(Study):
         if not rail_cls.has_waveguide_matrices():
             _refuse_rail_model(rail_cls.name, _NO_MATRICES)
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        validate_keys(cfg)
+    def prepare(self, cfg: Mapping[str, Any]) -> DispersionPlan:
+        """Check the study keys and build the rail (a waveguide, refused otherwise); computes no wave."""
         study = cfg["study"]
         support = p.choice(study, "support", SUPPORTS, "study")
         damped = p.boolean(study, "damped", "study", default=True)
@@ -283,7 +298,11 @@ class DispersionStudy(Study):
         else:
             ref = p.positive(study, "reference_frequency", "study", frequency[0], frequency[-1], "Hz")
             ref_index = label_index = int(np.argmin(np.abs(frequency - ref)))
+        return DispersionPlan(rail, problem, damped, frequency, ref_index, label_index)
 
+    def compute(self, plan: DispersionPlan, progress: bool = False) -> xr.Dataset:
+        """Waves at every frequency, followed across frequency, numbered and labelled; their cut-ons."""
+        rail, problem, frequency, ref_index = plan.rail, plan.problem, plan.frequency, plan.ref_index
         omega = 2 * np.pi * frequency
         k, shapes, mass = _waves(rail, problem, omega)
         order = branch_order(omega, k)
@@ -295,7 +314,7 @@ class DispersionStudy(Study):
         size = np.shape(free.d2)[-1]
         cuts = _assign_cutons(stack_matrix(free.mass, 1, size)[0], stack_matrix(free.stiffness, 1, size)[0],
                               frequency, shapes)
-        return self._dataset(rail, problem, damped, frequency, ref_index, label_index, k, fractions, cuts)
+        return self._dataset(rail, problem, plan.damped, frequency, ref_index, plan.label_index, k, fractions, cuts)
 
     def _dataset(self, rail, problem, damped, frequency, ref_index, label_index, k, fractions, cuts) -> xr.Dataset:
         n = k.shape[1]

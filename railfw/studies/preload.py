@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -35,7 +34,6 @@ from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.layout import layout_kind
 from railfw.assembly.preload import PreloadSettings, preload_settings
 from railfw.assembly.track import EXCITATIONS
-from railfw.config import validation
 from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS
@@ -86,12 +84,8 @@ class PreloadStudy(Study):
     description: ClassVar[str] = "static preloads and preloaded pad/ballast stiffnesses under wheel loads (ch. 4, 7.2)"
     config_keys: ClassVar[tuple[str, ...]] = ("name", "excitations", "ballast_classes", "linear_modulus")
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        return self.compute(self.prepare(cfg))
-
     def prepare(self, cfg: Mapping[str, Any]) -> PreloadPlan:
-        """Validate the configuration (keys, wheels, settings); computes nothing."""
-        validation.validate_keys(cfg)
+        """Check the wheels, the preload settings and the study keys; computes nothing."""
         study, track = cfg["study"], cfg["track"]
         wheels = vehicle_config.wheels(cfg)
         if not wheels.loaded:
@@ -126,8 +120,8 @@ class PreloadStudy(Study):
                 k *= ratio ** (4 / 3)
         return float(k), winkler_deflection(grid, zw, pw, k)
 
-    def compute(self, plan: PreloadPlan) -> xr.Dataset:
-        """Solve every ballast class and support layout; one Dataset."""
+    def compute(self, plan: PreloadPlan, progress: bool = False) -> xr.Dataset:
+        """Solve every ballast class and support layout (a few static solves: no progress bar); one Dataset."""
         states: dict[tuple[str, str], SupportPreloads] = {}
         stiff: dict[tuple[str, str], tuple[NDArray, NDArray]] = {}
         for cls in plan.ballast_classes:

@@ -28,7 +28,6 @@ import functools
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -39,9 +38,8 @@ from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.layout import layout_kind
-from railfw.assembly.random_layout import UNIFORM, RandomSpec, SampleJob, SampleResult, random_spec, solve_samples
+from railfw.assembly.random_layout import RandomSpec, RandomTrack, random_spec
 from railfw.assembly.track import build_track, support_positions
-from railfw.config import validation
 from railfw.errors import ConfigError
 from railfw.interfaces import Study, WheelModel
 from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
@@ -49,11 +47,12 @@ from railfw.kernels.decay import level_decay_rate
 from railfw.kernels.peaks import find_peaks, level_db
 from railfw.kernels.vibration import roughness_vibration, vibration_positions
 from railfw.kernels.wheels import roughness_contact_force
-from railfw.parallel.sweep import effective_jobs, map_chunks
+from railfw.parallel import policy
 from railfw.solvers import TrackProblem, solver_for
 from railfw.solvers.base import Attachments
+from railfw.studies import engine
 from railfw.studies.dataset import data_array
-from railfw.studies.receptance import ReceptanceStudy, solver_options
+from railfw.studies.random_track_samples import UNIFORM, SampleJob, SampleResult, solve_samples
 from railfw.studies.wheels import vehicle_attrs
 
 __all__ = ["RandomTrackStudy", "RandomTrackPlan", "pinned_pinned_prominence", "VIBRATION_SPANS", "VIBRATION_SLEEPERS"]
@@ -62,8 +61,6 @@ log = logging.getLogger(__name__)
 
 #: eq. 5.8: rail vibration over this many spans at a quarter span, sleeper vibration of this many sleepers
 VIBRATION_SPANS, VIBRATION_PER_SPAN, VIBRATION_SLEEPERS = 39, 4, 40
-#: estimated serial run time (s) below which the samples are solved in this process (pool start-up)
-SERIAL_BELOW = 1.0
 #: the band whose level the summary reports (Hz, nominal)
 SUMMARY_BAND = "1000"
 
@@ -122,12 +119,8 @@ class RandomTrackStudy(Study):
     #: reads ``track.random.*`` (other studies refuse it, :func:`railfw.config.validation.validate_keys`)
     reads_random_track: ClassVar[bool] = True
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        return self.compute(self.prepare(cfg), progress)
-
     def prepare(self, cfg: Mapping[str, Any]) -> RandomTrackPlan:
-        """Validate the whole configuration and assemble the sample job; computes nothing."""
-        validation.validate_keys(cfg)
+        """Check what the study reads and assemble the sample job; computes nothing."""
         study, track = cfg["study"], cfg["track"]
         excitation = str(study.get("excitation"))
         kind = layout_kind(track)
@@ -141,8 +134,8 @@ class RandomTrackStudy(Study):
             raise ConfigError("vehicle.wheel_positions", cfg["vehicle"].get("wheel_positions"),
                               "the random_track study models the unloaded track: give the wheels without "
                               "loads (vehicle.wheel_loads=[]) or vehicle.preload=false, or use vehicle=none")
-        spec = random_spec(track, validation.seed(cfg))
-        solver = solver_options(cfg)
+        spec = random_spec(track, engine.seed(cfg))
+        solver = engine.solver_options(cfg)
         base = build_track(cfg["rail"], {k: v for k, v in track.items() if k != "random"}, excitation,
                            solver["far_field"])
         attached = self._attachments(wheels, base, spec)
@@ -152,7 +145,7 @@ class RandomTrackStudy(Study):
         spans = p.integer(study, "decay_spans", "study")
         vibration = p.boolean(study, "vibration", "study", default=False)
         frequency = frequency_axis(cfg["frequency"])
-        n_jobs = validation.n_jobs(cfg)
+        n_jobs = engine.n_jobs(cfg)
         mean_spacing = spec.mean("spacing", base.spacing)
         uniform = support_positions(base.positions.size, mean_spacing, excitation)
         decay_distance = spans * mean_spacing
@@ -167,11 +160,12 @@ class RandomTrackStudy(Study):
                                   f"study.vibration sums over the {VIBRATION_SLEEPERS} sleepers nearest the force: "
                                   f"needs at least {VIBRATION_SLEEPERS} supports")
         chosen = solver_for(replace(base, attachments=attached), **solver)
-        job = SampleJob(spec, base.rail, base.support_law, base.values, base.spacing, uniform, excitation,
-                        solver["far_field"], chosen, frequency, np.concatenate(positions), 0, vib, attached)
+        random_track = RandomTrack(spec, base.rail, base.support_law, base.values, base.spacing, uniform, excitation,
+                                   solver["far_field"], attached)
+        job = SampleJob(random_track, chosen, frequency, np.concatenate(positions), 0, vib)
         if solver["far_field"] == "free":
             reach = {"study.decay_spans": np.array([decay_distance])}
-            ReceptanceStudy._check_coverage(job.problem(uniform, job.mean_values()), reach)
+            engine.check_coverage(random_track.problem(uniform, random_track.mean_values()), reach)
         warn_outside_validity(base.rail, frequency)
         return RandomTrackPlan(job, samples, n_jobs, excitation, decay_distance, plot_sample, roughness,
                                wheels.model if roughness is not None else None, contact_stiffness,
@@ -211,19 +205,13 @@ class RandomTrackStudy(Study):
 
     def compute(self, plan: RandomTrackPlan, progress: bool = False) -> xr.Dataset:
         """Solve every sample (in parallel over samples) and the uniform track; build the Dataset."""
-        job = plan.job
+        job, track = plan.job, plan.job.track
         indices = np.append(np.arange(plan.samples), UNIFORM)  # the uniform track rides along in the map
-        jobs = effective_jobs(plan.n_jobs)
-        first = job.problem(*job.layout(0))  # an irregular track: the uniform one has a fast path
+        first = track.problem(*track.layout(0))  # an irregular track: the uniform one has a fast path
         per_sample = job.solver.estimated_seconds(first, job.positions, job.frequency.size)
-        if jobs > 1 and per_sample * plan.samples < SERIAL_BELOW:
-            jobs = 1
-        count = min(indices.size, jobs if jobs == 1 else 4 * jobs)  # four chunks per worker: progress, little overhead
-        bounds = [i * indices.size // count for i in range(count + 1)]
-        chunks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
-        label = f"random track: {job.rail.name} on {job.uniform_positions.size} supports"
-        parts = map_chunks(functools.partial(solve_samples, job), indices, chunks, jobs, progress,
-                           description=label, unit="samples")
+        label = f"random track: {track.rail.name} on {track.uniform_positions.size} supports"
+        parts = policy.map_planned(functools.partial(solve_samples, job), indices, policy.per_item_seconds(per_sample),
+                                   n_jobs=plan.n_jobs, progress=progress, description=label, unit="samples")
         *results, uniform = [r for part in parts for r in part]
         return self._dataset(plan, results, uniform)
 
@@ -237,7 +225,7 @@ class RandomTrackStudy(Study):
         ds = xr.Dataset(coords={
             "frequency": data_array(f, ("frequency",), "Hz", "frequency"),
             "sample": data_array(np.arange(count), ("sample",), "1", "random track sample index"),
-            "support": data_array(np.arange(job.uniform_positions.size), ("support",), "1",
+            "support": data_array(np.arange(job.track.uniform_positions.size), ("support",), "1",
                                   "support index (from the left)"),
         })
         dims = ("sample", "frequency")
@@ -247,8 +235,7 @@ class RandomTrackStudy(Study):
                                             "support position from the excitation point")
         for field, units, name in (("pad_stiffness", "N/m", "pad stiffness"), ("sleeper_mass", "kg", "sleeper mass"),
                                    ("ballast_stiffness", "N/m", "ballast stiffness")):
-            size = job.uniform_positions.size
-            values = np.stack([np.broadcast_to(getattr(r.values, field), (size,)) for r in results])
+            values = np.stack([getattr(r.values.broadcast(job.track.uniform_positions.size), field) for r in results])
             ds[field] = data_array(values, ("sample", "support"), units, f"{name} per support")
         self._statistics(ds, "receptance_level", level_db(alpha), "dB re 1 m/N", "point receptance level")
         square = np.abs(alpha) ** 2
@@ -320,14 +307,15 @@ class RandomTrackStudy(Study):
         f = ds["frequency"].values
         per = "per unit force" if roughness is None else f"for {roughness:g} m roughness"
         infix = "" if roughness is None else "_roughness"
-        for kind, units, what in (("rail", "m^3/(s^2 N^2)", "sum |v|^2 dz over 39 spans (eq. 5.8)"),
-                                  ("sleeper", "m^2/(s^2 N^2)", "sum |v_s|^2 over 40 sleepers")):
+        for kind, per_force_units, what in (("rail", "m^3/(s^2 N^2)", "sum |v|^2 dz over 39 spans (eq. 5.8)"),
+                                            ("sleeper", "m^2/(s^2 N^2)", "sum |v_s|^2 over 40 sleepers")):
             values = np.stack([getattr(r, f"{kind}_vibration") for r in results])
             base = getattr(uniform, f"{kind}_vibration")
+            units = per_force_units
             if roughness is not None:
                 values = roughness_vibration(values, force, roughness)
                 base = roughness_vibration(base, uniform_force, roughness)
-                units = units.replace("/(s^2 N^2)", "/s^2")
+                units = per_force_units.replace("/(s^2 N^2)", "/s^2")
             name = f"{kind}{infix}_vibration"
             ds[name] = data_array(values, ("sample", "frequency"), units, f"{kind} {what} {per}")
             self._statistics(ds, f"{name}_level", 10 * np.log10(values), f"dB re 1 {units}",
@@ -341,13 +329,13 @@ class RandomTrackStudy(Study):
                 f"one-third-octave level of the uniform track's {kind} vibration {per}")
 
     def _attrs(self, plan: RandomTrackPlan, count: int) -> dict[str, Any]:
-        job, spec = plan.job, plan.job.spec
+        track, spec = plan.job.track, plan.job.track.spec
         attrs: dict[str, Any] = {
-            "study": self.name, "rail_model": job.rail.name, "support": "discrete", "excitation": plan.excitation,
-            "num_supports": int(job.uniform_positions.size), "spacing": float(job.mean_spacing()),
+            "study": self.name, "rail_model": track.rail.name, "support": "discrete", "excitation": plan.excitation,
+            "num_supports": int(track.uniform_positions.size), "spacing": float(track.mean_spacing()),
             "decay_distance": float(plan.decay_distance), "samples": int(count), "seed": int(spec.seed),
-            "sampling_method": spec.method, "plot_sample": int(plan.plot_sample), "far_field": job.far_field,
-            "solver": type(job.solver).__name__,
+            "sampling_method": spec.method, "plot_sample": int(plan.plot_sample), "far_field": track.far_field,
+            "solver": type(plan.job.solver).__name__,
         }
         if spec.method == "table":
             attrs["table_size"] = int(spec.table_size)
@@ -358,8 +346,8 @@ class RandomTrackStudy(Study):
                          excited_wheel_model=plan.wheel.name)
         if plan.wheels is not None:
             attrs.update(vehicle_attrs(plan.wheels))
-        if job.far_field == "periodic":
-            attrs["far_field_track"] = (f"mean uniform track: spacing {job.mean_spacing():g} m, mean support values, "
+        if track.far_field == "periodic":
+            attrs["far_field_track"] = (f"mean uniform track: spacing {track.mean_spacing():g} m, mean support values, "
                                         "from one mean spacing beyond each outermost random support")
         return attrs
 

@@ -18,7 +18,6 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 
 from __future__ import annotations
 
-import functools
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
@@ -32,157 +31,19 @@ from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_track
-from railfw.config import validation
-from railfw.errors import ConfigError, ModelDomainError
-from railfw.interfaces import Study, SupportValues
+from railfw.errors import ModelDomainError
+from railfw.interfaces import Study
 from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.kernels.peaks import level_db, peaks
-from railfw.parallel.sweep import effective_jobs, frequency_chunks, map_chunks, pool_is_warm
-from railfw.solvers import (
-    FAR_FIELDS,
-    SOLVER_NAMES,
-    TrackProblem,
-    TrackResponse,
-    TrackSolver,
-    WaveScatteringSolver,
-    solver_for,
-)
-from railfw.solvers.chunks import solve_chunk_many
+from railfw.solvers import TrackProblem, TrackResponse, TrackSolver, WaveScatteringSolver, solver_for
+from railfw.studies import engine
 from railfw.studies.dataset import data_array
 from railfw.studies.wheels import add_wheels, wheel_metrics
 
-__all__ = ["ReceptanceStudy", "ReceptancePlan", "solve_track", "solve_tracks", "solver_options"]
+__all__ = ["ReceptanceStudy", "ReceptancePlan"]
 
 log = logging.getLogger(__name__)
-
-#: supports needed beyond the farthest response position (spans) before a response counts as converged
-COVERAGE_MARGIN_SPANS = 10
-#: config key asking for far response positions -> (what it asks for, how to ask for less)
-_COVERAGE_CAUSES = {
-    "study.decay_spans": ("the decay-rate position (study.decay_spans spans from the excitation)",
-                          "lower study.decay_spans"),
-    "study.tdr": ("the EN 15461 track-decay positions (study.tdr=true, 66 bays)", "set study.tdr=false"),
-    "study.positions": ("the farthest of study.positions", "drop far study.positions"),
-}
-#: estimated run time (s) above which solve_track warns before starting
-LONG_RUN_WARNING = 60.0
-#: estimated serial run time (s) below which solve_tracks runs in this process only: this process
-#: computes while the workers start (railfw.parallel.sweep.map_chunks), so their start-up (0.3-0.6 s) costs
-#: no wall time, but it costs CPU that a short run may not win back (docs/performance.md)
-SERIAL_BELOW = 0.3
-#: the same for a pool that has not answered yet in this process (a fresh command line): its
-#: worker's start-up slows this process too, and on the command line it starts beside the plot
-#: and tracking workers' imports; fig2_12 (then about 0.6 s) ran 10-20 % slower with a cold pool
-#: than serially in a bare process, fig3_12 (0.85 s) 10 % faster there but 0.9 s slower on the
-#: command line (docs/performance.md); estimated now 0.47 s and 0.78 s
-COLD_POOL_BELOW = 2.0
-#: chunks per process of a parallel run, at least (this process and the workers share them from
-#: both ends; balance within half a process's share, each chunk paying the sweep's per-node steps,
-#: about 13 ms on fig2_12; 1, 2 and 3 measured on fig2_12 / fig3_12 after the ufunc-buffer change:
-#: 2 best, 1.81x / 1.83x over serial against 1.64x / 1.59x with 3, docs/performance.md)
-CHUNKS_PER_PROCESS = 2
-#: estimated run time (s) above which solve_track cuts about ten chunks per worker (progress)
-PROGRESS_CHUNKS_AFTER = 10.0
-
-
-def _bytes_per_frequency(problem: TrackProblem, positions: NDArray, solver: TrackSolver | None = None) -> float:
-    """Working memory per frequency of the solver that will run (default: the problem's), bytes."""
-    return (solver or solver_for(problem)).bytes_per_frequency(problem, positions.size, positions)
-
-
-def _estimated_seconds(solver: TrackSolver, problem: TrackProblem, positions: NDArray, chunks: list[slice]) -> float:
-    """One-core run time of all ``chunks``, s, from the solver's cost model."""
-    return sum(solver.estimated_seconds(problem, positions, c.stop - c.start) for c in chunks)
-
-
-def solver_options(cfg: Mapping[str, Any]) -> dict[str, str]:
-    """Validated ``solver.*`` options: name, far_field, symmetry."""
-    node = cfg.get("solver") or {}
-    return {
-        "name": p.choice({"name": "auto", **node}, "name", SOLVER_NAMES, "solver"),
-        "far_field": p.choice({"far_field": "periodic", **node}, "far_field", FAR_FIELDS, "solver"),
-        "symmetry": p.choice({"symmetry": "auto", **node}, "symmetry", ("auto", "off"), "solver"),
-    }
-
-
-def solve_track(
-    problem: TrackProblem,
-    frequency: NDArray,
-    positions: NDArray,
-    n_jobs: int = 1,
-    solver: TrackSolver | None = None,
-    progress: bool = False,
-    supports: NDArray | None = None,
-) -> TrackResponse:
-    """Responses of ``problem`` at ``frequency`` (Hz) and ``positions`` (m), chunked over ``n_jobs`` processes.
-
-    ``solver``: default :func:`railfw.solvers.solver_for` of the problem. ``supports``: indices of
-    the supports whose port displacements are returned (default: all), so that
-    ``port_displacement`` is (F, len(supports), p). Chunking and warnings: :func:`solve_tracks`.
-    """
-    [response] = solve_tracks([(problem, positions, solver, supports)], frequency, n_jobs, progress)
-    return response
-
-
-def solve_tracks(
-    cases: list[tuple[TrackProblem, NDArray, TrackSolver | None, NDArray | None]],
-    frequency: NDArray,
-    n_jobs: int = 1,
-    progress: bool = False,
-) -> list[TrackResponse]:
-    """:func:`solve_track` for several (problem, positions, solver, supports) cases in one frequency map.
-
-    Each chunk solves every case, so tracks of one rail share its free waves in every process.
-    Chunks follow the solvers' memory estimates (:func:`railfw.parallel.sweep.frequency_chunks`): one in a
-    serial run, :data:`CHUNKS_PER_PROCESS` per process in a parallel one, about ten per process
-    when the estimated run time exceeds :data:`PROGRESS_CHUNKS_AFTER` s (progress); runs estimated
-    below :data:`SERIAL_BELOW` s (:data:`COLD_POOL_BELOW` s before the pool's first answer in
-    this process) stay in this process, runs estimated above
-    :data:`LONG_RUN_WARNING` s log a WARNING first.
-    """
-    # with attachments a chunk returns the whole response (the attachment displacements too); the
-    # requested supports are picked out at the end
-    picks = [supports if problem.attachments is not None and problem.support == "discrete" else None
-             for problem, _, _, supports in cases]
-    resolved = tuple((solver or solver_for(problem), problem, positions, None if problem.attachments else supports)
-                     for problem, positions, solver, supports in cases)
-
-    def seconds(chunks: list[slice]) -> float:
-        return sum(_estimated_seconds(solver, problem, positions, chunks) for solver, problem, positions, _ in resolved)
-
-    jobs = effective_jobs(n_jobs)
-    per_chunk = sum(_bytes_per_frequency(problem, positions, solver) for solver, problem, positions, _ in resolved)
-    if jobs > 1 and seconds([slice(0, frequency.size)]) < (SERIAL_BELOW if pool_is_warm(jobs) else COLD_POOL_BELOW):
-        jobs = 1  # starting worker processes would cost more than it saves
-    chunks = frequency_chunks(frequency.size, per_chunk, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)
-    estimate = seconds(chunks) / jobs
-    if estimate > PROGRESS_CHUNKS_AFTER:
-        chunks = frequency_chunks(frequency.size, per_chunk, 10 * jobs)
-        estimate = seconds(chunks) / jobs
-    problem = resolved[0][1]
-    count = problem.positions.size if problem.support == "discrete" else "continuous"
-    label = f"{problem.rail.name} on {count} supports" + (f" ({len(resolved)} tracks)" if len(resolved) > 1 else "")
-    if estimate > LONG_RUN_WARNING:
-        log.warning(
-            "%s, %d frequencies in %d chunks, %s on %d process(es): estimated run time %.0f s", label,
-            frequency.size, len(chunks), type(resolved[0][0]).__name__, jobs, estimate,
-        )
-    parts = map_chunks(
-        functools.partial(solve_chunk_many, resolved), frequency, chunks, jobs, progress, description=label,
-    )
-    joined = list(parts[0]) if len(parts) == 1 else [_join([part[k] for part in parts]) for k in range(len(resolved))]
-    return [response if pick is None else replace(response, port_displacement=response.port_displacement[:, pick])
-            for response, pick in zip(joined, picks, strict=True)]
-
-
-def _join(parts: list[TrackResponse]) -> TrackResponse:
-    """One response from responses to consecutive frequency chunks."""
-    fields = ("point", "transfer", "port_displacement")
-    joined = [np.concatenate([getattr(part, f) for part in parts]) for f in fields]
-    attached = None if parts[0].attachment_displacement is None else \
-        np.concatenate([part.attachment_displacement for part in parts])
-    return TrackResponse(*joined, attachment_displacement=attached)
 
 
 def _check_output_groups(rail) -> None:
@@ -191,18 +52,6 @@ def _check_output_groups(rail) -> None:
     if len(groups) > 1:
         raise ModelDomainError(f"rail model {rail.name!r}: its outputs form the groups {', '.join(groups)}, "
                                "but a result has one 'output' axis: give them one group")
-
-
-def _positions(study: Mapping[str, Any]) -> NDArray[np.float64]:
-    raw = study.get("positions") or []
-    if isinstance(raw, str | bytes) or not isinstance(raw, list | tuple):
-        raise ConfigError("study.positions", raw, "must be a list of positions in m, e.g. [0.9, 1.8]")
-    if any(isinstance(v, bool) or not isinstance(v, int | float) for v in raw):
-        raise ConfigError("study.positions", list(raw), "must be a flat list of numbers (positions in m)")
-    values = np.asarray(raw, dtype=float)
-    if not np.all(np.isfinite(values)) or np.any(np.abs(values) > 1000):
-        raise ConfigError("study.positions", list(raw), "positions must be finite, in m, within 1000 m")
-    return values
 
 
 @dataclass(frozen=True)
@@ -224,11 +73,6 @@ class ReceptancePlan:
     wheels: Any = None
     #: the same track without its passive wheels (None: no passive wheels)
     bare: TrackProblem | None = None
-
-
-def _nearest_support(problem: TrackProblem) -> int:
-    """Index of the support nearest the excitation (0 for a continuous foundation)."""
-    return int(np.argmin(np.abs(problem.positions))) if problem.support == "discrete" else 0
 
 
 def _lost_ranges(frequency: NDArray, positions: NDArray, lost: NDArray) -> str:
@@ -295,15 +139,11 @@ class ReceptanceStudy(Study):
     description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
     config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions", "decay_spans", "tdr", "without_wheels")
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        return self.compute(self.prepare(cfg), progress)
-
     def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
-        """Validate the whole configuration and assemble the problem; computes nothing."""
-        validation.validate_keys(cfg)
+        """Check what the study reads and assemble the problem; computes nothing."""
         study = cfg["study"]
         excitation = str(study.get("excitation"))
-        solver = solver_options(cfg)
+        solver = engine.solver_options(cfg)
         problem = build_track(cfg["rail"], cfg["track"], excitation, solver["far_field"])
         wheels = vehicle_config.wheels(cfg)
         from railfw.assembly.preload import loaded_problem, preload_settings
@@ -319,16 +159,16 @@ class ReceptanceStudy(Study):
             if not p.boolean(study, "without_wheels", "study", default=True):
                 bare = None
         frequency = frequency_axis(cfg["frequency"])
-        n_jobs = validation.n_jobs(cfg)
+        n_jobs = engine.n_jobs(cfg)
         spans = p.integer(study, "decay_spans", "study")
         with_tdr = p.boolean(study, "tdr", "study", default=True)
         decay_distance = spans * problem.spacing
         tdr_x = en15461_positions(problem.spacing) if with_tdr else np.zeros(0)
-        requested = _positions(study)
+        requested = engine.requested_positions(study)
         positions = np.unique(np.round(np.concatenate([[decay_distance], tdr_x, requested]), 9))
         if solver["far_field"] == "free":
-            self._check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
-                                           "study.positions": requested})
+            engine.check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
+                                            "study.positions": requested})
         chosen = solver_for(problem, **solver)  # rejects impossible solver choices
         _check_output_groups(problem.rail)
         if isinstance(chosen, WaveScatteringSolver):
@@ -347,9 +187,9 @@ class ReceptanceStudy(Study):
 
     def compute_many(self, plans: list[ReceptancePlan], progress: bool = False) -> list[xr.Dataset]:
         """Solve several prepared plans sharing one frequency axis and ``n_jobs`` in one frequency map."""
-        cases = [(problem, plan.positions, plan.solver, np.array([_nearest_support(problem)]))
+        cases = [(problem, plan.positions, plan.solver, np.array([engine.nearest_support(problem)]))
                  for plan in plans for problem in (plan.problem, plan.bare) if problem is not None]
-        responses = iter(solve_tracks(cases, plans[0].frequency, plans[0].n_jobs, progress))
+        responses = iter(engine.solve_tracks(cases, plans[0].frequency, plans[0].n_jobs, progress))
         out = []
         for plan in plans:
             response = next(responses)
@@ -380,17 +220,18 @@ class ReceptanceStudy(Study):
     @staticmethod
     def _add_preload(ds: xr.Dataset, plan: ReceptancePlan) -> None:
         """Loads (attributes) and per-support preloads and dynamic stiffnesses of a loaded track."""
-        state, values = plan.preload, plan.problem.values
+        state, values = plan.preload, plan.problem.values.broadcast()
         n = state.pad_preload.size  # a continuous foundation: one entry, the wheel defining it (uniform)
         ds.coords["support_position"] = data_array(
             state.support_positions, ("support",), "m", "support position from the excitation point"
         )
         ds["pad_preload"] = data_array(state.pad_preload, ("support",), "N", "static pad preload (eq. 4.10)")
-        ds["ballast_preload"] = data_array(state.ballast_preload, ("support",), "N", "static ballast preload (eq. 4.10)")
-        ds["pad_stiffness"] = data_array(np.broadcast_to(values.pad_stiffness, (values.count,))[:n], ("support",),
-                                         "N/m", "dynamic pad stiffness at the preload")
-        ds["ballast_stiffness"] = data_array(np.broadcast_to(values.ballast_stiffness, (values.count,))[:n],
-                                             ("support",), "N/m", "dynamic ballast stiffness at the preload")
+        ds["ballast_preload"] = data_array(state.ballast_preload, ("support",), "N",
+                                           "static ballast preload (eq. 4.10)")
+        ds["pad_stiffness"] = data_array(values.pad_stiffness[:n], ("support",), "N/m",
+                                         "dynamic pad stiffness at the preload")
+        ds["ballast_stiffness"] = data_array(values.ballast_stiffness[:n], ("support",), "N/m",
+                                             "dynamic ballast stiffness at the preload")
         ds.attrs.update(
             preload_method=plan.preload_settings.method,
             preload_domain_length=float(plan.preload_settings.domain_length),
@@ -398,29 +239,6 @@ class ReceptanceStudy(Study):
             load_balance=float(state.load_balance),
             preload_equivalent_modulus=float(state.equivalent_modulus),
         )
-
-    @staticmethod
-    def _check_coverage(problem: TrackProblem, reaches: Mapping[str, NDArray]) -> None:
-        """Refuse too few supports for the farthest response position, naming the key that asks for it.
-
-        ``reaches``: config key -> the response positions (m) it asks for.
-        """
-        if problem.support != "discrete":
-            return
-        farthest = {key: float(np.max(np.abs(x))) for key, x in reaches.items() if np.size(x)}
-        cause = max(farthest, key=farthest.__getitem__)
-        distance = farthest[cause]
-        needed = distance + COVERAGE_MARGIN_SPANS * problem.spacing
-        if np.max(np.abs(problem.positions)) < needed:
-            minimum = int(np.ceil(2 * needed / problem.spacing)) + 1
-            why, remedy = _COVERAGE_CAUSES[cause]
-            raise ConfigError(
-                "track.num_supports",
-                int(problem.positions.size),
-                f"too few supports: {why} at {distance:.1f} m needs at least {minimum} "
-                f"(supports {COVERAGE_MARGIN_SPANS} spans beyond); raise it, {remedy} or set "
-                "solver.far_field=periodic",
-            )
 
     def _dataset(self, problem, frequency, positions, response, decay_distance, tdr_x, excitation) -> xr.Dataset:
         rail = problem.rail
@@ -482,20 +300,12 @@ class ReceptanceStudy(Study):
 
     @staticmethod
     def _sleeper_receptance(problem: TrackProblem, frequency: NDArray, response: TrackResponse) -> xr.DataArray | None:
-        """Sleeper displacement per unit force at the support nearest the excitation (eq. 2.18b), m/N;
-        None for a support law without sleepers."""
-        ports = problem.rail.support_ports()
-        values = problem.values if problem.support == "discrete" else problem.values.mean()
-        nearest = _nearest_support(problem)
-        index = nearest if values.count > 1 else 0
-        one = SupportValues(*(np.atleast_1d(np.asarray(v)[index]) for v in values.__dict__.values()))
-        ratio = problem.support_law.sleeper_transfer(2 * np.pi * frequency, one, ports)  # (F, 1, p)
-        if not np.any(ratio):
+        """:func:`railfw.studies.engine.sleeper_receptance` as a variable (None without sleepers)."""
+        sleeper = engine.sleeper_receptance(problem, frequency, response)
+        if sleeper is None:
             return None
-        sleeper = np.einsum("fp,fp->f", ratio[:, 0], response.port_displacement[:, 0])  # solved for `nearest` only
-        where = (
-            "under the excitation" if problem.support == "continuous" else f"at z = {problem.positions[nearest]:g} m"
-        )
+        where = ("under the excitation" if problem.support == "continuous"
+                 else f"at z = {problem.positions[engine.nearest_support(problem)]:g} m")
         return data_array(sleeper, ("frequency",), "m/N", f"sleeper displacement {where} per unit force (eq. 2.18b)")
 
     @staticmethod

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -28,14 +27,13 @@ from numpy.typing import NDArray
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_track
-from railfw.config import validation
 from railfw.errors import ConfigError
 from railfw.interfaces import Study, WheelModel
 from railfw.kernels.peaks import level_db
 from railfw.kernels.wheels import roughness_contact_force
 from railfw.solvers import TrackProblem, TrackSolver, WaveScatteringSolver, solver_for
+from railfw.studies import engine
 from railfw.studies.dataset import data_array
-from railfw.studies.receptance import ReceptanceStudy, _nearest_support, _positions, solve_track, solver_options
 from railfw.studies.wheels import vehicle_attrs
 
 __all__ = ["RoughnessResponseStudy", "RoughnessPlan"]
@@ -64,12 +62,8 @@ class RoughnessResponseStudy(Study):
     description: ClassVar[str] = "contact force and rail/wheel/sleeper response per unit roughness (eq. 5.7, 6.1, 8.6)"
     config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions")
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        return self.compute(self.prepare(cfg), progress)
-
     def prepare(self, cfg: Mapping[str, Any]) -> RoughnessPlan:
-        """Validate the configuration and assemble the track with its passive wheels; computes nothing."""
-        validation.validate_keys(cfg)
+        """Check what the study reads and assemble the track with its passive wheels; computes nothing."""
         excitation = str(cfg["study"].get("excitation"))
         problem = build_track(cfg["rail"], cfg["track"], excitation)
         wheels = vehicle_config.wheels(cfg)
@@ -90,22 +84,22 @@ class RoughnessResponseStudy(Study):
         load = wheels.load_of(excited) if excited.size else np.array([np.nan])
         contact_stiffness = float(wheels.contact.stiffness_at(load)[0])
         frequency = frequency_axis(cfg["frequency"])
-        positions = np.unique(np.round(_positions(cfg["study"]), 9))
-        options = solver_options(cfg)
-        if options["far_field"] == "free" and positions.size:
-            ReceptanceStudy._check_coverage(problem, {"study.positions": positions})
+        positions = np.unique(np.round(engine.requested_positions(cfg["study"]), 9))
+        options = engine.solver_options(cfg)
+        if options["far_field"] == "free":
+            engine.check_coverage(problem, {"study.positions": positions})
         chosen = solver_for(problem, **options)
         if isinstance(chosen, WaveScatteringSolver):
             chosen.outer_ports = False
         warn_outside_validity(problem.rail, frequency)
-        return RoughnessPlan(problem, frequency, positions, excitation, validation.n_jobs(cfg), chosen,
+        return RoughnessPlan(problem, frequency, positions, excitation, engine.n_jobs(cfg), chosen,
                              wheels.model, contact_stiffness, wheels, state)
 
     def compute(self, plan: RoughnessPlan, progress: bool = False) -> xr.Dataset:
         """Solve the track once (unit force at the contact) and scale every response by the contact force."""
         problem, frequency = plan.problem, plan.frequency
-        response = solve_track(problem, frequency, plan.positions, plan.n_jobs, plan.solver, progress,
-                               supports=np.array([_nearest_support(problem)]))
+        response = engine.solve_track(problem, frequency, plan.positions, plan.n_jobs, plan.solver, progress,
+                                      supports=np.array([engine.nearest_support(problem)]))
         omega = 2 * np.pi * frequency
         rail = response.point[:, 0]
         wheel = np.asarray(plan.wheel.receptance(omega), dtype=complex)
@@ -131,10 +125,10 @@ class RoughnessResponseStudy(Study):
         ds["rail_transfer_response"] = data_array(
             (response.transfer * force[:, None]).T, ("position", "frequency"), "1",
             "rail displacement along the rail per unit roughness")
-        sleeper = ReceptanceStudy._sleeper_receptance(problem, frequency, response)
+        sleeper = engine.sleeper_receptance(problem, frequency, response)
         if sleeper is not None:
             ds["sleeper_response"] = data_array(
-                sleeper.values * force, ("frequency",), "1",
+                sleeper * force, ("frequency",), "1",
                 "sleeper displacement per unit roughness (sleeper nearest the contact)")
         attached = problem.attachments
         if attached is not None and response.attachment_displacement is not None:

@@ -30,7 +30,6 @@ import functools
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -41,7 +40,6 @@ from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_track
-from railfw.config import validation
 from railfw.errors import ConfigError
 from railfw.interfaces import RadiationModel, Study, WheelModel
 from railfw.kernels.bands import MIN_BAND_POINTS, band_counts, nominal_label, third_octave_bands
@@ -56,13 +54,14 @@ from railfw.kernels.train_noise import (
 from railfw.kernels.weighting import a_weighted_total, power_level
 from railfw.kernels.wheels import roughness_contact_force
 from railfw.models.roughness.combined import Roughness, check_speed, roughness_from_config
-from railfw.parallel.sweep import effective_jobs, frequency_chunks, map_chunks
+from railfw.parallel import policy
 from railfw.parameter_tables import number_list
 from railfw.registry import build_plugin
 from railfw.solvers import solver_for
+from railfw.solvers.discrete import support_mirror
+from railfw.studies import engine
 from railfw.studies.dataset import data_array
-from railfw.studies.receptance import solver_options
-from railfw.studies.train_cases import CaseResult, TrainCase, solve_cases
+from railfw.studies.train_noise_cases import CaseResult, TrainCase, solve_cases
 
 __all__ = ["TrainNoiseStudy", "TrainNoisePlan", "COMPONENTS"]
 
@@ -70,8 +69,6 @@ log = logging.getLogger(__name__)
 
 #: components of the sound power
 COMPONENTS = ("rail_head", "rail_foot", "rail", "sleeper")
-#: estimated serial run time (s) below which the cases are solved in this process (pool start-up)
-SERIAL_BELOW = 1.0
 #: rail output names -> velocity component (double beam: head and foot; single beam: the rail head)
 _FOOT_OUTPUT = "foot_response"
 
@@ -121,16 +118,12 @@ class TrainNoiseStudy(Study):
         "speed", "roughness", "radiation", "foot_share", "bands",
     )
 
-    def run(self, cfg: Mapping[str, Any], progress: bool = False) -> xr.Dataset:
-        return self.compute(self.prepare(cfg), progress)
-
-    # ------------------------------------------------------------------ validation and cases
+    # ------------------------------------------------------------------ checks and cases
     def prepare(self, cfg: Mapping[str, Any]) -> TrainNoisePlan:
-        """Validate the configuration and assemble every wheel's track; computes nothing."""
-        validation.validate_keys(cfg)
+        """Check what the study reads and assemble every wheel's track; computes nothing."""
         study = cfg["study"]
         excitation = str(study.get("excitation"))
-        options = solver_options(cfg)
+        options = engine.solver_options(cfg)
         problem = build_track(cfg["rail"], cfg["track"], excitation, options["far_field"])
         if problem.support == "discrete" and options["far_field"] != "free":
             raise ConfigError("solver.far_field", options["far_field"],
@@ -144,7 +137,8 @@ class TrainNoiseStudy(Study):
                                   "study.wagon_length, study.wheel_load): leave it empty (vehicle=none)")
         groups = p.integer(study, "groups", "study", low=1, high=15)
         if groups % 2 == 0:
-            raise ConfigError("study.groups", groups, "an odd number of groups (the window is centred on the middle one)")
+            raise ConfigError("study.groups", groups,
+                              "an odd number of groups (the window is centred on the middle one)")
         group = number_list(study, "group", "study", minimum=1)
         wagon = p.positive(study, "wagon_length", "study", low=2.0, high=100.0, unit="m")
         if np.ptp(group) >= wagon:
@@ -203,7 +197,7 @@ class TrainNoiseStudy(Study):
         sleeper_index, sleeper_weights = window_sleepers(problem.positions, wagon)
         solve, multiplicity = mirror_cases(wheels.positions, wheels.loads if wheels.loaded else
                                            np.zeros(wheels.positions.size))
-        if problem.support == "discrete" and not self._symmetric(problem):
+        if problem.support == "discrete" and support_mirror(problem) is None:
             solve, multiplicity = np.arange(wheels.positions.size), np.ones(wheels.positions.size)
         cases = []
         chosen = None
@@ -234,7 +228,7 @@ class TrainNoiseStudy(Study):
             "cases_solved": len(cases),
         }
         return TrainNoisePlan(
-            tuple(cases), solve, multiplicity, wheels.positions, wheel_case, frequency, validation.n_jobs(cfg),
+            tuple(cases), solve, multiplicity, wheels.positions, wheel_case, frequency, engine.n_jobs(cfg),
             wheels.model, float(wheels.contact.stiffness_at(excited_load)[0]), components, roughness, speed,
             rail_radiation, sleeper_radiation, foot_share, bands, attrs,
         )
@@ -245,17 +239,6 @@ class TrainNoiseStudy(Study):
         if edges.size != 2 or not 10.0 <= edges[0] < edges[1] <= 20000.0:
             raise ConfigError("study.bands", edges.tolist(), "[first, last] nominal band centres in Hz, 10-20000")
         return third_octave_bands(float(edges[0]), float(edges[1]))
-
-    @staticmethod
-    def _symmetric(problem) -> bool:
-        from railfw.solvers.discrete import mirror_index
-
-        mirror = mirror_index(np.asarray(problem.positions, dtype=float))
-        if mirror is None:
-            return False
-        values = problem.values
-        return all(np.allclose(np.broadcast_to(v, (values.count,)), np.broadcast_to(v, (values.count,))[mirror],
-                               rtol=1e-12, atol=0) for v in values.__dict__.values())
 
     @staticmethod
     def _wheel_case(positions: NDArray, solve: NDArray) -> NDArray:
@@ -269,20 +252,17 @@ class TrainNoiseStudy(Study):
 
     # ------------------------------------------------------------------ solve
     def solve(self, plan: TrainNoisePlan, progress: bool = False) -> list[CaseResult]:
-        """Every case on the plan's frequencies, in one parallel frequency map (railfw.parallel.sweep)."""
-        frequency = plan.frequency
-        jobs = effective_jobs(plan.n_jobs)
-        cost = sum(c.solver.estimated_seconds(c.problem, c.rail_points, frequency.size) for c in plan.cases)
-        if cost < SERIAL_BELOW:
-            jobs = 1
+        """Every case on the plan's frequencies, in one frequency map (:mod:`railfw.parallel.policy`)."""
+
+        def seconds(chunks: list[slice]) -> float:
+            return sum(c.solver.estimated_seconds(c.problem, c.rail_points, chunk.stop - chunk.start)
+                       for c in plan.cases for chunk in chunks)
+
         per_frequency = sum(c.solver.bytes_per_frequency(c.problem, c.rail_points.size, c.rail_points)
                             for c in plan.cases)
-        chunks = frequency_chunks(frequency.size, per_frequency, (10 if cost > 10 * jobs else 1) * jobs)
-        label = f"train: {len(plan.cases)} wheel cases"
-        parts = map_chunks(functools.partial(solve_cases, plan.cases), frequency, chunks, jobs, progress,
-                           description=label)
-        return [CaseResult(*(np.concatenate([getattr(part[k], f) for part in parts])
-                             for f in ("point", "rail", "sleeper"))) for k in range(len(plan.cases))]
+        parts = policy.map_planned(functools.partial(solve_cases, plan.cases), plan.frequency, seconds, per_frequency,
+                                   plan.n_jobs, progress, description=f"train: {len(plan.cases)} wheel cases")
+        return [engine.join_chunks([part[k] for part in parts]) for k in range(len(plan.cases))]
 
     def compute(self, plan: TrainNoisePlan, progress: bool = False) -> xr.Dataset:
         """Solve every wheel's case and build the Dataset."""

@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 from joblib import Parallel, delayed
 
+import railfw.parallel.policy as policy
 import railfw.parallel.sweep as sweep
-from railfw.parallel.sweep import MEMORY_BUDGET, effective_jobs, frequency_chunks, map_chunks
+from railfw.parallel.policy import MEMORY_BUDGET, frequency_chunks
+from railfw.parallel.sweep import effective_jobs, map_chunks
 
 
 def _square(values):
@@ -145,15 +147,13 @@ def test_progress_is_logged_without_a_terminal(monkeypatch, caplog):
 
 @pytest.mark.parametrize("far_field", ["free", "periodic"])
 def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field, monkeypatch):
-    import railfw.studies.receptance as receptance
-
-    monkeypatch.setattr(receptance, "COLD_POOL_BELOW", 0.0)
-    monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)  # really use two workers on this small track
+    monkeypatch.setattr(policy, "COLD_POOL_BELOW", 0.0)
+    monkeypatch.setattr(policy, "SERIAL_BELOW", 0.0)  # really use two workers on this small track
     from railfw.interfaces import SupportValues
     from railfw.models.rails.timoshenko import TimoshenkoRail
     from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
     from railfw.solvers import TrackProblem, WaveScatteringSolver
-    from railfw.studies.receptance import solve_track
+    from railfw.studies.engine import solve_track
 
     rail = TimoshenkoRail({"E": 2.1e11, "G": 0.77e11, "density": 8000.0, "area": 7.69e-3,
                            "second_moment": 30.55e-6, "shear_coefficient": 0.4, "loss_factor": 0.01})
@@ -170,11 +170,11 @@ def test_solve_track_is_bitwise_identical_for_one_and_two_jobs(far_field, monkey
 
 
 def test_solve_track_warns_about_long_runs_and_chunks_them_for_progress(monkeypatch, caplog):
-    import railfw.studies.receptance as receptance
     from railfw.interfaces import SupportValues
     from railfw.models.rails.timoshenko import TimoshenkoRail
     from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
     from railfw.solvers import TrackProblem, WaveScatteringSolver
+    from railfw.studies.engine import solve_track
 
     rail = TimoshenkoRail({"E": 2.1e11, "G": 0.77e11, "density": 8000.0, "area": 7.69e-3,
                            "second_moment": 30.55e-6, "shear_coefficient": 0.4, "loss_factor": 0.01})
@@ -183,15 +183,15 @@ def test_solve_track_warns_about_long_runs_and_chunks_them_for_progress(monkeypa
     problem = TrackProblem(rail, PadSleeperBallast(), values, (np.arange(10) - 4.5) * 0.6, "discrete", 0.6)
     solver = WaveScatteringSolver()
     seen = []
-    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, *a, **k: seen.append(chunks) or
+    monkeypatch.setattr(sweep, "map_chunks", lambda func, values, chunks, *a, **k: seen.append(chunks) or
                         [func(values[c]) for c in chunks])
     frequency = np.linspace(50.0, 500.0, 40)
-    receptance.solve_track(problem, frequency, np.zeros(1), solver=solver)
+    solve_track(problem, frequency, np.zeros(1), solver=solver)
     assert len(seen[-1]) == 1  # short serial run: one chunk
-    monkeypatch.setattr(receptance, "LONG_RUN_WARNING", 0.0)
-    monkeypatch.setattr(receptance, "PROGRESS_CHUNKS_AFTER", 0.0)
-    with caplog.at_level(logging.WARNING, logger="railfw.studies.receptance"):
-        receptance.solve_track(problem, frequency, np.zeros(1), solver=solver)
+    monkeypatch.setattr(policy, "LONG_RUN_WARNING", 0.0)
+    monkeypatch.setattr(policy, "PROGRESS_CHUNKS_AFTER", 0.0)
+    with caplog.at_level(logging.WARNING, logger="railfw.parallel.policy"):
+        solve_track(problem, frequency, np.zeros(1), solver=solver)
     assert len(seen[-1]) == 10
     assert any("estimated run time" in r.getMessage() for r in caplog.records)
 
@@ -200,11 +200,10 @@ def test_short_runs_stay_in_this_process(monkeypatch):
     """A run estimated below SERIAL_BELOW seconds never starts worker processes."""
     from conftest import make_problem
 
-    import railfw.studies.receptance as receptance
-    from railfw.studies.receptance import solve_track
+    from railfw.studies.engine import solve_track
 
     calls = []
-    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
+    monkeypatch.setattr(sweep, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
                         [func(values[c]) for c in chunks])
     solve_track(make_problem(count=40), np.linspace(50.0, 500.0, 20), np.array([0.0, 1.2]), n_jobs=2)
     assert calls == [1]
@@ -215,15 +214,14 @@ def test_a_cold_pool_is_started_only_for_runs_that_win_it_back(warm, monkeypatch
     """Between SERIAL_BELOW and COLD_POOL_BELOW estimated seconds: parallel only on a warm pool."""
     from conftest import make_problem
 
-    import railfw.studies.receptance as receptance
-    from railfw.studies.receptance import solve_track
+    from railfw.studies.engine import solve_track
 
     calls = []
-    monkeypatch.setattr(receptance, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
+    monkeypatch.setattr(sweep, "map_chunks", lambda func, values, chunks, jobs, *a, **k: calls.append(jobs) or
                         [func(values[c]) for c in chunks])
-    monkeypatch.setattr(receptance, "pool_is_warm", lambda jobs: warm)
-    monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)
-    monkeypatch.setattr(receptance, "COLD_POOL_BELOW", 1e9)
+    monkeypatch.setattr(sweep, "pool_is_warm", lambda jobs: warm)
+    monkeypatch.setattr(policy, "SERIAL_BELOW", 0.0)
+    monkeypatch.setattr(policy, "COLD_POOL_BELOW", 1e9)
     solve_track(make_problem(count=40), np.linspace(50.0, 500.0, 20), np.array([0.0, 1.2]), n_jobs=2)
     assert calls == [2 if warm else 1]
 

@@ -139,3 +139,43 @@ def test_roundoff_flag_matches_the_wave_solver():
     assert lost.any() and not lost.all()
     assert np.max(error[~lost]) <= 0.1
     assert np.all(lost[error > 0.1])
+
+
+def test_observe_is_the_superposition_of_every_point_force():
+    """observe (one batched product per output) equals the sum over the points written out."""
+    from railfw.solvers.discrete import PointSet, observe
+
+    problem = make_problem(count=12)
+    rail, omega = problem.rail, OMEGA[:7]
+    green = rail.green_function(omega)
+    outputs, force = problem.output_matrix(), rail.excitation()[:, None]
+    vectors = problem.port_matrix()
+    rng = np.random.default_rng(5)
+    shape = (omega.size, 12, vectors.shape[1])
+    taken = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    sets = [PointSet(np.asarray(problem.positions, float), vectors, np.zeros((omega.size, 12, 1, 1)))]
+    at = np.array([0.0, 0.45, 2.1])
+    expected = green(at, outputs, force)[..., 0]
+    for n, z in enumerate(problem.positions):
+        expected = expected - np.einsum("fxop,fp->fxo", green(at - z, outputs, vectors), taken[:, n])
+    np.testing.assert_allclose(observe(green, at, outputs, force, sets, [taken]), expected, rtol=1e-13, atol=0)
+    assert observe(green, np.zeros(0), outputs, force, sets, [taken]).shape == (omega.size, 0, outputs.shape[1])
+
+
+def test_values_equal_to_the_support_tolerance_fold():
+    """Mirror symmetry reads SupportValues.is_mirror_symmetric: equal to SUPPORT_VALUE_RTOL counts as equal."""
+    from dataclasses import replace
+
+    from railfw.interfaces import SUPPORT_VALUE_RTOL
+    from railfw.solvers.discrete import support_mirror
+
+    problem = make_problem(count=20)
+    assert support_mirror(problem) is not None
+    for relative, folds in ((0.1 * SUPPORT_VALUE_RTOL, True), (1e3 * SUPPORT_VALUE_RTOL, False)):
+        pad = problem.values.pad_stiffness.copy()
+        pad[0] *= 1 + relative
+        bent = replace(problem, values=problem.values.replace(pad_stiffness=pad))
+        assert (support_mirror(bent) is not None) == folds
+        assert DiscreteGreenSolver()._foldable_layout(bent) == folds
+    shifted = replace(problem, positions=problem.positions + 0.1)
+    assert support_mirror(shifted) is None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from pathlib import Path
 
@@ -9,6 +10,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+import railfw
 from railfw.api import compose
 from railfw.errors import ConfigError
 from railfw.results.netcdf import validate_dataset
@@ -78,12 +80,13 @@ def test_summary_prefixes_several_cases_and_plot(tmp_path):
 ])
 def test_bad_input_is_refused_before_computing(overrides, key):
     with pytest.raises(ConfigError) as err:
-        PreloadStudy().prepare(_plain(*overrides))
+        railfw.prepare(_plain(*overrides))  # validated once, then the study's own checks
     assert err.value.key == key
 
 
 # --- thesis presets: Tables 4.3-4.6 ---------------------------------------------------------------------
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "kernels"))  # also when run without tests/kernels
 from test_preload_kernels import TABLES  # noqa: E402  (the thesis table data, with the Table 4.3 correction)
 
 PRESET_LOADS = {"tab4_3": 75e3, "tab4_4": 125e3, "tab4_5": 75e3, "tab4_6": 125e3}

@@ -18,10 +18,10 @@ import pytest
 import railfw
 from railfw.api import resolved_config
 from railfw.errors import ConfigError
+from railfw.parallel import policy
 from railfw.registry import load
 from railfw.results.netcdf import validate_dataset
 from railfw.solvers import DiscreteGreenSolver, WaveScatteringSolver
-from railfw.studies import random_track as study_module
 from railfw.studies.random_track import RandomTrackStudy
 
 BASE = ["study=random_track", "n_jobs=1", "progress=false", "track.num_supports=40", "frequency.num=30"]
@@ -80,7 +80,8 @@ def test_zero_width_intervals_are_the_deterministic_track(far_field):
 
 
 def test_samples_are_the_same_for_any_count_and_n_jobs(monkeypatch):
-    monkeypatch.setattr(study_module, "SERIAL_BELOW", 0.0)  # really use two processes
+    monkeypatch.setattr(policy, "SERIAL_BELOW", 0.0)  # really use two processes
+    monkeypatch.setattr(policy, "COLD_POOL_BELOW", 0.0)
     few = railfw.run_study(railfw.compose([*BASE, *RANDOM, "study.samples=3", "seed=4"]))
     many = railfw.run_study(railfw.compose([*BASE, *RANDOM, "study.samples=7", "seed=4", "n_jobs=2"]))
     other = railfw.run_study(railfw.compose([*BASE, *RANDOM, "study.samples=3", "seed=5"]))
@@ -100,7 +101,7 @@ def test_dense_and_wave_solvers_agree_on_random_layouts(rail, track):
     job = plan.job
     omega = 2 * np.pi * np.array([120.0, 480.0, 1050.0, 2500.0])
     for k in range(2):
-        problem = job.problem(*job.layout(k))
+        problem = job.track.problem(*job.track.layout(k))
         assert np.ptp(np.diff(problem.positions)) > 0.05
         wave = WaveScatteringSolver("free").solve(omega, problem, job.positions)
         dense = DiscreteGreenSolver().solve(omega, problem, job.positions)

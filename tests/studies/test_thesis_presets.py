@@ -256,7 +256,7 @@ def test_comparison_validates_before_computing(override, key, monkeypatch):
     def forbidden(*args, **kwargs):
         raise AssertionError("computation started before validation")
 
-    monkeypatch.setattr("railfw.studies.receptance.solve_track", forbidden)
+    monkeypatch.setattr("railfw.parallel.sweep.map_chunks", forbidden)
     with pytest.raises(ConfigError) as info:
         railfw.run_study(railfw.compose(["n_jobs=1", "+experiment=thesis/fig2_12", override]))
     assert info.value.key == key

@@ -13,8 +13,8 @@ from railfw.errors import ConfigError
 from railfw.kernels.train_noise import band_mean, mirror_cases, train_positions, window_points, window_sleepers
 from railfw.results.plots import plot_result
 from railfw.studies.roughness import RoughnessResponseStudy
-from railfw.studies.train_cases import solve_case
 from railfw.studies.train_noise import TrainNoiseStudy
+from railfw.studies.train_noise_cases import solve_case
 
 CONF = str(__import__("pathlib").Path(__file__).resolve().parents[2] / "conf")
 #: the chapter 8 track on a short layout and a coarse grid (bands 200-1000 Hz)

@@ -1,4 +1,4 @@
-"""One wheel's case of the train_noise study, and a frequency-chunk worker's unit of work (thesis eq. 8.4-8.6).
+"""The train_noise study's solve: one wheel's case, and a frequency-chunk worker's unit of work (thesis eq. 8.4-8.6).
 
 Case j is the track with the excitation at wheel j (positions shifted so that z_j = 0) and the
 other wheels on the rail. The solver gives the port displacements of every support and wheel
@@ -18,12 +18,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from railfw.interfaces import SupportValues
 from railfw.solvers.base import TrackProblem, TrackSolver
 from railfw.solvers.continuous import foundation_stiffness
-from railfw.solvers.discrete import PointSet, _green_at, attachment_set
+from railfw.solvers.discrete import PointSet, attachment_set, observe
+from railfw.studies.engine import join_chunks, sleeper_displacement
 
-__all__ = ["TrainCase", "CaseResult", "solve_case", "solve_cases", "observe"]
+__all__ = ["TrainCase", "CaseResult", "solve_case", "solve_cases"]
 
 #: frequencies per block of the observation sums (bounds the (F, P, N, o, p) Green's function array)
 OBSERVE_BLOCK = 32
@@ -55,45 +55,11 @@ class CaseResult:
     sleeper: NDArray
 
 
-def observe(green, at: NDArray, outputs: NDArray, force: NDArray, sets: list[PointSet],
-            taken: list[NDArray]) -> NDArray:
-    """Outputs (F, P, o) at ``at``: C^T g(x) f - sum_t C^T g(x - z_t) V_t (Z_t y_t) (eq. 2.42, 8.4).
-
-    As :func:`railfw.solvers.discrete.observe`, with the sum over the points as one batched
-    matrix product per output (BLAS) instead of a five-index contraction.
-    """
-    result = _green_at(green, at, outputs, force)[..., 0]  # (F, P, o)
-    num_f, num_p, num_o = result.shape
-    for s, forces in zip(sets, taken, strict=True):
-        flat = forces.reshape(num_f, -1, 1)  # (F, N p, 1)
-        g = _green_at(green, at[:, None] - s.positions[None, :], outputs, s.vectors)  # (F, P, N, o, p)
-        for k in range(num_o):
-            block = np.ascontiguousarray(g[:, :, :, k, :]).reshape(num_f, num_p, -1)
-            result[..., k] -= np.matmul(block, flat)[..., 0]
-    return result
-
-
-def _sleeper_displacement(case: TrainCase, omega: NDArray, ports_at: NDArray) -> NDArray:
-    """Sleeper displacement (F, S) from the rail's port displacements there (F, S, p), eq. 2.18b / 2.19."""
-    problem = case.problem
-    values = problem.values
-    if problem.support == "discrete":
-        values = SupportValues(*(np.broadcast_to(np.asarray(v), (values.count,))[case.sleepers]
-                                 for v in values.__dict__.values()))
-    else:
-        values = values.mean()
-    ratio = problem.support_law.sleeper_transfer(omega, values, problem.rail.support_ports())  # (F, S or 1, p)
-    return np.einsum("fsp,fsp->fs", np.broadcast_to(ratio, ports_at.shape), ports_at)
-
-
 def solve_case(case: TrainCase, frequency: NDArray) -> CaseResult:
     """Solve wheel j's track at ``frequency`` (Hz) and sum its squared rail and sleeper displacements."""
     frequency = np.asarray(frequency, dtype=float)
-    if frequency.size > OBSERVE_BLOCK:
-        parts = [_solve_block(case, frequency[i : i + OBSERVE_BLOCK])
-                 for i in range(0, frequency.size, OBSERVE_BLOCK)]
-        return CaseResult(*(np.concatenate([getattr(r, f) for r in parts]) for f in ("point", "rail", "sleeper")))
-    return _solve_block(case, frequency)
+    return join_chunks([_solve_block(case, frequency[i : i + OBSERVE_BLOCK])
+                        for i in range(0, frequency.size, OBSERVE_BLOCK)])
 
 
 def _solve_block(case: TrainCase, frequency: NDArray) -> CaseResult:
@@ -122,7 +88,7 @@ def _solve_block(case: TrainCase, frequency: NDArray) -> CaseResult:
         ports_at = response.port_displacement[:, case.sleepers]
     else:
         ports_at = observe(green, np.asarray(case.sleepers, dtype=float), ports, force, sets, taken)
-    sleeper = _sleeper_displacement(case, omega, ports_at)
+    sleeper = sleeper_displacement(problem, omega, case.sleepers, ports_at)
     sleeper_sum = (np.abs(sleeper) ** 2) @ case.sleeper_weights
     return CaseResult(response.point[:, 0], rail_sum, sleeper_sum)
 

@@ -1,0 +1,79 @@
+"""The random_track study's solve: a sample's responses, and a sample worker's unit of work (thesis ch. 5).
+
+Sample k's track is :meth:`railfw.assembly.random_layout.RandomTrack.layout`; it is solved at all
+frequencies in the process it lands in (chunks within the solver's memory budget,
+:func:`railfw.studies.engine.solve_in_process`), and only its point receptance, decay-point transfer
+receptance and eq. 5.8 sums travel back.
+
+Kept free of xarray and the study so a worker process imports little (like :mod:`railfw.solvers.chunks`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railfw.assembly.random_layout import RandomTrack
+from railfw.interfaces import SupportValues
+from railfw.kernels.vibration import rail_vibration_sum, sleeper_vibration_sum
+from railfw.solvers.base import TrackSolver
+from railfw.studies.engine import sleeper_displacement, solve_in_process
+
+__all__ = ["SampleJob", "SampleResult", "solve_layout", "solve_samples", "UNIFORM"]
+
+#: sample index that stands for the uniform (mean) track in :func:`solve_samples`
+UNIFORM = -1
+
+
+@dataclass(frozen=True)
+class SampleJob:
+    """Everything a worker needs to build and solve samples (picklable).
+
+    ``positions``: response points (m) solved besides the point receptance, ``decay_index`` the
+    one of the decay rate; ``vibration``: (first index of the eq. 5.8 points in ``positions``,
+    their dz in m, the number of sleepers nearest the force) or None.
+    """
+
+    track: RandomTrack
+    solver: TrackSolver
+    frequency: NDArray
+    positions: NDArray
+    decay_index: int
+    vibration: tuple[int, float, int] | None = None
+
+
+@dataclass(frozen=True)
+class SampleResult:
+    """One sample's outputs per unit force: point receptance (with the passive wheels), decay-point transfer, sums."""
+
+    positions: NDArray
+    values: SupportValues
+    point: NDArray
+    decay_transfer: NDArray
+    rail_vibration: NDArray | None
+    sleeper_vibration: NDArray | None
+
+
+def solve_layout(job: SampleJob, positions: NDArray, values: SupportValues) -> SampleResult:
+    """Solve one layout at all of the job's frequencies and sum its vibration (eq. 5.8) if asked for."""
+    problem = job.track.problem(positions, values)
+    response = solve_in_process(job.solver, problem, job.frequency, job.positions)
+    rail = sleeper = None
+    if job.vibration is not None:
+        omega = 2 * np.pi * job.frequency
+        first, dz, sleepers = job.vibration
+        rail = rail_vibration_sum(omega, response.transfer[:, first:], dz)
+        order = np.argsort(np.abs(problem.positions), kind="stable")[:sleepers]
+        displacement = sleeper_displacement(problem, omega, order, response.port_displacement[:, order])
+        sleeper = sleeper_vibration_sum(omega, displacement)
+    return SampleResult(positions, values, response.point[:, 0], response.transfer[:, job.decay_index], rail, sleeper)
+
+
+def solve_samples(job: SampleJob, samples: NDArray) -> list[SampleResult]:
+    """The unit of work of a sample worker: build and solve samples ``samples`` (indices; UNIFORM: the
+    uniform track, solved in a worker beside the samples rather than after them)."""
+    track = job.track
+    return [solve_layout(job, *(track.uniform_layout() if int(k) == UNIFORM else track.layout(int(k))))
+            for k in np.asarray(samples)]
