@@ -2,22 +2,21 @@
 
 from __future__ import annotations
 
-import json
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from railfw import registry
+from railfw.config.location import config_dir, register_search_path
 from railfw.config.overrides import screen_overrides
+from railfw.config.resolve import resolved_config
 from railfw.errors import ConfigError
 from railfw.parallel import allocator
 
 __all__ = ["CONFIG_DIR", "PreparedStudy", "compose", "prepare", "run_study", "resolved_config"]
 
-#: the project's configuration tree (``conf/`` beside the package)
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "conf"
+#: the project's configuration tree: the wheel's ``railfw/conf/``, else ``conf/`` beside the package
+CONFIG_DIR = config_dir()
 
 
 def compose(overrides: Sequence[str] | None = None) -> Any:
@@ -25,45 +24,9 @@ def compose(overrides: Sequence[str] | None = None) -> Any:
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     screen_overrides(list(overrides or []))
+    register_search_path()  # the installed plugins' config folders after CONFIG_DIR (railfw.config.location)
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3", job_name="railfw"):
         return hydra_compose(config_name="config", overrides=list(overrides or []))
-
-
-def resolved_config(cfg: Any) -> dict[str, Any]:
-    """Plain, resolved dict of a config (DictConfig or mapping), without the ``hydra`` node.
-
-    Interpolation errors (an unset ``${oc.env:...}``, a recursive reference) and missing values
-    (``???``) raise :class:`ConfigError` naming the key.
-    """
-    if isinstance(cfg, Mapping) and not hasattr(cfg, "_metadata"):
-        plain = json.loads(json.dumps(dict(cfg), default=str))
-    else:
-        from omegaconf import OmegaConf
-        from omegaconf.errors import OmegaConfBaseException
-
-        try:
-            plain = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
-        except OmegaConfBaseException as exc:
-            key = str(getattr(exc, "full_key", None) or "config")
-            reason = str(getattr(exc, "msg", None) or exc).strip().splitlines()[0]
-            reason = re.sub(r"^\w+ raised while resolving interpolation: ", "", reason)
-            raise ConfigError(key, _raw_value(cfg, key), f"cannot be resolved: {reason}") from None
-    if not isinstance(plain, dict):
-        raise ConfigError("config", plain, "must be a mapping of config nodes")
-    plain.pop("hydra", None)
-    return plain
-
-
-def _raw_value(cfg: Any, key: str) -> Any:
-    """The unresolved text of ``key`` (e.g. ``${oc.env:NOPE}``), or None."""
-    from omegaconf import OmegaConf
-
-    try:
-        parent, _, leaf = key.rpartition(".")
-        container = OmegaConf.select(cfg, parent) if parent else cfg
-        return OmegaConf.to_container(container, resolve=False).get(leaf)
-    except Exception:  # best effort: the key alone is enough to fix it
-        return None
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,6 @@ parameters (validated, nothing computed in the constructor) and exposes pure arr
 from __future__ import annotations
 
 import dataclasses
-
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass

@@ -36,10 +36,10 @@ def test_point_receptance_equals_transfer_at_zero(default_result):
 
 
 def test_results_identical_for_one_and_two_jobs(default_result, monkeypatch):
-    import railfw.studies.receptance as receptance
+    import railfw.parallel.policy as policy
 
-    monkeypatch.setattr(receptance, "COLD_POOL_BELOW", 0.0)
-    monkeypatch.setattr(receptance, "SERIAL_BELOW", 0.0)  # two workers even on this small grid
+    monkeypatch.setattr(policy, "COLD_POOL_BELOW", 0.0)
+    monkeypatch.setattr(policy, "SERIAL_BELOW", 0.0)  # two workers even on this small grid
     two = railfw.run_study(railfw.compose(["n_jobs=2", *SMALL]))
     for name in ("receptance", "transfer_receptance", "decay_rate", "tdr"):
         np.testing.assert_array_equal(two[name].values, default_result[name].values)

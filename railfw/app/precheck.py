@@ -104,12 +104,14 @@ def _options_hint(group: str, choice: str, text: str) -> str:
     Hydra lists a flat group's options in its message ``text``; a nested choice
     (``experiment=thesis/…``) gets none from it, so they are read from ``conf/``. Last names are
     compared (``fig2_12`` → ``thesis/fig2_12``), those in the choice's own folder first."""
-    from railfw.api import CONFIG_DIR
+    from pathlib import Path
+
+    from railfw.config.location import config_dirs
 
     available = re.findall(r"^\t(\S+)$", text, flags=re.M)
-    folder = CONFIG_DIR / group
-    if not available and group and folder.is_dir() and ".." not in group:
-        available = sorted(p.relative_to(folder).with_suffix("").as_posix() for p in folder.rglob("*.yaml"))
+    if not available and group and ".." not in group and not Path(group).is_absolute():
+        folders = [folder / group for folder in config_dirs() if (folder / group).is_dir()]  # conf/, plugins'
+        available = sorted({p.relative_to(f).with_suffix("").as_posix() for f in folders for p in f.rglob("*.yaml")})
     if not available:
         return ""
     guess = closest_key(choice, available, separator="/")
@@ -128,8 +130,9 @@ def _refusal_if_added(key: str, value: str, overrides: Sequence[str]) -> ConfigE
     ``+key=value`` (it is read by no builder of its node), or None if that would pass."""
     import logging
 
-    from railfw.api import compose, resolved_config
+    from railfw.api import compose
     from railfw.config import validation
+    from railfw.config.resolve import resolved_config
 
     added = [o for o in overrides if o.split("=", 1)[0] != key] + [f"+{key}={value}"]
     previous = logging.root.manager.disable

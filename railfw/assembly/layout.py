@@ -167,14 +167,15 @@ def read_layout_file(path: str | Path, key: str = "track.layout_file") -> tuple[
 
 
 def is_regular(positions: NDArray, values: SupportValues) -> bool:
-    """True for uniformly spaced supports (to :data:`REGULAR_TOLERANCE`) with identical values."""
+    """True for uniformly spaced supports (to :data:`REGULAR_TOLERANCE`) with equal values
+    (:meth:`~railfw.interfaces.SupportValues.is_uniform`)."""
     z = np.asarray(positions, dtype=float)
     if z.size < 2:
         return True
     d = (z[-1] - z[0]) / (z.size - 1)
     if np.max(np.abs(np.diff(z) - d)) > REGULAR_TOLERANCE * d:
         return False
-    return all(np.all(np.asarray(v) == np.asarray(v).flat[0]) for v in values.__dict__.values())
+    return values.is_uniform(rtol=0.0)  # exact: equal values only
 
 
 def with_mean_far_field(
@@ -187,9 +188,4 @@ def with_mean_far_field(
     """
     z = np.asarray(positions, dtype=float)
     padded = np.concatenate([[z[0] - spacing], z, [z[-1] + spacing]])
-    fields = {
-        name: np.concatenate([np.asarray(m, dtype=float).reshape(1), np.broadcast_to(v, z.shape),
-                              np.asarray(m, dtype=float).reshape(1)])
-        for (name, v), m in zip(values.__dict__.items(), mean.__dict__.values(), strict=True)
-    }
-    return padded, SupportValues(**fields)
+    return padded, mean.concatenate(values.broadcast(z.size), mean)

@@ -57,7 +57,7 @@ __all__ = ["PRELOAD_KEYS", "METHODS", "FOUNDATIONS", "PreloadSettings", "preload
 
 log = logging.getLogger(__name__)
 
-#: ``track.preload.*`` keys (declared as track keys in :data:`railfw.assembly.track.TRACK_KEYS`)
+#: ``track.preload.*`` keys, the one list (part of :data:`railfw.assembly.track.TRACK_KEYS`)
 PRELOAD_KEYS: tuple[str, ...] = (
     "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw import registry
 from railfw.assembly import layout as layouts
+from railfw.assembly.preload import PRELOAD_KEYS
 from railfw.errors import ConfigError
 from railfw.interfaces import RailModel, SupportLaw, SupportValues
 from railfw.solvers.base import TrackProblem
@@ -42,12 +43,8 @@ RANDOM_KEYS: tuple[str, ...] = (
 #: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
 TRACK_KEYS: tuple[str, ...] = (
     "support", "law", "spacing", "num_supports",
-    # read by railfw.assembly.preload (PRELOAD_KEYS) for loaded tracks and the preload study
-    "preload.method", "preload.domain_length", "preload.ballast", "preload.pad_dynamic_ratio",
-    "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
-    "preload.foundation",
-    "preload.ballast_static_coefficient", "preload.ballast_dynamic_coefficient",
-    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight",
+    # read by railfw.assembly.preload for loaded tracks and the preload study
+    *PRELOAD_KEYS,
     # irregular layouts (railfw.assembly.layout)
     "layout", "positions", "layout_file",
     # random track: read by the random_track study (railfw.assembly.random_layout)
@@ -145,7 +142,7 @@ def _layout(track_node: Mapping[str, Any], kind: str, spacing: float, count: int
         positions, columns = layouts.read_layout_file(path)
     values = build_support_values(track_node, positions.size)
     if columns:
-        values = SupportValues(**{**values.__dict__, **columns})
+        values = values.replace(**columns)
     mean_spacing = float(positions[-1] - positions[0]) / (positions.size - 1)
     if far_field == "periodic" and not layouts.is_regular(positions, values):
         positions, values = layouts.with_mean_far_field(positions, values, mean_spacing, values.mean())

@@ -1,3 +1,3 @@
-"""Configuration checks: whole-config validation, override screening (the trust boundary of the command
-line) and the command line's precheck.
+"""Configuration: where the config tree is, override screening (the trust boundary of the command
+line), resolution into a plain dict, and whole-config validation.
 """

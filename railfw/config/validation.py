@@ -1,14 +1,16 @@
 """Whole-configuration checks run before any computation: known keys only, run settings, switches.
 
-:func:`validate` is what :func:`railfw.run_study` (and so the CLI) calls on the plain, resolved
-config. Every key must be read by something: the fixed top-level keys and the fixed ``solver``,
-``tracking``, ``paths`` and ``vehicle`` (:func:`railfw.assembly.vehicle.vehicle_keys`: :data:`~railfw.assembly.vehicle.VEHICLE_KEYS`
-and the chosen wheel model's ``wheel.*`` keys) keys below;
-``rail.*`` by the rail model (``parameter_names``);
+:func:`validate` is what :func:`railfw.prepare` (and so :func:`railfw.run_study` and the CLI) calls,
+once, on the plain, resolved config. Every key must be read by something: the fixed top-level keys;
+the fixed ``solver``, ``tracking`` and ``paths`` keys below; ``vehicle.*``
+(:func:`railfw.assembly.vehicle.vehicle_keys`: :data:`~railfw.assembly.vehicle.VEHICLE_KEYS` and
+the chosen wheel model's ``wheel.*`` keys); ``rail.*`` by the rail model (``parameter_names``);
 ``track.*`` by the track builder (:data:`railfw.assembly.track.TRACK_KEYS`) and the support law
 (``parameter_names``); ``study.*`` by the study (``config_keys``); ``frequency.*``
-(:data:`railfw.assembly.frequency.FREQUENCY_KEYS`). A plugin that declares nothing (None) is not checked
-below its node (a debug line says so). An unknown key is refused with the closest valid one.
+(:data:`railfw.assembly.frequency.FREQUENCY_KEYS`). A plugin that declares nothing (None) is not
+checked below its node (a debug line says so). An unknown key is refused with the closest valid one.
+The study's capability hooks (:meth:`~railfw.interfaces.Study.check_rail_model`,
+:attr:`~railfw.interfaces.Study.reads_random_track`) are applied here too.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from railfw.assembly.frequency import FREQUENCY_KEYS
 from railfw.assembly.track import TRACK_KEYS, check_not_random
 from railfw.assembly.vehicle import vehicle_keys
 from railfw.errors import ConfigError
+from railfw.interfaces import RailModel, Study, SupportLaw
 from railfw.suggest import closest_key
 
 __all__ = [
@@ -37,7 +40,7 @@ TOP_LEVEL_KEYS: tuple[str, ...] = (
     "rail", "track", "study", "frequency", "vehicle", "n_jobs", "seed", "progress", "solver", "paths", "tracking",
     "hydra",
 )
-#: nodes every study needs
+#: nodes every study needs (the command line refuses a configuration without one before preparing it)
 REQUIRED_NODES: tuple[str, ...] = ("rail", "track", "study", "frequency")
 #: ``solver.*`` keys (the one list; a new solver option is added here)
 SOLVER_KEYS: tuple[str, ...] = ("name", "far_field", "symmetry")
@@ -108,10 +111,18 @@ def _declared(obj: Any, attribute: str, where: str) -> tuple[str, ...] | None:
     return tuple(keys)
 
 
+#: the contract every plugin of a group implements
+_CONTRACTS = {"studies": Study, "rails": RailModel, "supports": SupportLaw}
+
+
 def _plugin(kind: str, name: Any, key: str) -> Any:
     if not isinstance(name, str) or not name:
         raise ConfigError(key, name, f"select one of {', '.join(registry.available(kind)) or 'none installed'}")
-    return registry.load(kind, name, config_key=key)
+    cls = registry.load(kind, name, config_key=key)
+    contract = _CONTRACTS[kind]
+    if not (isinstance(cls, type) and issubclass(cls, contract)):
+        raise ConfigError(key, name, f"the registered plugin is not a railfw.interfaces.{contract.__name__}")
+    return cls
 
 
 def validate_keys(plain: Mapping[str, Any]) -> None:
@@ -123,14 +134,13 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
     for key, value in plain.items():
         if key not in TOP_LEVEL_KEYS:
             raise _unknown(str(key), value, TOP_LEVEL_KEYS, TOP_LEVEL_KEYS, "part of railfw")
-    rail, track, study, frequency = (_node(plain, name) for name in REQUIRED_NODES)
+    required = {name: _node(plain, name) for name in REQUIRED_NODES}
+    rail, track, study = required["rail"], required["track"], required["study"]
 
     study_cls = _plugin("studies", study.get("name"), "study.name")
     rail_cls = _plugin("rails", rail.get("model"), "rail.model")
     law_cls = _plugin("supports", track.get("law", "pad_sleeper_ballast"), "track.law")
-    check_rail = getattr(study_cls, "check_rail_model", None)
-    if check_rail is not None:  # e.g. the dispersion study needs waveguide matrices
-        check_rail(rail_cls)
+    study_cls.check_rail_model(rail_cls)  # e.g. the dispersion study needs waveguide matrices
 
     nodes: dict[str, tuple[tuple[str, ...] | None, str]] = {
         "solver": (SOLVER_KEYS, "solver"),
@@ -141,7 +151,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
     }
     rail_keys = _declared(rail_cls, "parameter_names", f"rail model {rail_cls.name!r}")
-    ignored = tuple(getattr(rail_cls, "ignored_parameter_names", ()))  # read and deliberately unused
+    ignored = tuple(rail_cls.ignored_parameter_names)  # read and deliberately unused
     nodes["rail"] = (
         None if rail_keys is None else ("model", *rail_keys, *ignored), f"rail model {rail_cls.name!r}"
     )
@@ -159,7 +169,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
     for name, (keys, reader) in nodes.items():
         if keys is not None:
             _check(plain.get(name), name, keys, reader, everything)
-    if not getattr(study_cls, "reads_random_track", False) and isinstance(track, Mapping):
+    if not study_cls.reads_random_track and isinstance(track, Mapping):
         check_not_random(track, f"study={study_cls.name}")  # track.random.* would be ignored
     for name in ("solver", "tracking", "paths", "vehicle"):
         if plain.get(name) is not None and not isinstance(plain[name], Mapping):

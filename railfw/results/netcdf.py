@@ -28,7 +28,7 @@ import xarray as xr
 
 from railfw.errors import ResultFileError
 
-__all__ = ["data_array", "validate_dataset", "save_result", "open_result", "data_checksum", "config_hash", "VARIABLES"]
+__all__ = ["validate_dataset", "save_result", "open_result", "data_checksum", "config_hash", "VARIABLES"]
 
 #: the fixed result names of the public contract (README "Results"): name -> (dims, units)
 VARIABLES: dict[str, tuple[tuple[str, ...], str]] = {

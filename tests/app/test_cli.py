@@ -349,8 +349,8 @@ def test_sweep_with_a_bad_key_opens_no_sweep_run(tmp_path, runs_dir):
 def test_results_are_imported_without_pyarrow_which_stays_importable():
     code = (
         "import importlib.util, sys\n"
-        "from railfw.app.cli import _import_results\n"
-        "_import_results()\n"
+        "from railfw.app.startup import import_results\n"
+        "import_results()\n"
         "assert 'xarray' in sys.modules and 'pandas' in sys.modules\n"
         "assert 'pyarrow' not in sys.modules, 'pandas imported pyarrow'\n"
         "if importlib.util.find_spec('pyarrow') is not None:\n"

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from railfw.app import tracking
-from railfw.app.cli import _sqlite_likely, _tracking_off
+from railfw.app.startup import sqlite_likely, tracking_off
 from railfw.app.tracking_worker import TrackingError, TrackingWorker
 
 CONFIG = {"study": {"name": "receptance", "tdr": False}, "rail": {"E": 2.1e11, "loss_factor": 0.01},
@@ -167,12 +167,12 @@ def _alive(pid: int) -> bool:
     (["tracking.enabled=false", "tracking.enabled=true"], False), (["tracking.enabled=${oc.env:X}"], False),
 ])
 def test_the_command_line_starts_no_worker_when_it_turns_tracking_off(argv, off):
-    assert _tracking_off(argv) is off
+    assert tracking_off(argv) is off
 
 
 def test_the_sqlite_hint(monkeypatch):
     monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
-    assert _sqlite_likely([]) and _sqlite_likely(["tracking.uri=null"])
-    assert not _sqlite_likely(["tracking.uri=http://127.0.0.1:5000"])
+    assert sqlite_likely([]) and sqlite_likely(["tracking.uri=null"])
+    assert not sqlite_likely(["tracking.uri=http://127.0.0.1:5000"])
     monkeypatch.setenv("MLFLOW_TRACKING_URI", "http://127.0.0.1:5000")
-    assert not _sqlite_likely([]) and _sqlite_likely(["tracking.uri=sqlite:///x.db"])
+    assert not sqlite_likely([]) and sqlite_likely(["tracking.uri=sqlite:///x.db"])

@@ -86,7 +86,7 @@ def test_irregular_layout_far_field_is_the_mean_track(tmp_path):
     left, right = z[0] - d * np.arange(extra, 0, -1), z[-1] + d * np.arange(1, extra + 1)
     mean = free.values.mean()
     long_z = np.concatenate([left, z, right])
-    pairs = zip(free.values.__dict__.values(), mean.__dict__.values(), strict=True)
+    pairs = zip(free.values.fields().values(), mean.fields().values(), strict=True)
     long_values = type(free.values)(*(np.concatenate([np.full(extra, m[0]), np.broadcast_to(v, z.shape),
                                                       np.full(extra, m[0])]) for v, m in pairs))
     long = type(free)(free.rail, free.support_law, long_values, long_z, "discrete", d)

@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 import railfw
+import railfw.parallel.policy
 import railfw.parallel.sweep
-import railfw.studies.receptance
 from railfw import registry
 from railfw.api import resolved_config
 from railfw.assembly.track import build_rail, build_track
@@ -103,7 +103,7 @@ def test_bad_input_names_the_key(override, key, monkeypatch):
     def forbidden(*args, **kwargs):
         raise AssertionError("computation started before validation")
 
-    monkeypatch.setattr(railfw.studies.receptance, "map_chunks", forbidden)
+    monkeypatch.setattr(railfw.parallel.policy, "map_planned", forbidden)  # every study's map
     monkeypatch.setattr(railfw.parallel.sweep, "map_chunks", forbidden)
     with pytest.raises(ConfigError) as info:
         railfw.run_study(railfw.compose([override]))

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 import railfw
+import railfw.parallel.policy
 import railfw.parallel.sweep
-import railfw.studies.receptance
 from railfw import params as p
 from railfw import plausibility, registry
 from railfw.api import resolved_config
@@ -28,7 +28,7 @@ def no_computation(monkeypatch):
     def forbidden(*args, **kwargs):
         raise AssertionError("computation started before validation")
 
-    monkeypatch.setattr(railfw.studies.receptance, "map_chunks", forbidden)
+    monkeypatch.setattr(railfw.parallel.policy, "map_planned", forbidden)  # every study's map
     monkeypatch.setattr(railfw.parallel.sweep, "map_chunks", forbidden)
     monkeypatch.setattr("railfw.studies.dispersion.waveguide_modes", forbidden)
 
@@ -275,3 +275,10 @@ def test_config_hash_covers_the_excited_wheel_of_roughness_studies():
     plain = resolved_config(railfw.compose())  # no wheels: the wheel model does not change the numbers
     other = {**plain, "vehicle": {**plain["vehicle"], "wheel": {**plain["vehicle"]["wheel"], "mass": 900.0}}}
     assert config_hash(other) == config_hash(plain)
+
+
+def test_the_api_and_the_command_line_resolve_with_one_implementation():
+    from railfw.app import cli
+    from railfw.config import resolve
+
+    assert railfw.api.resolved_config is resolve.resolved_config is cli.resolved_config

@@ -18,7 +18,7 @@ from railfw.kernels.wheels import roughness_contact_force
 
 
 def test_std_factor_is_the_formula_and_the_integral():
-    assert rt.SIN2_STD_FACTOR == pytest.approx(0.1808, abs=5e-5)
+    assert pytest.approx(0.1808, abs=5e-5) == rt.SIN2_STD_FACTOR
     mean = integrate.quad(lambda x: x * rt.sin2_pdf(x), 0, 1)[0]
     var = integrate.quad(lambda x: (x - 0.5) ** 2 * rt.sin2_pdf(x), 0, 1)[0]
     assert integrate.quad(rt.sin2_pdf, 0, 1)[0] == pytest.approx(1.0, abs=1e-12)

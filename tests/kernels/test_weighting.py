@@ -34,7 +34,7 @@ def test_a_weighting_equals_the_iec_61672_table_from_10_hz_to_20_khz():
 
 def test_a_weighting_is_normalised_at_1_khz():
     assert a_weighting(1000.0) == pytest.approx(0.0, abs=1e-12)
-    assert A_WEIGHTING_1KHZ == pytest.approx(-2.000, abs=1e-3)  # the standard's A_1000
+    assert pytest.approx(-2.000, abs=1e-3) == A_WEIGHTING_1KHZ  # the standard's A_1000
 
 
 def test_a_weighting_refuses_non_physical_frequencies():

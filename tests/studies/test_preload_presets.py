@@ -18,7 +18,6 @@ import railfw
 from railfw.kernels.peaks import peaks
 from railfw.results.netcdf import validate_dataset
 from railfw.results.plots import plot_result
-from railfw.studies.preload import PreloadStudy
 
 THESIS = Path(railfw.CONFIG_DIR) / "experiment" / "thesis"
 STATIC = ("fig4_7", "fig7_2", "fig7_3", "fig7_5")

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["new_figure", "receptance_figure", "plot_receptance", "plot_result", "import_matplotlib", "warm_up",
+__all__ = ["new_figure", "receptance_figure", "plot_receptance", "import_matplotlib", "warm_up",
            "save_png"]
 
 #: resolution of written plots
@@ -67,7 +67,7 @@ def _label_log_axes(ax) -> None:
             axis.set_minor_formatter(plain)
         else:
             axis.set_major_formatter(powers)
-            axis.set_minor_formatter(powers if 0 < low and high / low < 10 else NullFormatter())
+            axis.set_minor_formatter(powers if low > 0 and high / low < 10 else NullFormatter())
         _align_minor_labels(axis, "x" if axis is ax.xaxis else "y")
 
 
