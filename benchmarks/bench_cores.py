@@ -8,7 +8,7 @@ a parallel ``thesis/fig2_12`` run in size). Per round it prints the median time 
 core 1 alone, and on both at once, and the speed-up two processes could reach in those seconds,
 2 x (the faster core alone) / (the slower of the two together); an n_jobs = 2 ratio can only be
 judged against it. On a shared virtual machine a core can run at 60 % of its speed for seconds
-at a time, alone or not (docs/performance.md, "Two cores of a shared VM").
+at a time, alone or not (docs/performance.md, "Two cores of a shared VM (2026-12-23)").
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ PROBLEM = None
 
 
 def main() -> None:
-    global PROBLEM
+    global PROBLEM  # noqa: PLW0603 (set before the fork: the pool's child inherits it)
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=4)
     parser.add_argument("--repeat", type=int, default=8, help="solves per core and measurement")

@@ -30,8 +30,8 @@ OVERRIDES = ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.t
 
 def clear_caches(jobs: int = 2) -> None:
     """Clear the wave solver's cache of free-rail waves here and in every worker of the pool that
-    ``n_jobs = jobs`` uses, started and warm (:func:`railfw.parallel.sweep.warm_pool`: runs of under a
-    second use a warm pool only)."""
+    ``n_jobs = jobs`` uses, started and warm (:func:`railfw.parallel.sweep.warm_pool`: runs estimated
+    under :data:`railfw.parallel.policy.COLD_POOL_BELOW` use a warm pool only)."""
     from railfw.parallel.sweep import warm_pool
     from railfw.solvers.wave import clear_wave_cache
 

@@ -59,7 +59,7 @@ def loaded_like(track: TrackProblem) -> TrackProblem:
 
 def dense_full_axis(track: TrackProblem, every: int = 16) -> float:
     """Dense solver time for all 1451 frequencies, s, from every ``every``-th one in budget-sized chunks."""
-    from railfw.parallel.sweep import frequency_chunks
+    from railfw.parallel.policy import frequency_chunks
 
     solver = DiscreteGreenSolver()
     omega = OMEGA[::every]

@@ -68,7 +68,8 @@ def _railfw_entry_points() -> dict[str, tuple[EntryPoint, ...]]:
     """Every installed entry point of railfw's groups, by group, in the order found.
 
     One scan of the installed distributions' metadata for all groups (each
-    ``entry_points(group=...)`` call reads every distribution again: about 15 ms each).
+    ``entry_points(group=...)`` call reads every distribution again; see docs/performance.md,
+    "Second pass on the command line and the sweep (2026-12-17)").
     """
     installed = entry_points()  # read once; select() filters in memory (Python 3.11's groups or 3.12's list)
     return {group: tuple(installed.select(group=group)) for group in GROUPS.values()}
@@ -222,7 +223,8 @@ def shadowing(kind: str) -> list[tuple[str, str, bool]]:
 
 def distributions() -> dict[str, str]:
     """Name -> version of every distribution that provides plugins in any group (a copy; read once
-    per process, as reading the distributions' metadata costs about 0.1 s, until :func:`refresh`)."""
+    per process, until :func:`refresh`, as reading the distributions' metadata is slow: see
+    docs/performance.md, "The command line's critical path (2026-12-17)")."""
     return dict(_distributions())
 
 

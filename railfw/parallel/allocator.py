@@ -1,14 +1,15 @@
 """Keep the numerics' large temporaries in the heap: glibc ``malloc`` settings for this process.
 
-The solvers' stacked operations allocate and free arrays of 0.1-30 MiB at every step. glibc
-serves blocks above its mmap threshold (128 KiB, raised on the fly to the largest block freed)
-with a fresh ``mmap`` and hands the top of the heap back to the system once more than twice
-that lies free, so the same pages are mapped, zero-filled and faulted in over and over: on the
-thesis/fig2_12 study 25-30 % of its run time (docs/performance.md, "Allocator"). :func:`tune`
-fixes the mmap threshold at :data:`MMAP_THRESHOLD` and keeps up to :data:`TRIM_THRESHOLD` of
-free heap (about the working memory of one frequency chunk, railfw.parallel.policy.MEMORY_BUDGET), once
-per process, before the first computation (:func:`railfw.api.run_study`, and every chunk of
-:func:`railfw.parallel.sweep.map_chunks`, so in each worker too).
+The solvers' stacked operations allocate and free large arrays at every step. glibc serves
+blocks above its mmap threshold (128 KiB, raised on the fly to the largest block freed) with a
+fresh ``mmap`` and hands the top of the heap back to the system once more than twice that lies
+free, so the same pages are mapped, zero-filled and faulted in over and over (what that cost,
+and what each setting alone does: docs/performance.md, "Allocator and ufunc buffer (2026-12-17,
+second stop)"). :func:`tune` fixes the mmap threshold at :data:`MMAP_THRESHOLD` and keeps up to
+:data:`TRIM_THRESHOLD` of free heap (about the working memory of one frequency chunk,
+:data:`railfw.parallel.policy.MEMORY_BUDGET`), once per process, before the first computation
+(:func:`railfw.api.run_study`, and every chunk of :func:`railfw.parallel.sweep.map_chunks`, so in
+each worker too).
 
 Nothing is changed where it cannot apply or is not wanted: other C libraries (macOS, musl),
 ``RAILFW_MALLOC_TUNING=0``, or the user's own settings of the same (glibc's ``MALLOC_MMAP_THRESHOLD_``,

@@ -5,9 +5,10 @@ decided by :mod:`railfw.parallel.policy`; this module runs them. Every frequency
 independently (numerics act per frequency), so results are identical for any ``n_jobs`` and any
 chunking (tested bitwise).
 
-BLAS is held to one thread per process: stacked small solves are faster that way, and
-parallelism comes from the processes. The BLAS libraries are probed once per process (a cached
-:class:`threadpoolctl.ThreadpoolController`); each chunk only sets the thread count. Chunks are
+BLAS is held to one thread per process: stacked small solves are faster that way
+(docs/performance.md, "BLAS policy"), and parallelism comes from the processes. The BLAS
+libraries are probed once per process (a cached :class:`threadpoolctl.ThreadpoolController`);
+each chunk only sets the thread count. Chunks are
 computed under :func:`computing`: that thread count, a small ufunc buffer, and the large
 temporaries kept in the heap (:func:`railfw.parallel.allocator.tune`).
 
@@ -16,10 +17,12 @@ joblib's reusable pool (:func:`worker_pool`) share the chunks. The workers claim
 front of the list, one in flight each, the next one handed out the moment the previous answers
 (a callback of its future, so a worker never waits for this process); this process claims them
 from the end and computes them itself, so that both ends meet in the middle within one chunk. A
-cold pool (a fresh worker takes 0.3-0.6 s before its first chunk) thus costs no wall time: this
+cold pool (a fresh worker's start-up before its first chunk) thus costs no wall time: this
 process computes alone meanwhile, on its own core; if every chunk was claimed before any worker
 answered, it also computes the chunks still in flight, newest first (the duplicate of a chunk
-gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end.
+gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end. The designs measured for
+this map: docs/performance.md, "n_jobs: this process and n_jobs − 1 workers share the chunks
+(2026-12-17)".
 
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.parallel.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
@@ -85,8 +88,9 @@ def pool_is_warm(n_jobs: int) -> bool:
     """True if a worker of the pool for ``n_jobs`` has answered in this process and all its
     workers are still alive (they end after :data:`WORKER_TIMEOUT` s idle). Starts nothing.
 
-    A cold pool's worker costs the other core 0.3-0.6 s of start-up (and a little of this one's
-    time), which only a run of about a second or more wins back (:mod:`railfw.parallel.policy`).
+    A cold pool's worker costs the other core its start-up (and a little of this one's time),
+    which only a long enough run wins back (:data:`railfw.parallel.policy.COLD_POOL_BELOW`; see
+    docs/performance.md, "Run-time estimate, warning, progress").
     """
     executor = _ANSWERED.get(effective_jobs(n_jobs))
     processes = getattr(executor, "_processes", None)  # loky's table of its worker processes
@@ -96,7 +100,8 @@ def pool_is_warm(n_jobs: int) -> bool:
 def warm_pool(n_jobs: int, task: Callable[[], Any] | None = None) -> Any:
     """Start the pool for ``n_jobs`` and wait until each of its workers has answered a trivial
     task (or run ``task``, a picklable callable, at least once); returns it (None when serial).
-    Then :func:`pool_is_warm` holds, so that runs of under a second use it too (e.g. before a
+    Then :func:`pool_is_warm` holds, so that shorter runs use it too (estimated from
+    :data:`railfw.parallel.policy.SERIAL_BELOW` up to ``COLD_POOL_BELOW`` s; e.g. before a
     series of short studies in a notebook, or a benchmark that clears every worker's caches)."""
     executor = worker_pool(n_jobs)
     if executor is None:
@@ -119,7 +124,8 @@ def _inside_worker() -> bool:
     """True inside a joblib/loky worker process (e.g. a job of Hydra's joblib launcher).
 
     A worker has imported joblib to run its task: where joblib is not imported this is no worker,
-    and the import of loky's executor (a few hundredths of a second of a short run) is not paid.
+    and the import of loky's executor is not paid (docs/performance.md, "The command line, third
+    pass (2026-12-17, third stop)").
     """
     if "joblib" not in sys.modules:
         return False
@@ -154,9 +160,10 @@ def computing() -> Iterator[None]:
     heap kept (:func:`railfw.parallel.allocator.tune`, once per process).
 
     numpy buffers a whole operation on a strided view (``a[..., k, :]``) that fits in its ufunc
-    buffer, copying it first: the stacked products of a frequency chunk of under about 8192
-    elements ran 2-3x slower than the same on a larger one (docs/performance.md, "Allocator and
-    ufunc buffer"). A smaller buffer lets them run strided, at the speed of contiguous arrays.
+    buffer (8192 elements by default), copying it first, which makes the stacked products of a
+    frequency chunk of that size slower per element than on a larger one. A smaller buffer lets
+    them run strided, at the speed of contiguous arrays (see docs/performance.md, "Allocator and
+    ufunc buffer (2026-12-17, second stop)").
     """
     allocator.tune()
     previous = np.setbufsize(UFUNC_BUFFER)

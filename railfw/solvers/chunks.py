@@ -1,7 +1,8 @@
 """The unit of work a frequency-chunk worker process runs: one solver call on a chunk of frequencies.
 
 Kept apart from the studies so that a worker imports only numpy and the solver, rail and support
-modules it unpickles (no xarray, Hydra or matplotlib): a cold worker starts in about half a second.
+modules it unpickles (no xarray, Hydra or matplotlib), and a cold worker starts quickly (see
+docs/performance.md, "After integration (idle machine, one BLAS thread)").
 """
 
 from __future__ import annotations

@@ -1,34 +1,19 @@
 """Discretely supported rail by Green's function superposition (thesis ch. 2.5, 3.5, 4.5, 5.3, 6.4, 7.3).
 
-Each support n at z_n is replaced by the unknown port forces -Z_n y_n, with y_n = B^T q(z_n) the
-rail displacement at the support's ports (eq. 2.36, 4.15). Point attachments (passive wheels,
-:class:`~railfw.solvers.base.Attachments`) at x_j are unknowns of the same kind with their own
-port vectors C: force -Z_j w_j, w_j = C^T q(x_j) (eq. 6.30-6.34, 7.7). With s, t running over
-all supports and attachments (V_s = B or C)
+The supports, and point attachments (passive wheels, :class:`~railfw.solvers.base.Attachments`),
+are replaced by unknown port forces: one dense complex system of size N p + W q per frequency
+(eq. 2.43, 4.16; with attachments eq. 6.30-6.34, 7.7), solved stacked over frequency, for any
+support positions. A layout symmetric about the excitation is folded to its half (eq. 2.41-2.47,
+exact). An attachment on top of a support is not singular.
 
-    y_s + sum_t V_s^T g(z_s - z_t) V_t Z_t y_t = V_s^T g(z_s - z_F) f,
+Round-off floor: a transfer receptance's absolute error is about :data:`ROUNDOFF_FACTOR` eps N p
+|alpha(0)| (eq. 2.42 sums terms of the point receptance's size); :func:`roundoff_limited` flags
+every value whose estimated error exceeds :data:`ROUNDOFF_TOLERANCE`, and the receptance study
+records the flags and warns. The wave scattering solver has no such floor.
 
-one dense complex system of size N p + W q per frequency, in blocks (supports x supports,
-supports x attachments, ...), solved stacked over frequency. Any positions work (random
-spacing). Without attachments the system is exactly the support system of eq. 2.43 / 4.16 (no
-extra cost). When the layout, the support values, the attachments (positions and dynamic
-stiffness) and the projected Green's functions are all symmetric about the excitation point the
-system is folded to its half (y_n = y_-n, eq. 2.41-2.47), an exact reduction that costs 1/8 of the
-dense solve; otherwise the full system is solved.
-
-An attachment on top of a support (or two at one point) is not singular: both unknowns are
-projections of the same rail state (B^T q and C^T q at one z), and by Sylvester's determinant
-identity the system is regular exactly when the track with the merged point impedance
-B Z_s B^T + C Z_j C^T there is (docs/theory/solvers.md#attachments-wheels).
-
-Round-off floor
----------------
-The transfer receptance is a sum of O(1) terms (eq. 2.42) of the size of the point receptance, so
-its absolute error is about eps N p |alpha(0)| (measured 1.4-2.4 eps N p on the chapter 2, 3, 5
-and 6 tracks, N = 200, p = 1 and 2). Far transfer receptances below that floor (strong decay, e.g. 15 m at
-250-400 Hz on the chapter 6 track) are lost. :func:`roundoff_limited` flags every value whose
-estimated error exceeds 1 % (0.1 dB); the receptance study records the flags and warns where a
-reported result depends on them. The wave scattering solver has no such floor.
+Derivations: docs/theory/solvers.md, "Green's function superposition", "Symmetric folding" and
+"Attachments (wheels)"; the floor and its measurement: docs/far_field.md, "The dense solver's
+round-off floor".
 """
 
 from __future__ import annotations
@@ -50,7 +35,8 @@ __all__ = [
 
 #: positions closer than this (m) count as equal when looking for repeated separations
 _POSITION_RESOLUTION = 1e-9
-#: absolute error of the dense transfer receptance in units of eps N p |point| (measured <= 2.4)
+#: absolute error of the dense transfer receptance in units of eps N p |point| (docs/far_field.md,
+#: "The dense solver's round-off floor")
 ROUNDOFF_FACTOR = 2.0
 #: relative error of a transfer receptance above which it counts as lost (1 %, about 0.1 dB)
 ROUNDOFF_TOLERANCE = 1e-2
@@ -219,8 +205,8 @@ class _System:
 def solve_superposition(green: GreenFunction, sets: list[PointSet], force: NDArray) -> list[NDArray]:
     """Port displacements (F, K, p) of every point set on the rail with Green's function ``green``.
 
-    Solves y_s + sum_t V_s^T g(z_s - z_t) V_t Z_t y_t = V_s^T g(z_s) f (module docstring) for a unit
-    generalised force ``force`` (n, 1) at z = 0.
+    Solves y_s + sum_t V_s^T g(z_s - z_t) V_t Z_t y_t = V_s^T g(z_s) f (eq. 6.30-6.34, 7.7;
+    docs/theory/solvers.md, "Attachments (wheels)") for a unit generalised force ``force`` (n, 1) at z = 0.
     """
     system = _System(sets[0].stiffness.shape[0], [(s.positions.size, s.vectors.shape[1]) for s in sets])
     for i, a in enumerate(sets):

@@ -1,7 +1,7 @@
 """Dispersion study: complex wavenumbers, decay rates and cut-on frequencies of a rail's waves.
 
 Thesis Fig. 2.4, 2.6-2.8 (double Timoshenko beam) and 3.6-3.9, 3.19 (multiple beam): the waves of
-an infinite uniform rail, free or on a continuous foundation, undamped or damped (docs/theory/rail_models.md).
+an infinite uniform rail, free or on a continuous foundation, undamped or damped.
 
 Config (besides ``rail``, ``track``, ``frequency``):
 
@@ -13,24 +13,14 @@ Config (besides ``rail``, ``track``, ``frequency``):
 - ``study.reference_frequency``: Hz where the waves are numbered (default null: the top of the
   frequency axis, where most waves propagate); if set, the waves are also labelled there
 
-At every frequency the engine gives the n waves towards +z (Im k <= 0, eq. 2.12-2.17) unordered;
-:func:`railfw.kernels.dispersion.branch_order` follows each wave across frequency (no swaps at
-crossings). The waves are then numbered I, II, ... at the reference frequency: propagating waves
-(|Re k| > |Im k|) first, by decreasing Re k, then the near-field (evanescent) waves by increasing
-|Im k|; for a free rail whose axis reaches above the cut-ons this is the order of the cut-on
-frequencies. ``cuton_frequency`` holds the free rail's cut-on frequencies (k = 0 problem,
-eq. 2.13), each given to the wave whose shape near it matches the k = 0 mode (one-to-one, see
-:func:`_assign_cutons`); cut-ons above the axis are matched to the near fields at its top, which is
-indicative only. Decay rate per wave: 8.686 |Im k| dB/m (eq. 2.24). ``wave_label``
-is the numeral and the DOF carrying most kinetic energy (diag(M) |Q|^2) where the wave starts to
-propagate (the thesis names waves by that character), or at ``study.reference_frequency`` if given.
-
-Without damping, complex roots come in mirror pairs +-a - ib that form and split at exceptional
-points; the wave identity through those is fixed by a stated convention
-(:func:`_resolve_exceptional_points`) so that results do not depend on the frequency grid. An
-undamped foundation also has a pole at the sleeper resonance sqrt((k_p + k_b) / m_s) where
-wavenumbers go to infinity; waves are not continuous through it (the thesis draws the "branch"
-below it separately, Fig. 2.6, 3.7). With damping neither occurs.
+The n waves towards +z (Im k <= 0, eq. 2.12-2.17) are followed across frequency
+(:func:`railfw.kernels.dispersion.branch_order`) and numbered I, II, ... at the reference
+frequency; ``cuton_frequency`` holds the free rail's cut-on frequencies (k = 0, eq. 2.13), one per
+wave (:func:`_assign_cutons`); the decay rate is 8.686 |Im k| dB/m (eq. 2.24); ``wave_label`` is the
+numeral and the degree of freedom carrying most kinetic energy. Without damping the wave identity
+through exceptional points follows a stated convention (:func:`_resolve_exceptional_points`).
+The numbering, the cut-on assignment, exceptional points and the sleeper-resonance pole:
+docs/theory/rail_models.md, "Dispersion study: numbering, cut-ons, exceptional points".
 """
 
 from __future__ import annotations

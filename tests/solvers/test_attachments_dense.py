@@ -8,11 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+import wheel_closed_forms as wi
 from conftest import CH6_RAIL, CH6_SUPPORT, make_problem
 
 from railfw.assembly.track import support_positions
 from railfw.errors import ModelDomainError
-from railfw.kernels import wheel_interaction as wi
+from railfw.kernels.wheels import wheel_dynamic_stiffness
 from railfw.models.rails.double_timoshenko import UIC60_DOUBLE, DoubleTimoshenkoRail
 from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
 from railfw.solvers import ContinuousSolver, DiscreteGreenSolver, TrackProblem
@@ -66,7 +67,7 @@ def double_rail() -> DoubleTimoshenkoRail:
     return DoubleTimoshenkoRail(UIC60_DOUBLE)
 
 
-# --- the closed-form kernels --------------------------------------------------------------------------------
+# --- the closed forms (tests/solvers/wheel_closed_forms.py) --------------------------------------------------
 
 
 def test_general_kernel_reduces_to_the_one_and_two_wheel_forms():
@@ -91,7 +92,7 @@ def test_general_kernel_reduces_to_the_one_and_two_wheel_forms():
 def test_wheel_dynamic_stiffness_is_the_series_of_wheel_and_contact():
     omega = 2 * np.pi * np.array([100.0, 430.5, 1000.0])
     wheel = 1 / 4.39e9 - 1 / (600 * omega**2)
-    np.testing.assert_allclose(wi.wheel_dynamic_stiffness(wheel, 1 / 1.14e9), z_w(omega), rtol=1e-13)
+    np.testing.assert_allclose(wheel_dynamic_stiffness(wheel, 1 / 1.14e9), z_w(omega), rtol=1e-13)
     # the simple wheel's receptance vanishes at sqrt(K_M / M) / 2 pi = 430.5 Hz: Z_w -> K_H there
     omega_zero = np.sqrt(4.39e9 / 600)
     assert abs(omega_zero / (2 * np.pi) - 430.5) < 0.1

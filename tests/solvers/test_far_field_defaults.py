@@ -20,7 +20,8 @@ def test_default_far_field_is_periodic():
 @pytest.mark.parametrize("preset", THESIS)
 def test_thesis_presets_with_a_discrete_track_keep_the_free_far_field(preset):
     cfg = railfw.compose([f"+experiment=thesis/{preset}"])
-    if cfg["track"]["support"] == "discrete" and cfg["study"]["name"] not in ("dispersion", "preload"):  # static: no solver
+    static = cfg["study"]["name"] in ("dispersion", "preload")  # static studies: no solver
+    if cfg["track"]["support"] == "discrete" and not static:
         assert cfg["solver"]["far_field"] == "free", preset
 
 

@@ -15,10 +15,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pytest
 from test_wave_solver import OMEGA, SPACING, _library_rail, assert_same_response, midspan, relative_error
+from wheel_closed_forms import receptance_with_wheels, wheel_forces
 
 from railfw.errors import ModelDomainError
 from railfw.interfaces import SupportLaw, SupportValues
-from railfw.kernels.wheel_interaction import receptance_with_wheels, wheel_forces
 from railfw.models.rails.timoshenko import TimoshenkoRail
 from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
 from railfw.solvers.base import Attachments, TrackProblem, TrackResponse

@@ -419,6 +419,6 @@ def test_results_do_not_depend_on_the_frequency_chunking(experiment, far_field):
     solver = WaveScatteringSolver(far_field=far_field)
     whole = solver.solve(omega, problem, at)
     cuts = [0, 1, 37, 38, 200, 240]
-    parts = [solver.solve(omega[a:b], problem, at) for a, b in zip(cuts[:-1], cuts[1:])]
+    parts = [solver.solve(omega[a:b], problem, at) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
     for name in ("point", "transfer", "port_displacement"):
         np.testing.assert_array_equal(np.concatenate([getattr(p, name) for p in parts]), getattr(whole, name))

@@ -1,7 +1,8 @@
 """Plots of study results: matplotlib's object API on the Agg canvas (no pyplot, no layout engine).
 
 Imported only when a plot is written. Margins are fixed in inches, which costs nothing, where
-matplotlib's constrained layout took about a second per figure.
+matplotlib's constrained layout is slow (see docs/performance.md, "Small fixed costs quoted in
+the code").
 """
 
 from __future__ import annotations
@@ -16,13 +17,15 @@ __all__ = ["new_figure", "receptance_figure", "plot_receptance", "import_matplot
 
 #: resolution of written plots
 DPI = 100
-#: zlib level of the PNG files: 1 encodes a results figure in 5 ms instead of about 30 ms (the
-#: end of the command line's critical path), for files about 7 % larger than at Pillow's default 6
+#: zlib level of the PNG files (0-9; Pillow's default 6): 1, the fastest, for slightly larger
+#: files (the PNG ends the command line's critical path; see docs/performance.md, "The results
+#: figure (2026-12-17, second stop)")
 PNG_COMPRESS_LEVEL = 1
 
 
-#: minor ticks (and grid lines) per decade of a logarithmic axis: 2 and 5 times the power of ten;
-#: matplotlib's default 2..9 made each tick an object of its own, 0.1 s of a 0.32 s results figure
+#: minor ticks (and grid lines) per decade of a logarithmic axis: 2 and 5 times the power of ten
+#: (matplotlib's default 2..9 makes each tick an object of its own; see docs/performance.md, "The
+#: results figure (2026-12-17, second stop)")
 LOG_MINOR_SUBS = (2.0, 5.0)
 
 
@@ -188,7 +191,8 @@ def _title(ds: xr.Dataset) -> str:
 
 
 def import_matplotlib() -> None:
-    """Import the parts of matplotlib that :func:`new_figure` uses (about 0.35 s)."""
+    """Import the parts of matplotlib that :func:`new_figure` uses (the slow part of a first plot; see
+    docs/performance.md, "Small fixed costs quoted in the code")."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: F401
     from matplotlib.figure import Figure  # noqa: F401
 

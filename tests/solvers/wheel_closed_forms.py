@@ -1,13 +1,17 @@
-"""Passive wheels on the rail in closed form, from the receptances of the bare track (thesis ch. 6).
+"""Passive wheels on the rail in closed form (thesis ch. 6): an independent check for the solvers' tests.
 
-A passive wheel at z = a takes up the force -Z_w u(a) from the rail (Z_w = 1/(alpha_W + alpha_C),
-wheel and contact spring in series, eq. 6.25), so it pushes on the rail with the interaction
-force P = -Z_w u(a), counted positive in the direction of the external force F at z = 0
-(eq. 6.3). Everything here is expressed by receptances of the *bare* track (no wheels):
-alpha(x, s), the rail displacement at x per unit force at s (m/N), complex arrays over
-frequency (F,) or (F, ...). The wheel enters through its dynamic stiffness Z_w (N/m, complex,
-(F,)); the forms are written with Z_w in the numerator (P/F = -Z_w alpha / (1 + Z_w alpha_P)),
-equal to the thesis's -alpha / (alpha_W + alpha_C + alpha_P) but finite where Z_w = 0.
+Not part of railfw: the solvers couple wheels through their own assembled equations
+(docs/theory/solvers.md, "Point attachments"); the tests in this folder compare them against these
+closed forms of the thesis. The wheel's dynamic stiffness Z_w = 1/(alpha_W + alpha_C) (eq. 6.25)
+is :func:`railfw.kernels.wheels.wheel_dynamic_stiffness`.
+
+A passive wheel at z = a takes up the force -Z_w u(a) from the rail, so it pushes on the rail with
+the interaction force P = -Z_w u(a), counted positive in the direction of the external force F at
+z = 0 (eq. 6.3). Everything here is expressed by receptances of the *bare* track (no wheels):
+alpha(x, s), the rail displacement at x per unit force at s (m/N), complex arrays over frequency
+(F,) or (F, ...). The wheel enters through Z_w (N/m, complex, (F,)); the forms are written with Z_w
+in the numerator (P/F = -Z_w alpha / (1 + Z_w alpha_P)), equal to the thesis's
+-alpha / (alpha_W + alpha_C + alpha_P) but finite where Z_w = 0.
 
 See docs/theory/wheels.md#passive-wheels-on-the-track-closed-forms.
 """
@@ -18,7 +22,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "wheel_dynamic_stiffness",
     "one_wheel_force",
     "one_wheel_receptance",
     "two_wheel_force",
@@ -26,22 +29,6 @@ __all__ = [
     "wheel_forces",
     "receptance_with_wheels",
 ]
-
-
-def wheel_dynamic_stiffness(wheel_receptance: ArrayLike, contact_receptance: ArrayLike) -> NDArray[np.complex128]:
-    """Z_w = 1 / (alpha_W + alpha_C) (eq. 6.25): wheel and contact spring in series.
-
-    Parameters
-    ----------
-    wheel_receptance, contact_receptance : array_like, complex
-        alpha_W, alpha_C (m/N), broadcastable.
-
-    Returns
-    -------
-    ndarray, broadcast shape, complex
-        Z_w (N/m).
-    """
-    return 1.0 / (np.asarray(wheel_receptance, dtype=complex) + np.asarray(contact_receptance, dtype=complex))
 
 
 def one_wheel_force(transfer_to_wheel: ArrayLike, wheel_point: ArrayLike, z_w: ArrayLike) -> NDArray[np.complex128]:
