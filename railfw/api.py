@@ -72,7 +72,7 @@ def run_study(cfg: Any, progress: bool = False) -> Any:
     run directory: the Dataset carries its provenance attributes.
     """
     prepared = cfg if isinstance(cfg, PreparedStudy) else prepare(cfg)
-    allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator")
+    allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator and ufunc buffer (2026-12-17, second stop)")
     ds = prepared.study.compute(prepared.plan, progress=progress)
     from railfw.results.provenance import stamp
 

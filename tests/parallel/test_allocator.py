@@ -1,5 +1,5 @@
 """The numerics' process settings: glibc keeps large temporaries in the heap, a small ufunc buffer
-while chunks are computed (docs/performance.md, "Allocator and ufunc buffer")."""
+while chunks are computed (docs/performance.md, "Allocator and ufunc buffer (2026-12-17, second stop)")."""
 
 from __future__ import annotations
 
