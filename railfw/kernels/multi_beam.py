@@ -210,15 +210,7 @@ def multi_beam_section(
 def top_of_head_vector(head_half_height: float) -> NDArray[np.float64]:
     """(1, 0, h_h/2, 0, 0, 0): lateral displacement at the top of the head, and the force there (eq. 3.26, B17).
 
-    Parameters
-    ----------
-    head_half_height : float
-        h_h/2 (m).
-
-    Returns
-    -------
-    ndarray, shape (6,)
-        Observation / force vector in q space (entries - and m).
+    Observation / force vector in q space, shape (6,) (entries - and m), for ``head_half_height`` h_h/2 (m).
     """
     return np.array([1.0, 0.0, head_half_height, 0.0, 0.0, 0.0])
 
@@ -226,14 +218,6 @@ def top_of_head_vector(head_half_height: float) -> NDArray[np.float64]:
 def foot_underside_vector(foot_half_height: float) -> NDArray[np.float64]:
     """(0, 0, 0, 1, 0, -h_f/2): lateral displacement at the foot underside, where the pad acts (eq. 3.6, B18).
 
-    Parameters
-    ----------
-    foot_half_height : float
-        h_f/2 (m).
-
-    Returns
-    -------
-    ndarray, shape (6,)
-        Support-port vector in q space (entries - and m).
+    Support-port vector in q space, shape (6,) (entries - and m), for ``foot_half_height`` h_f/2 (m).
     """
     return np.array([0.0, 0.0, 0.0, 1.0, 0.0, -foot_half_height])

@@ -101,10 +101,8 @@ def troughs(frequency: ArrayLike, receptance: ArrayLike, prominence_db: float = 
 
     Parameters
     ----------
-    frequency : array_like, shape (F,)
-        Frequencies (Hz).
-    receptance : array_like, shape (F,)
-        Receptance (m/N) or any amplitude.
+    frequency, receptance : array_like, shape (F,)
+        As in :func:`peaks` (Hz; m/N or any amplitude).
     prominence_db : float, optional
         Least prominence of the inverted level -20 log10 |receptance| (dB).
 

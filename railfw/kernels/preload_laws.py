@@ -15,6 +15,7 @@ stiffnesses in N/m per support (one pad, one sleeper end on ballast). See docs/t
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -108,36 +109,26 @@ class PreloadPad:
         object.__setattr__(self, "static_stiffness", stiff)
         object.__setattr__(self, "dynamic_ratio", ratio)
 
-    @property
+    # cached_property stores in the instance __dict__, which the frozen dataclass allows
+
+    @cached_property
     def _pchip(self):
         """The monotone interpolant of the table, built on first use: an unloaded run that only validates
         the pad never imports scipy.interpolate (docs/performance.md, "Lazy scipy imports")."""
-        cached = self.__dict__.get("_pchip_cache")
-        if cached is None:
-            from scipy.interpolate import PchipInterpolator
+        from scipy.interpolate import PchipInterpolator
 
-            cached = PchipInterpolator(self.loads, self.static_stiffness, extrapolate=False)
-            object.__setattr__(self, "_pchip_cache", cached)
-        return cached
+        return PchipInterpolator(self.loads, self.static_stiffness, extrapolate=False)
 
-    @property
+    @cached_property
     def _u_nodes(self) -> NDArray:
         """Pad compression at each table load, m: u_p(F_0) = F_0/k_0, then Gauss-Legendre per piece."""
-        cached = self.__dict__.get("_u_nodes_cache")
-        if cached is None:
-            pieces = self._piece_integral(self.loads[:-1], self.loads[1:])
-            cached = self.loads[0] / self.static_stiffness[0] + np.concatenate([[0.0], np.cumsum(pieces)])
-            object.__setattr__(self, "_u_nodes_cache", cached)
-        return cached
+        pieces = self._piece_integral(self.loads[:-1], self.loads[1:])
+        return self.loads[0] / self.static_stiffness[0] + np.concatenate([[0.0], np.cumsum(pieces)])
 
-    @property
+    @cached_property
     def _end_slope(self) -> float:
         """Slope of the static stiffness at the table's last load (N/m per N), >= 0: linear extrapolation."""
-        cached = self.__dict__.get("_end_slope_cache")
-        if cached is None:
-            cached = max(float(self._pchip.derivative()(self.loads[-1])), 0.0)
-            object.__setattr__(self, "_end_slope_cache", cached)
-        return cached
+        return max(float(self._pchip.derivative()(self.loads[-1])), 0.0)
 
     def _piece_integral(self, lo: NDArray, hi: NDArray) -> NDArray:
         """integral_lo^hi dF / k_s(F) with lo, hi inside one PCHIP piece (16-point Gauss)."""
@@ -146,18 +137,7 @@ class PreloadPad:
         return half * np.sum(_GAUSS_W / self._pchip(nodes), axis=-1)
 
     def static_stiffness_at(self, load: ArrayLike) -> NDArray:
-        """Static (tangent) stiffness k_s(F) at pad loads ``load``.
-
-        Parameters
-        ----------
-        load : array_like
-            Pad load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            k_s (N/m).
-        """
+        """Static (tangent) stiffness k_s(F) (N/m) at pad load ``load`` (N, array_like), shape of ``load``."""
         f = np.asarray(load, dtype=float)
         inside = np.clip(f, self.loads[0], self.loads[-1])
         k = self._pchip(inside)
@@ -165,32 +145,13 @@ class PreloadPad:
         return np.where(f > self.loads[-1], self.static_stiffness[-1] + self._end_slope * (f - self.loads[-1]), k)
 
     def dynamic_stiffness(self, load: ArrayLike) -> NDArray:
-        """Dynamic stiffness of the preloaded pad, ``dynamic_ratio`` x k_s(F).
-
-        Parameters
-        ----------
-        load : array_like
-            Pad load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            Dynamic stiffness (N/m).
-        """
+        """Dynamic stiffness (N/m) of the preloaded pad at pad load ``load`` (N, array_like): dynamic_ratio x k_s(F)."""
         return self.dynamic_ratio * self.static_stiffness_at(load)
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Pad compression u_p(F) = integral_0^F dF'/k_s(F') (linear F/k_0 below the table).
+        """Pad compression u_p(F) = integral_0^F dF'/k_s(F') (m) at pad load ``load`` (N, array_like).
 
-        Parameters
-        ----------
-        load : array_like
-            Pad load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            u_p (m).
+        Linear, F/k_0, below the table.
         """
         f = np.asarray(load, dtype=float)
         f0, fn, k0, kn = self.loads[0], self.loads[-1], self.static_stiffness[0], self.static_stiffness[-1]
@@ -241,33 +202,11 @@ class HertzBallast:
         return cls(k / np.cbrt(f))
 
     def stiffness(self, load: ArrayLike) -> NDArray:
-        """Tangent stiffness a F^(1/3) (eq. 4.1).
-
-        Parameters
-        ----------
-        load : array_like
-            Ballast load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            k_b (N/m).
-        """
+        """Tangent stiffness k_b = a F^(1/3) (N/m, eq. 4.1) at ballast load ``load`` (N, array_like)."""
         return self.coefficient * np.cbrt(np.maximum(np.asarray(load, dtype=float), 0.0))
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Compression (1.5/a) F^(2/3) (eq. 4.2).
-
-        Parameters
-        ----------
-        load : array_like
-            Ballast load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            u_b (m).
-        """
+        """Compression u_b = (1.5/a) F^(2/3) (m, eq. 4.2) at ballast load ``load`` (N, array_like)."""
         return 1.5 / self.coefficient * np.cbrt(np.maximum(np.asarray(load, dtype=float), 0.0)) ** 2
 
 
@@ -394,36 +333,16 @@ class SeriesFoundation:
         object.__setattr__(self, "_inverse_slope", self._inverse.derivative())
 
     def deflection(self, load: ArrayLike) -> NDArray:
-        """Support deflection u(F) under the external load F per support (eq. 4.3-4.4).
-
-        Parameters
-        ----------
-        load : array_like
-            External load F (N); below F_min the lift-off value.
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            u (m, downwards positive).
-        """
+        """Support deflection u(F) (m, downwards positive; eq. 4.3-4.4) under the external load per
+        support ``load`` (N, array_like; below F_min the lift-off value)."""
         f = np.maximum(np.asarray(load, dtype=float), self.lift_off_load)
         pad = self.pad.deflection(f + self._pad0) - self.pad.deflection(self._pad0)
         bal = self.ballast.deflection(f + self._bal0) - self.ballast.deflection(self._bal0)
         return pad + bal
 
     def tangent_stiffness_at_load(self, load: ArrayLike) -> NDArray:
-        """dF/du = 1 / (1/k_p + 1/k_b) at the external load F (zero at lift-off).
-
-        Parameters
-        ----------
-        load : array_like
-            External load F (N).
-
-        Returns
-        -------
-        ndarray, shape of ``load``
-            Tangent stiffness (N/m).
-        """
+        """Tangent stiffness dF/du = 1 / (1/k_p + 1/k_b) (N/m) at the external load ``load`` (N, array_like);
+        zero at lift-off."""
         f = np.maximum(np.asarray(load, dtype=float), self.lift_off_load)
         kp = self.pad.static_stiffness_at(f + self._pad0)
         kb = self.ballast.stiffness(f + self._bal0)
@@ -431,20 +350,8 @@ class SeriesFoundation:
             return np.where((kp > 0) & (kb > 0), kp * kb / np.where(kp + kb > 0, kp + kb, 1.0), 0.0)
 
     def load(self, deflection: ArrayLike) -> NDArray:
-        """Foundation force per support F(u), the inverse of :meth:`deflection` (needed by eq. 4.5).
-
-        F_min below the lift-off deflection.
-
-        Parameters
-        ----------
-        deflection : array_like
-            u (m).
-
-        Returns
-        -------
-        ndarray, shape of ``deflection``
-            F (N).
-        """
+        """Foundation force per support F(u) (N) at ``deflection`` u (m, array_like), the inverse of
+        :meth:`deflection` (needed by eq. 4.5); F_min below the lift-off deflection."""
         u = np.asarray(deflection, dtype=float)
         u_end, f_end, k_end = self._end
         inside = np.clip(u, self.lift_off_deflection, u_end)
@@ -453,18 +360,7 @@ class SeriesFoundation:
         return np.where(u < self.lift_off_deflection, self.lift_off_load, f)
 
     def tangent_stiffness(self, deflection: ArrayLike) -> NDArray:
-        """dF/du at deflection u (zero where lifted off).
-
-        Parameters
-        ----------
-        deflection : array_like
-            u (m).
-
-        Returns
-        -------
-        ndarray, shape of ``deflection``
-            Tangent stiffness (N/m).
-        """
+        """Tangent stiffness dF/du (N/m) at ``deflection`` u (m, array_like); zero where lifted off."""
         u = np.asarray(deflection, dtype=float)
         u_end, _, k_end = self._end
         k = self._inverse_slope(np.clip(u, self.lift_off_deflection, u_end))

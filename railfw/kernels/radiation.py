@@ -127,10 +127,8 @@ def group_size(frequency: ArrayLike, spacing: float, sound_speed: float = SOUND_
     ----------
     frequency : array_like
         f (Hz, > 0).
-    spacing : float
-        Sleeper spacing d (m).
-    sound_speed : float, optional
-        c (m/s).
+    spacing, sound_speed : float
+        d (m) and c (m/s) as in :func:`grouping_frequency`.
 
     Returns
     -------
@@ -155,11 +153,9 @@ def sleeper_efficiency(
     frequency : array_like
         f (Hz, > 0).
     width, length : float
-        b, l (m).
-    spacing : float, optional
-        d (m); None: no grouping.
-    sound_speed : float, optional
-        c (m/s).
+        Sleeper width b and length l (m).
+    spacing, sound_speed : float, optional
+        d (m; None: no grouping) and c (m/s) as in :func:`group_size`.
 
     Returns
     -------
@@ -182,12 +178,8 @@ def sleeper_power_per_velocity(
 
     Parameters
     ----------
-    frequency : array_like
-        f (Hz, > 0).
-    width, length : float
-        b, l (m).
-    spacing : float, optional
-        d (m) for the grouping of :func:`sleeper_efficiency`.
+    frequency, width, length, spacing : array_like, float, float, float or None
+        f, b, l and the grouping spacing d as in :func:`sleeper_efficiency` (Hz, m, m, m).
     air_density, sound_speed : float, optional
         rho (kg/m^3), c (m/s).
 

@@ -49,18 +49,8 @@ def sin2_pdf(x: ArrayLike) -> NDArray[np.float64]:
 
 
 def sin2_cdf(x: ArrayLike) -> NDArray[np.float64]:
-    """Distribution function P(x) = x - sin(2 pi x) / (2 pi) on [0, 1] (0 below, 1 above).
-
-    Parameters
-    ----------
-    x : array_like
-        Normalised variable (-).
-
-    Returns
-    -------
-    ndarray, shape of ``x``
-        P(x) in [0, 1].
-    """
+    """Distribution function P(x) = x - sin(2 pi x) / (2 pi) (in [0, 1], shape of ``x``) of the normalised
+    variable ``x`` (-, array_like) on [0, 1]; 0 below, 1 above."""
     x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
     return x - np.sin(2.0 * np.pi * x) / (2.0 * np.pi)
 
@@ -104,18 +94,7 @@ class Sin2:
     hi: float
 
     def ppf(self, u: ArrayLike) -> NDArray[np.float64]:
-        """Inverse CDF on [lo, hi].
-
-        Parameters
-        ----------
-        u : array_like
-            Probabilities in [0, 1].
-
-        Returns
-        -------
-        ndarray, shape of ``u``
-            Values in [lo, hi], unit of lo and hi.
-        """
+        """Inverse CDF: values in [lo, hi] (unit of lo and hi) at probabilities ``u`` in [0, 1] (array_like)."""
         return self.lo + (self.hi - self.lo) * sin2_ppf(u)
 
     def mean(self) -> float:

@@ -41,20 +41,8 @@ def wavelength_of(frequency: ArrayLike, speed: float) -> NDArray[np.float64]:
 
 
 def frequency_of(wavelength: ArrayLike, speed: float) -> NDArray[np.float64]:
-    """Excitation frequency f = v / lambda of roughness wavelength lambda at train speed v.
-
-    Parameters
-    ----------
-    wavelength : array_like
-        lambda (m, > 0).
-    speed : float
-        v (m/s).
-
-    Returns
-    -------
-    ndarray, shape of ``wavelength``
-        f (Hz).
-    """
+    """Excitation frequency f = v / lambda (Hz, shape of ``wavelength``) of roughness wavelength ``wavelength``
+    lambda (m, > 0, array_like) at train speed ``speed`` v (m/s, float); the inverse of :func:`wavelength_of`."""
     return float(speed) / np.asarray(wavelength, dtype=float)
 
 

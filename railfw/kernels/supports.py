@@ -19,13 +19,15 @@ __all__ = ["pad_sleeper_ballast_stiffness", "sleeper_displacement_ratio"]
 
 
 def _sleeper_terms(
-    omega: ArrayLike, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+    omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor, pad_fractions
 ):
+    """phi (p,), K_p' (N,) and the condensation denominator sum(k) + K_b' - M_s omega^2 (F, N)."""
+    fractions = np.asarray(pad_fractions, dtype=float)
     w = np.asarray(omega, dtype=float)[:, None]
     pad = np.asarray(pad_stiffness, dtype=float) * (1 + 1j * np.asarray(pad_loss_factor))
     ballast = np.asarray(ballast_stiffness, dtype=float) * (1 + 1j * np.asarray(ballast_loss_factor))
     sleeper = ballast[None, :] - np.asarray(sleeper_mass, dtype=float)[None, :] * w**2  # (F, N)
-    return pad, sleeper
+    return fractions, pad, pad[None, :] * fractions.sum() + sleeper
 
 
 def pad_sleeper_ballast_stiffness(
@@ -70,12 +72,10 @@ def pad_sleeper_ballast_stiffness(
     ndarray, shape (F, N, p, p), complex
         Z (N/m, N m/rad on rotational ports; per m for a continuous foundation).
     """
-    fractions = np.asarray(pad_fractions, dtype=float)
-    pad, sleeper = _sleeper_terms(
-        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+    fractions, pad, denominator = _sleeper_terms(
+        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor, pad_fractions
     )
     k = pad[:, None] * fractions[None, :]  # (N, p)
-    denominator = pad[None, :] * fractions.sum() + sleeper  # (F, N)
     z = np.einsum("np,pq->npq", k, np.eye(fractions.size))[None] - (
         k[None, :, :, None] * k[None, :, None, :] / denominator[:, :, None, None]
     )
@@ -111,9 +111,7 @@ def sleeper_displacement_ratio(
     ndarray, shape (F, N, p), complex
         Ratio (m/m, -).
     """
-    fractions = np.asarray(pad_fractions, dtype=float)
-    pad, sleeper = _sleeper_terms(
-        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor
+    fractions, pad, denominator = _sleeper_terms(
+        omega, pad_stiffness, pad_loss_factor, sleeper_mass, ballast_stiffness, ballast_loss_factor, pad_fractions
     )
-    denominator = pad[None, :] * fractions.sum() + sleeper
     return pad[None, :, None] * fractions[None, None, :] / denominator[:, :, None]

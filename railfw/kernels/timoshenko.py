@@ -71,16 +71,8 @@ def timoshenko_green_closed_form(
         Angular frequency (rad/s, > 0).
     separation : array_like, shape (P,)
         z - z' (m).
-    youngs, shear : complex
-        E, G (Pa); loss through their imaginary parts.
-    density : float
-        rho (kg/m^3).
-    area : float
-        A (m^2).
-    second_moment : float
-        I (m^4).
-    kappa : float
-        Shear coefficient (-).
+    youngs, shear, density, area, second_moment, kappa : complex or float
+        The beam section as in :func:`timoshenko_section` (Pa, Pa, kg/m^3, m^2, m^4, -).
 
     Returns
     -------

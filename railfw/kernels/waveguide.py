@@ -253,10 +253,9 @@ def waveguide_modes(
 
     Parameters
     ----------
-    omega : array_like, shape (F,)
-        Angular frequency (rad/s).
-    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
-        M (kg/m etc.), D (N, N m^2), G (N), K (N/m^2 etc.) of eq. (2.11).
+    omega, mass, d2, d1, stiffness : array_like
+        omega (F,) and M, D, G, K (n, n) or (F, n, n) as in :func:`state_matrix` (rad/s, kg/m etc., N and
+        N m^2, N, N/m^2 etc.).
     half_size : bool, optional
         Solve the n x n problem in lambda^2 where the coordinates split into mirror classes
         (:func:`parity_classes`; timings: docs/performance.md, "Half-size eigenproblem"), else A
@@ -354,10 +353,9 @@ def wavenumbers(omega: ArrayLike, mass: ArrayLike, d2: ArrayLike, d1: ArrayLike,
 
     Parameters
     ----------
-    omega : array_like, shape (F,)
-        Angular frequency (rad/s).
-    mass, d2, d1, stiffness : array_like, shape (n, n) or (F, n, n)
-        M, D, G, K of eq. (2.11).
+    omega, mass, d2, d1, stiffness : array_like
+        omega (F,) and M, D, G, K (n, n) or (F, n, n) as in :func:`state_matrix` (rad/s, kg/m etc., N and
+        N m^2, N, N/m^2 etc.).
 
     Returns
     -------

@@ -48,10 +48,8 @@ def simple_wheel_receptance(omega: ArrayLike, mass: float, modal_stiffness: floa
 
     Parameters
     ----------
-    omega : array_like
-        Angular frequency (rad/s, > 0).
-    mass : float
-        M_w (kg).
+    omega, mass : array_like, float
+        omega (rad/s, > 0) and M_w (kg) as in :func:`rigid_wheel_receptance`.
     modal_stiffness : float
         K_M (N/m).
 
