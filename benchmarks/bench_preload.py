@@ -13,10 +13,10 @@ Prints the best of ``--repeat`` runs, one BLAS thread, of:
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 from threadpoolctl import threadpool_limits
+from timing import best_of
 
 from railfw.assembly.track import support_positions
 from railfw.interfaces import SupportValues
@@ -28,15 +28,6 @@ from railfw.solvers import DiscreteGreenSolver, TrackProblem
 
 RAIL = dict(E=2.1e11, G=0.77e11, density=8000.0, area=7.69e-3, second_moment=30.55e-6,
             shear_coefficient=0.4, loss_factor=0.01)
-
-
-def best_of(repeat: int, func) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:

@@ -13,19 +13,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
+
+from timing import best_of
 
 import railfw
 
 
-def best_of(repeat: int, overrides: list[str]) -> float:
+def study_best_of(repeat: int, overrides: list[str]) -> float:
+    """Best wall time (s) of the study composed from ``overrides``."""
     cfg = railfw.compose(overrides)
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        railfw.run_study(cfg)
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return best_of(repeat, lambda: railfw.run_study(cfg))
 
 
 def main() -> None:
@@ -34,9 +31,9 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     args = parser.parse_args()
     preset = ["+experiment=thesis/fig5_8", f"study.samples={args.samples}", "progress=false"]
-    serial = best_of(args.repeat, [*preset, "n_jobs=1"])
-    parallel = best_of(args.repeat, [*preset, "n_jobs=2"])
-    uniform = best_of(args.repeat, ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.tdr=false",
+    serial = study_best_of(args.repeat, [*preset, "n_jobs=1"])
+    parallel = study_best_of(args.repeat, [*preset, "n_jobs=2"])
+    uniform = study_best_of(args.repeat, ["+experiment=thesis/ch5_uniform", "track.num_supports=80", "study.tdr=false",
                                     "study.positions=[]", "n_jobs=1", "progress=false"])
     print(f"cores: {os.cpu_count()}; {args.samples} samples x 1451 frequencies, N = 80, Timoshenko rail")
     print(f"n_jobs=1: {serial:.2f} s ({1e3 * serial / args.samples:.1f} ms per sample)")

@@ -16,10 +16,10 @@ and the thesis Fig. 2.12 / 3.12 excitation comparisons with n_jobs = 1 and 2.
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 from threadpoolctl import threadpool_limits
+from timing import best_of
 
 import railfw
 from railfw.assembly.track import build_track
@@ -39,15 +39,9 @@ def clear_caches(jobs: int = 2) -> None:
     warm_pool(jobs, clear_wave_cache)
 
 
-def best_of(repeat: int, func) -> float:
+def cold_best_of(repeat: int, func) -> float:
     """Best wall time of ``repeat`` calls, s, each cold (wave caches cleared, workers kept warm)."""
-    times = []
-    for _ in range(repeat):
-        clear_caches()
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return best_of(repeat, func, before=clear_caches)
 
 
 def main() -> None:
@@ -82,18 +76,18 @@ def main() -> None:
     except ImportError:
         pass
     with threadpool_limits(limits=1):
-        bare = best_of(args.repeat, lambda: np.linalg.solve(systems, rhs))
+        bare = cold_best_of(args.repeat, lambda: np.linalg.solve(systems, rhs))
         print(f"numpy.linalg.solve, stacked (1451, {size}, {size}) complex: {bare * 1e3:8.1f} ms")
         for label, func in variants.items():
-            t = best_of(args.repeat, func)
+            t = cold_best_of(args.repeat, func)
             print(f"{label:<62} {t * 1e3:8.1f} ms  ({t / bare:.2f} x bare solve)")
-        whole = best_of(args.repeat, lambda: railfw.run_study(cfg))
+        whole = cold_best_of(args.repeat, lambda: railfw.run_study(cfg))
         print(
             f"{'whole study: railfw.run_study (ch5, 80 supports, 1 process)':<62} {whole * 1e3:8.1f} ms  "
             f"({whole / bare:.2f} x bare solve)"
         )
         dense = railfw.compose([*OVERRIDES, "solver.name=dense"])
-        t = best_of(args.repeat, lambda: railfw.run_study(dense))
+        t = cold_best_of(args.repeat, lambda: railfw.run_study(dense))
         print(
             f"{'whole study, dense folded solver (ch5, 80 supports, 1 process)':<62} {t * 1e3:8.1f} ms  "
             f"({t / bare:.2f} x bare solve)"
@@ -111,7 +105,7 @@ def main() -> None:
     for label, overrides in studies.items():
         cfg = railfw.compose(overrides)
         railfw.run_study(cfg)
-        times[label] = best_of(args.repeat, lambda c=cfg: railfw.run_study(c))
+        times[label] = cold_best_of(args.repeat, lambda c=cfg: railfw.run_study(c))
         print(f"{label:<62} {times[label] * 1e3:8.1f} ms", flush=True)
     for figure in ("fig2_12", "fig3_12"):
         ratio = times[f"thesis/{figure}, n_jobs=1"] / times[f"thesis/{figure}, n_jobs=2"]

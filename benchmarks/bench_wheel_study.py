@@ -18,23 +18,19 @@ and the ratios to the run without wheels.
 from __future__ import annotations
 
 import argparse
-import time
 
 from threadpoolctl import threadpool_limits
+from timing import best_of
 
 import railfw
 
 WHEELS = ("vehicle=two_wagons", "vehicle.preload=false")
 
 
-def best_of(repeat: int, overrides: list[str]) -> float:
+def study_best_of(repeat: int, overrides: list[str]) -> float:
+    """Best wall time (s) of the serial study composed from ``overrides``."""
     cfg = railfw.compose(["n_jobs=1", "study.tdr=false", *overrides])
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        railfw.run_study(cfg)
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return best_of(repeat, lambda: railfw.run_study(cfg))
 
 
 def main() -> None:
@@ -44,9 +40,9 @@ def main() -> None:
     args = parser.parse_args()
     solver = [f"solver.name={args.solver}"] + (["solver.far_field=free"] if args.solver == "dense" else [])
     with threadpool_limits(1):
-        bare = best_of(args.repeat, solver)
-        alone = best_of(args.repeat, [*solver, *WHEELS, "study.without_wheels=false"])
-        both = best_of(args.repeat, [*solver, *WHEELS])
+        bare = study_best_of(args.repeat, solver)
+        alone = study_best_of(args.repeat, [*solver, *WHEELS, "study.without_wheels=false"])
+        both = study_best_of(args.repeat, [*solver, *WHEELS])
     print(f"solver={args.solver}: without wheels {bare:.3f} s; eight wheels {alone:.3f} s ({alone / bare:.2f}x); "
           f"eight wheels and the wheel-free track {both:.3f} s ({both / bare:.2f}x)")
 
