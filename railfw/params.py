@@ -36,12 +36,13 @@ def _number(params: Mapping[str, Any], key: str, prefix: str) -> float:
     value = params[key]
     if _is_bool(value):
         raise ConfigError(full, value, "must be a number, not a boolean")
-    if not isinstance(value, (int, float)):
-        try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise ConfigError(full, params[key], "must be a number") from None
-    value = float(value)
+    try:
+        value = float(value)  # a number, a numeric string, a numpy scalar
+    except (TypeError, ValueError):
+        raise ConfigError(full, params[key], "must be a number") from None
+    except OverflowError:  # an integer of hundreds of digits
+        raise ConfigError(full, params[key], "must be a finite number (this integer is beyond the float range, "
+                          "about ±1.8e308)") from None
     if not math.isfinite(value):
         raise ConfigError(full, params[key], "must be a finite number (NaN and inf are not allowed)")
     return value

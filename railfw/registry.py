@@ -23,7 +23,7 @@ from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 from typing import Any
 
-from railfw.errors import ConfigError, PluginError
+from railfw.errors import ConfigError, PluginError, excerpt
 
 __all__ = [
     "GROUPS", "BUILTIN_DISTRIBUTION", "SHADOWING_ENV", "available", "load", "refresh", "describe", "distributions",
@@ -177,7 +177,7 @@ def load(kind: str, name: str, config_key: str | None = None) -> Any:
     if name not in names:
         from railfw.suggest import closest_name
 
-        where = f"{config_key}={name!r}" if config_key else repr(name)
+        where = f"{config_key}={excerpt(name)}" if config_key else excerpt(name)
         guess = closest_name(name, names)
         listing = ", ".join(names) or "none"
         message = f"{where}: no plugin of that name in {group}"

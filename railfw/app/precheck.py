@@ -5,6 +5,11 @@ unparsable override) in several lines with exit status 1, from inside ``hydra.ma
 sweep's parent run would already be open by then. :func:`check_composition` composes the
 configuration of the first job of the command line with :func:`railfw.compose` and turns those
 errors into :class:`~railfw.errors.ConfigError` naming the key, with the closest valid key.
+
+:func:`replace_plugin_nodes` gives a whole plugin node on the command line the meaning it has in
+the docs: ``study.roughness.wheel={model: tabulated, file: x.csv}`` replaces the node (the old
+model's keys do not belong to the new one), where Hydra would merge it into the preset's node
+and refuse the new model's key ``file``.
 """
 
 from __future__ import annotations
@@ -13,10 +18,10 @@ import re
 from collections.abc import Sequence
 from typing import Any
 
-from railfw.errors import ConfigError
+from railfw.errors import ConfigError, RailfwError
 from railfw.suggest import closest_key
 
-__all__ = ["check_composition", "composition_error", "first_job_overrides"]
+__all__ = ["check_composition", "composition_error", "first_job_overrides", "replace_plugin_nodes"]
 
 #: command-line flags after which Hydra prints something instead of running (no check needed)
 _INFO_FLAGS = ("--cfg", "-c", "--help", "-h", "--hydra-help", "--info", "-i", "--version", "--shell-completion", "-sc")
@@ -30,7 +35,12 @@ def first_job_overrides(argv: Sequence[str]) -> list[str] | None:
     """
     if any(arg in _INFO_FLAGS or arg.startswith(("--cfg=", "--info=")) for arg in argv):
         return None
-    words = [a for a in argv if not a.startswith("-")]
+    return _first_job([a for a in argv if not a.startswith("-")])
+
+
+def _first_job(words: Sequence[str]) -> list[str] | None:
+    """The first job of the overrides ``words`` (Hydra's own left out); None if Hydra's sweep
+    expansion is not where railfw expects it."""
     words = [a for a in words if not a.lstrip("+~").startswith(("hydra/", "hydra."))]
     try:  # Hydra's own sweep expansion (internal API of Hydra 1.3): skip the check if it moved
         from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
@@ -81,6 +91,15 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> ConfigError:
     if unknown:
         key = unknown.group(1)
         value = next((o.split("=", 1)[1] for o in overrides if o.split("=", 1)[0] == key), None)
+        inner = re.search(r"full_key: (\S+)", str(exc.__cause__ or ""))
+        if inner and inner.group(1).startswith(f"{key}.") and value is not None and value.lstrip().startswith("{"):
+            # a mapping given to an existing node, holding a key the node lacks: name that key
+            sub = inner.group(1)
+            given: Any = _parsed_mapping(f"{key}={value}")
+            for name in sub[len(key) + 1:].split("."):
+                given = given.get(name) if isinstance(given, dict) else None
+            return ConfigError(sub, given, f"unknown key{_closest_key(sub)} (a mapping given to {key} may set only "
+                               f"the keys it has; to add one: +{sub}=..., to replace the node: ~{key} +{key}=...)")
         refused = None if value is None else _refusal_if_added(key, value, overrides)
         if refused is not None:  # "+key=" would be refused too: say why, not how to add it
             return refused
@@ -165,3 +184,76 @@ def _closest_key(key: str) -> str:
     plain.pop("hydra", None)
     match = closest_key(key, keys(plain))
     return f"; did you mean {match}?" if match else ""
+
+
+#: the key of a config node that names its plugin (``rail.model``, ``study.roughness.wheel.model``)
+PLUGIN_KEY = "model"
+
+
+def replace_plugin_nodes(argv: Sequence[str]) -> list[str]:
+    """``argv`` with each override ``K={model: X, ...}`` (no ``+``/``~``, one mapping, not a sweep)
+    that Hydra would refuse -- the mapping holds keys the node ``K`` lacks, such as ``file`` of
+    ``study.roughness.wheel={model: tabulated, file: x.csv}`` -- rewritten to what it means:
+    ``~K +K={...}`` (the node is replaced: the keys of its old model do not belong to the new one)
+    where the node names another model, ``++K={...}`` (merged, the new keys added) where it names
+    the same one. Every other argument is kept as it is, so whatever Hydra accepted keeps its
+    meaning (``vehicle.wheel={model: rigid}`` is still merged into the preset's wheel).
+
+    Composes the configuration once, without those overrides, only if ``argv`` has one.
+    """
+    candidates = {index: key for index, key in _plugin_node_overrides(argv)}
+    if not candidates:
+        return list(argv)
+    from hydra.errors import HydraException
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    from railfw.api import compose
+
+    rest = [arg for index, arg in enumerate(argv) if index not in candidates and not arg.startswith("-")
+            and ("=" in arg or arg.startswith("~"))]  # the overrides, without flags and their values (--cfg job)
+    try:
+        others = _first_job(rest)
+        config = compose(others) if others is not None else None
+    except (HydraException, OmegaConfBaseException, RailfwError):
+        return list(argv)  # Hydra reports what is wrong with the others
+    if config is None:
+        return list(argv)
+    result: list[str] = []
+    for index, arg in enumerate(argv):
+        key = candidates.get(index)
+        node = OmegaConf.select(config, key, default=None) if key is not None else None
+        mapping = _parsed_mapping(arg)
+        if key is None or not OmegaConf.is_dict(node) or PLUGIN_KEY not in node or set(mapping) <= set(node):
+            result.append(arg)
+            continue
+        value = arg.split("=", 1)[1]
+        same = mapping.get(PLUGIN_KEY) == node.get(PLUGIN_KEY)
+        result += [f"++{key}={value}"] if same else [f"~{key}", f"+{key}={value}"]
+    return result
+
+
+def _plugin_node_overrides(argv: Sequence[str]) -> list[tuple[int, str]]:
+    """(index, key) of the overrides of ``argv`` that give a node one mapping naming a model."""
+    found = []
+    for index, arg in enumerate(argv):
+        key, sep, value = arg.partition("=")
+        plain = sep and not arg.startswith(("-", "+", "~")) and "@" not in key and "/" not in key
+        if not plain or not value.lstrip().startswith("{") or PLUGIN_KEY not in value:
+            continue
+        if PLUGIN_KEY in _parsed_mapping(arg):
+            found.append((index, key.strip()))
+    return found
+
+
+def _parsed_mapping(override: str) -> dict[str, Any]:
+    """The mapping ``override`` sets, as Hydra reads it ({} if it sets none, or does not parse)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        parsed = OverridesParser.create().parse_override(override)
+    except HydraException:
+        return {}
+    value = parsed.value()
+    return value if isinstance(value, dict) and not parsed.is_sweep_override() else {}
