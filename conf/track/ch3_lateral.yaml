@@ -30,6 +30,7 @@ preload:                   # static wheel loads (vehicle.*): preload-dependent p
   clip_load: null          # N per pad (null: 20e3, eq. 4.10)
   rail_weight: null        # N of rail per span (null: 360)
   sleeper_weight: null     # N per half sleeper (null: 1500)
+  bending_stiffness: null   # N m^2, E I of the static beam; null: the rail's (docs/theory/preload.md)
 layout: uniform            # uniform | explicit (track.positions) | file (track.layout_file: CSV, docs/theory/random_track.md)
 positions: null            # explicit layout: support positions, m from the excitation (sorted)
 layout_file: null          # file layout: CSV with columns position [, pad_stiffness, pad_loss_factor, sleeper_mass, ...]

@@ -29,6 +29,7 @@ track:
     domain_length: 4.0
     ballast: stiff
     foundation: varying
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 study:
   tdr: false
   decay_spans: 9

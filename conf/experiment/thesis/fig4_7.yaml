@@ -17,6 +17,7 @@ track:
     method: exact
     domain_length: 4.0
     ballast: medium
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 study:
   excitations: [sleeper]
   linear_modulus: equal_deflection

@@ -9,6 +9,8 @@ defaults:
   - override /track: ch6_ballasted
 track:
   support: continuous
+  preload:
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 vehicle:
   wheel_positions: [1.8]
   wheel:

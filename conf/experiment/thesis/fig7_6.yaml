@@ -16,6 +16,7 @@ track:
   num_supports: 100
   preload:
     method: equivalent_linear
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 vehicle:
   wheel_positions: [-21.6, -19.8, -16.2, -14.4, -1.8, 0.0, 3.6, 5.4, 18.0, 19.8, 23.4, 25.2]
   wheel_loads: [75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3]

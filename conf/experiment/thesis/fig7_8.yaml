@@ -15,6 +15,7 @@ track:
   num_supports: 100
   preload:
     method: equivalent_linear
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 vehicle:
   wheel_positions: [-19.8, -18.0, -14.4, -12.6, 0.0, 1.8, 5.4, 7.2, 19.8, 21.6, 25.2, 27.0]
   wheel_loads: [75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3, 75.0e3]

@@ -11,6 +11,8 @@ track:
   num_supports: 120
   ballast:
     loss_factor: 1.0
+  preload:
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 study:
   excitation: midspan
   decay_spans: 33

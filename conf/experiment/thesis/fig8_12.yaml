@@ -6,3 +6,6 @@
 defaults:
   - /experiment/thesis/fig8_11
   - _self_
+track:
+  preload:
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)

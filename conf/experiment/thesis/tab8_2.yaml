@@ -21,6 +21,7 @@ track:
     loss_factor: 1.0
   preload:
     method: equivalent_linear
+    bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
 vehicle:
   preload: true
   wheel:
