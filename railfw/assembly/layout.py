@@ -3,7 +3,10 @@
 Positions are m from the excitation point (z = 0), like every position in railfw. A layout file
 has a header line and the column ``position`` (m) and optionally ``pad_stiffness`` (N/m),
 ``pad_loss_factor``, ``sleeper_mass`` (kg), ``ballast_stiffness`` (N/m), ``ballast_loss_factor``;
-missing columns take the ``track.*`` values. Every check names the key (and the file line).
+missing columns take the ``track.*`` values. Every check names the key (and the file line). The
+file is a regular UTF-8 text file of at most 16 MB (:func:`railfw.parameter_tables.read_text_file`),
+and a layout (file or ``track.positions``) has at most :data:`MAX_SUPPORTS` supports, the cap of
+``track.num_supports``; the checks are vectorised over the supports.
 
 Irregular layouts and the periodic far field: the wave solver continues a layout beyond its ends
 with the outermost support's values at the outermost spacing. :func:`with_mean_far_field` puts
@@ -14,7 +17,6 @@ mean uniform track (docs/theory/random_track.md#far-field).
 from __future__ import annotations
 
 import csv
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -23,12 +25,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw import plausibility
-from railfw.errors import ConfigError
+from railfw.errors import ConfigError, shortened
 from railfw.interfaces import SupportValues
+from railfw.parameter_tables import read_text_file
 
 __all__ = [
     "LAYOUTS", "COLUMNS", "layout_kind", "explicit_positions", "read_layout_file", "check_positions",
-    "check_column", "is_regular", "with_mean_far_field",
+    "check_column", "is_regular", "with_mean_far_field", "MAX_SUPPORTS",
 ]
 
 LAYOUTS = ("uniform", "explicit", "file")
@@ -42,6 +45,8 @@ COLUMNS: dict[str, str] = {
 }
 #: relative deviation from the mean spacing below which a layout counts as uniformly spaced
 REGULAR_TOLERANCE = 1e-9
+#: most supports of an explicit or file layout: the upper bound of ``track.num_supports``
+MAX_SUPPORTS = int(plausibility.LIMITS["track.num_supports"].reject[1])
 
 
 def layout_kind(track: Mapping[str, Any]) -> str:
@@ -66,6 +71,7 @@ def check_positions(positions: NDArray, key: str, lines: list[int] | None = None
     where = (lambda i: f"line {lines[i]}: ") if lines else (lambda i: f"entry {i}: ")
     if z.ndim != 1 or z.size < 2:
         raise ConfigError(key, positions if lines is None else str(key), "needs at least two supports")
+    _check_count(z.size, key, positions if lines is None else "<file>")
     bad = np.flatnonzero(~np.isfinite(z))
     if bad.size:
         raise ConfigError(key, _shown(positions, lines), f"{where(bad[0])}position {z[bad[0]]} is not a finite number")
@@ -90,6 +96,14 @@ def check_positions(positions: NDArray, key: str, lines: list[int] | None = None
     return z
 
 
+def _check_count(count: int, key: str, value: Any) -> None:
+    """Refuse more than :data:`MAX_SUPPORTS` supports (the cap of ``track.num_supports``)."""
+    if count > MAX_SUPPORTS:
+        shown = value if isinstance(value, str) else f"<{count} positions>"
+        raise ConfigError(key, shown, f"{count} supports: a layout has at most {MAX_SUPPORTS} (the upper bound of "
+                          "track.num_supports)")
+
+
 def _shown(positions: Any, lines: list[int] | None) -> Any:
     if lines:
         return "<file>"
@@ -104,62 +118,70 @@ def explicit_positions(track: Mapping[str, Any]) -> NDArray[np.float64]:
     if isinstance(raw, str | bytes) or not isinstance(raw, list | tuple):
         raise ConfigError("track.positions", raw,
                           "must be a list of support positions in m, e.g. [-0.9, -0.3, 0.3, 0.9]")
+    _check_count(len(raw), "track.positions", raw)  # before any per-entry check
     if any(isinstance(v, bool) or not isinstance(v, int | float) for v in raw):
         raise ConfigError("track.positions", list(raw), "must be a flat list of numbers (positions in m)")
     return check_positions(np.asarray(raw, dtype=float), "track.positions")
 
 
 def check_column(name: str, values: NDArray, key: str, lines: list[int]) -> NDArray[np.float64]:
-    """A layout-file column: finite, signed and plausible as its ``track.*`` key (:data:`COLUMNS`)."""
+    """A layout-file column: finite, signed and plausible as its ``track.*`` key (:data:`COLUMNS`).
+
+    Vectorised: the message names the file line of the first bad value.
+    """
     limit = plausibility.LIMITS[COLUMNS[name]]
-    for i, v in enumerate(values):
-        if not math.isfinite(v):
-            raise ConfigError(key, "<file>", f"line {lines[i]}: {name} {v} is not a finite number")
-        stiffness = name.endswith("stiffness")
-        if v < 0 or (stiffness and v == 0):
-            sign = "positive" if stiffness else "non-negative"
-            raise ConfigError(key, "<file>", f"line {lines[i]}: {name} {v:g} must be {sign}")
-        if limit.reject and not limit.reject[0] <= v <= limit.reject[1]:
-            raise ConfigError(key, "<file>",
-                              f"line {lines[i]}: {name} {v:g} outside the plausible range (between "
-                              f"{limit.reject[0]:g} and {limit.reject[1]:g} {limit.unit}) of {COLUMNS[name]}")
-    return np.asarray(values, dtype=float)
+    v = np.asarray(values, dtype=float)
+    stiffness = name.endswith("stiffness")
+    sign = "positive" if stiffness else "non-negative"
+    with np.errstate(invalid="ignore"):
+        checks = [(~np.isfinite(v), lambda x: f"{name} {x} is not a finite number"),
+                  ((v <= 0) if stiffness else (v < 0), lambda x: f"{name} {x:g} must be {sign}")]
+        if limit.reject:
+            low, high = limit.reject
+            checks.append(((v < low) | (v > high),
+                           lambda x: f"{name} {x:g} outside the plausible range (between {low:g} and {high:g} "
+                                     f"{limit.unit}) of {COLUMNS[name]}"))
+    bad = [(int(np.flatnonzero(mask)[0]), text) for mask, text in checks if mask.any()]
+    if bad:
+        i, text = min(bad, key=lambda item: item[0])  # the first bad line; on it, the first failed check
+        raise ConfigError(key, "<file>", f"line {lines[i]}: {text(float(v[i]))}")
+    return v
 
 
 def read_layout_file(path: str | Path, key: str = "track.layout_file") -> tuple[NDArray, dict[str, NDArray]]:
     """Positions (m) and the optional columns (:data:`COLUMNS`) of a layout CSV file, all checked."""
-    file = Path(path)
-    try:
-        text = file.read_text()
-    except OSError as error:
-        raise ConfigError(key, str(path), f"cannot read the layout file ({error.strerror or error})") from None
-    rows = [(n, row) for n, row in enumerate(csv.reader(text.splitlines()), start=1)
-            if row and not row[0].lstrip().startswith("#")]
+    text = read_text_file(path, key, what="a CSV file with the column position (m)")
+    lines = text.splitlines()
+    kept = [n for n, line in enumerate(lines, start=1) if line.strip() and not line.lstrip().startswith("#")]
+    if len(kept) - 1 > MAX_SUPPORTS:  # counted before any row is parsed
+        _check_count(len(kept) - 1, key, str(path))
+    rows = [(n, row) for n, row in zip(kept, csv.reader(lines[n - 1] for n in kept), strict=True) if row]
     if not rows:
         raise ConfigError(key, str(path), "empty layout file: needs a header line with the column position")
     header_line, header = rows[0]
     names = [h.strip() for h in header]
     if "position" not in names:
-        raise ConfigError(key, str(path), f"line {header_line}: missing column position (header: {', '.join(names)})")
+        raise ConfigError(key, str(path),
+                          f"line {header_line}: missing column position (header: {shortened(', '.join(names))})")
     unknown = [n for n in names if n != "position" and n not in COLUMNS]
     if unknown:
-        raise ConfigError(key, str(path), f"line {header_line}: unknown column {unknown[0]}; columns: position, "
-                          f"{', '.join(COLUMNS)}")
+        raise ConfigError(key, str(path), f"line {header_line}: unknown column {shortened(unknown[0])}; columns: "
+                          f"position, {', '.join(COLUMNS)}")
     if len(set(names)) != len(names):
         raise ConfigError(key, str(path), f"line {header_line}: a column appears twice")
-    lines, table = [], []
+    numbers, table = [], []
     for n, row in rows[1:]:
         if len(row) != len(names):
             raise ConfigError(key, str(path), f"line {n}: {len(row)} values for {len(names)} columns")
         try:
             table.append([float(v) for v in row])
         except ValueError:
-            raise ConfigError(key, str(path), f"line {n}: not a number in {row}") from None
-        lines.append(n)
+            raise ConfigError(key, str(path), f"line {n}: not a number in {shortened(row)}") from None
+        numbers.append(n)
     data = np.asarray(table, dtype=float).reshape(len(table), len(names))
     try:
-        positions = check_positions(data[:, names.index("position")], key, lines)
-        columns = {name: check_column(name, data[:, j], key, lines)
+        positions = check_positions(data[:, names.index("position")], key, numbers)
+        columns = {name: check_column(name, data[:, j], key, numbers)
                    for j, name in enumerate(names) if name != "position"}
     except ConfigError as error:
         raise ConfigError(key, str(path), error.expected) from None

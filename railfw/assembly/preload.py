@@ -15,8 +15,11 @@ Config glue between the ``track``/``vehicle`` nodes and the pure kernels
 - ``track.preload.foundation``: ``varying`` (each support at its own preload, default),
   ``uniform_soft`` (every support unloaded) or ``uniform_stiff`` (every support as the one nearest
   the wheel nearest the excitation point): the thesis's comparison tracks (Fig. 4.11-4.15);
+- ``track.preload.bending_stiffness``: E I of the static beam, N m^2; null (default): the rail's,
+  :func:`static_bending_stiffness` (the thesis's static beam has EI = 6.4e6 N m^2, ch. 4.3.2);
 - ``track.preload.pad_table_file``: the same table from a CSV file (columns preload in N, static
-  stiffness in N/m; one header line allowed; a relative path is taken from the working directory).
+  stiffness in N/m; one header line allowed; a relative path is taken from the working directory; a
+  regular UTF-8 text file of at most 16 MB, :func:`railfw.parameter_tables.read_text_file`).
 
 With wheels (``vehicle.wheel_loads``) the discrete track's pad and ballast stiffnesses become the
 dynamic stiffnesses at each support's preload (eq. 4.1, 4.10; Table 4.1 x ratio); a continuous
@@ -30,7 +33,6 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -38,6 +40,7 @@ import numpy as np
 from railfw import params as p
 from railfw.assembly.vehicle import Wheels, check_on_track
 from railfw.errors import ConfigError
+from railfw.interfaces import RailModel
 from railfw.kernels.preload_laws import (
     BALLAST_STATIC_FACTORS,
     CLIP_LOAD,
@@ -48,12 +51,13 @@ from railfw.kernels.preload_laws import (
     PreloadPad,
     initial_preloads,
 )
-from railfw.kernels.static_beam import SupportPreloads
+from railfw.kernels.static_beam import RAIL_BENDING_STIFFNESS, SupportPreloads
 from railfw.models.supports.preloaded import PreloadedPadSleeperBallast
+from railfw.parameter_tables import read_text_file
 from railfw.solvers.base import TrackProblem
 
 __all__ = ["PRELOAD_KEYS", "METHODS", "FOUNDATIONS", "PreloadSettings", "preload_settings", "loaded_problem",
-           "DEFAULT_DOMAIN_LENGTH"]
+           "DEFAULT_DOMAIN_LENGTH", "static_bending_stiffness", "RAIL_BENDING_STIFFNESS", "BENDING_STIFFNESS_RANGE"]
 
 log = logging.getLogger(__name__)
 
@@ -63,13 +67,15 @@ PRELOAD_KEYS: tuple[str, ...] = (
     "preload.pad_table.loads", "preload.pad_table.static_stiffness", "preload.pad_table_file",
     "preload.foundation",
     "preload.ballast_static_coefficient", "preload.ballast_dynamic_coefficient",
-    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight",
+    "preload.clip_load", "preload.rail_weight", "preload.sleeper_weight", "preload.bending_stiffness",
 )
 METHODS: tuple[str, ...] = ("exact", "equivalent_linear")
 #: ``track.preload.foundation``: the loaded track itself or a uniform one (thesis ch. 4.5.2)
 FOUNDATIONS: tuple[str, ...] = ("varying", "uniform_soft", "uniform_stiff")
 #: converged domain length, m (support loads balance the wheel load within 0.5 % from 6 m)
 DEFAULT_DOMAIN_LENGTH = 8.0
+#: accepted ``track.preload.bending_stiffness``, N m^2 (UIC 60: 6.4e6; light rails about 1e6)
+BENDING_STIFFNESS_RANGE = (1e3, 1e9)
 
 
 @dataclass(frozen=True)
@@ -88,6 +94,8 @@ class PreloadSettings:
     clip_load: float = CLIP_LOAD
     rail_weight: float = RAIL_WEIGHT
     sleeper_weight: float = SLEEPER_WEIGHT
+    #: ``track.preload.bending_stiffness``, N m^2 (None: the rail's, :func:`static_bending_stiffness`)
+    bending_stiffness: float | None = None
 
     def law(self, ballast: str | None = None) -> PreloadedPadSleeperBallast:
         """The preloaded support law with these settings (``ballast`` overrides the class; an explicit
@@ -104,13 +112,12 @@ class PreloadSettings:
 
 def _pad_file(path: Any, ratio: float) -> PreloadPad:
     key = "track.preload.pad_table_file"
+    what = "a CSV file (columns preload N, static stiffness N/m)"
     if not isinstance(path, str) or not path:
-        raise ConfigError(key, path, "a path to a CSV file (columns preload N, static stiffness N/m)")
-    file = Path(path).expanduser()
-    if not file.is_file():
-        raise ConfigError(key, path, f"no such file ({file.resolve()})")
+        raise ConfigError(key, path, f"a path to {what}")
+    text = read_text_file(path, key, what=what)
     try:
-        lines = [ln for ln in file.read_text().splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+        lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
         rows = [[float(x) for x in ln.split(",")] for ln in lines[1:]] if lines and not _numeric(lines[0]) else \
             [[float(x) for x in ln.split(",")] for ln in lines]
         table = np.asarray(rows, dtype=float)
@@ -174,11 +181,42 @@ def preload_settings(track: Mapping[str, Any]) -> PreloadSettings:
         key: p.non_negative(filled, key, "track.preload", high=1e5, unit="N") if key in filled else default
         for key, default in (("clip_load", CLIP_LOAD), ("rail_weight", RAIL_WEIGHT), ("sleeper_weight", SLEEPER_WEIGHT))
     }
+    bending = None
+    if "bending_stiffness" in filled:
+        low, high = BENDING_STIFFNESS_RANGE
+        bending = p.positive(filled, "bending_stiffness", "track.preload", low=low, high=high, unit="N m^2")
     return PreloadSettings(
         method, length, ballast, _pad(node, ratio), foundation,
         coefficients["ballast_static_coefficient"], coefficients["ballast_dynamic_coefficient"],
-        weights["clip_load"], weights["rail_weight"], weights["sleeper_weight"],
+        weights["clip_load"], weights["rail_weight"], weights["sleeper_weight"], bending,
     )
+
+
+def static_bending_stiffness(rail: RailModel, settings: PreloadSettings) -> float:
+    """E I (N m^2) of the static beam under the wheel loads (thesis eq. 4.5, 7.1).
+
+    ``track.preload.bending_stiffness`` if set; else the rail model's ``vertical_bending_stiffness()``
+    (Timoshenko: E I; double Timoshenko: E (I_head + I_foot)). A rail model that states none -- a
+    lateral model (``multi_beam``: None) or a third-party rail without the method -- gets the UIC 60
+    value of the thesis, :data:`RAIL_BENDING_STIFFNESS` = 6.4e6 N m^2 (ch. 4.3.2), with a WARNING
+    naming the key that sets it. A value that is not a finite positive number is refused.
+    """
+    if settings.bending_stiffness is not None:
+        return settings.bending_stiffness
+    method = getattr(rail, "vertical_bending_stiffness", None)
+    value = method() if callable(method) else None
+    name = getattr(rail, "name", type(rail).__name__)
+    if value is None:
+        lateral = getattr(rail, "direction", "vertical") == "lateral"
+        why = "is a lateral model" if lateral else "states no vertical_bending_stiffness()"
+        log.warning("rail.model=%s %s: the static beam under the wheel loads takes EI = %.4g N m^2 (UIC 60, thesis "
+                    "ch. 4.3.2); set track.preload.bending_stiffness to change it", name, why, RAIL_BENDING_STIFFNESS)
+        return RAIL_BENDING_STIFFNESS
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) \
+            or value <= 0:
+        raise ConfigError("rail.model", name, f"its vertical_bending_stiffness() gave {value!r}, not a positive E I "
+                          "in N m^2; set track.preload.bending_stiffness")
+    return float(value)
 
 
 def _uniform(
@@ -229,10 +267,11 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     relative = getattr(problem.rail, "direction", "vertical") == "lateral"
     if not relative:
         _warn_replaced(problem, law)
+    bending = static_bending_stiffness(problem.rail, settings)
     if problem.support != "discrete":
         values, state = law.uniform_loaded_values(
             problem.values, wheels.positions, wheels.loads, problem.spacing, 0.0, settings.domain_length,
-            relative=relative,
+            bending_stiffness=bending, relative=relative,
         )
         if settings.foundation == "uniform_soft":
             values, state = _uniform(problem.values, state, law, None, relative)
@@ -240,7 +279,7 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     check_on_track(wheels, problem.positions, problem.spacing)
     values, state = law.loaded_values(
         problem.values, problem.positions, wheels.positions, wheels.loads, problem.spacing,
-        settings.method, settings.domain_length, relative=relative,
+        settings.method, settings.domain_length, bending_stiffness=bending, relative=relative,
     )
     if settings.foundation == "uniform_stiff":
         wheel = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]

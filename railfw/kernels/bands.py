@@ -1,7 +1,9 @@
 """One-third-octave bands (IEC 61260-1, base 10) and band averaging of narrow-band spectra.
 
 Exact mid-band frequencies f_m = 1000 * 10^(n/10) Hz, band edges f_m * 10^(+-1/20); a band holds the
-frequencies f with lower <= f < upper. See docs/theory/decay.md#band-averaging.
+frequencies f with lower <= f < upper. A band holding no frequency of a grid has no average: every
+study drops it (:func:`occupied_bands`) and says so (:func:`sparse_bands_note`). See
+docs/theory/decay.md#band-averaging.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "MIN_BAND_POINTS", "third_octave_bands", "nominal_label", "band_counts", "band_average", "band_number",
-    "band_edges",
+    "band_edges", "occupied_bands", "sparse_bands_note",
 ]
 
 #: fewest narrow-band points for a band average that represents the band (fewer: flagged, not dropped)
@@ -80,6 +82,54 @@ def band_counts(frequency: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDA
     low = np.asarray(lower, dtype=float)[:, None]
     high = np.asarray(upper, dtype=float)[:, None]
     return ((f >= low) & (f < high)).sum(axis=1)
+
+
+def occupied_bands(
+    frequency: ArrayLike, centre: ArrayLike, lower: ArrayLike, upper: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """The bands holding at least one narrow-band frequency: centres, edges and point counts.
+
+    Parameters
+    ----------
+    frequency : array_like, shape (F,)
+        Narrow-band frequencies (Hz).
+    centre, lower, upper : array_like, shape (B,)
+        Band centres and edges (Hz).
+
+    Returns
+    -------
+    centre, lower, upper : ndarray, shape (K,)
+        The K <= B bands with a frequency inside [lower, upper), in order.
+    counts : ndarray of int, shape (K,)
+        Their points per band (>= 1; compare with :data:`MIN_BAND_POINTS`).
+    """
+    counts = band_counts(frequency, lower, upper)
+    keep = counts > 0
+    return (np.asarray(centre, dtype=float)[keep], np.asarray(lower, dtype=float)[keep],
+            np.asarray(upper, dtype=float)[keep], counts[keep])
+
+
+def sparse_bands_note(total: int, counts: ArrayLike) -> str:
+    """What a coarse grid does to ``total`` bands whose occupied ones hold ``counts`` points ('' if nothing).
+
+    Parameters
+    ----------
+    total : int
+        Bands asked for.
+    counts : array_like of int, shape (K,)
+        Points of each occupied band (:func:`occupied_bands`).
+
+    Returns
+    -------
+    str
+        e.g. ``"2 of 21 bands hold no frequency (dropped), 7 hold fewer than 3"``; empty if every
+        band holds at least :data:`MIN_BAND_POINTS` points.
+    """
+    c = np.asarray(counts)
+    dropped, coarse = int(total - c.size), int(np.count_nonzero(c < MIN_BAND_POINTS))
+    parts = [f"{dropped} of {total} bands hold no frequency (dropped)"] if dropped else []
+    parts += [f"{coarse} hold fewer than {MIN_BAND_POINTS}"] if coarse else []
+    return ", ".join(parts)
 
 
 def band_average(frequency: ArrayLike, values: ArrayLike, lower: ArrayLike, upper: ArrayLike) -> NDArray[np.float64]:

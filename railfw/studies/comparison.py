@@ -64,11 +64,12 @@ def _merge_attrs(parts: list[xr.Dataset], excitations: list[str], name: str) -> 
 def _stacked(parts: list[xr.Dataset]) -> xr.Dataset | None:
     """The parts' variables stacked on a new leading ``excitation`` axis, the coordinates of the
     first: what ``xr.concat(parts, "excitation", data_vars="all", coords="minimal",
-    compat="override", join="exact")`` gives, in one Dataset call (a few ms less of a study's
-    serial remainder). None unless every part has the same variables, dimensions and indexes."""
+    compat="override", join="exact")`` gives, in one Dataset call (less of a study's serial
+    remainder; see docs/performance.md, "Two cores of a shared VM (2026-12-23)"). None unless
+    every part has the same variables, dimensions and indexes."""
     first = parts[0]
     names = list(first.data_vars)
-    one = first.variables  # Variables, not DataArrays: each ds[name] builds one (about 30 us)
+    one = first.variables  # Variables, not DataArrays: each ds[name] builds a DataArray
     for part in parts[1:]:
         other = part.variables
         if list(part.data_vars) != names or any(other[n].dims != one[n].dims or other[n].shape != one[n].shape

@@ -5,7 +5,9 @@ The static beam on the non-linear pad-ballast foundation under the wheels of ``v
 preloads by eq. 4.9 and their dynamic pad and ballast stiffnesses (Table 4.1 x ratio, eq. 4.1).
 
 Config: ``vehicle.wheel_positions`` / ``wheel_loads`` (at least one wheel), ``track.spacing``,
-``track.preload.*`` (:mod:`railfw.assembly.preload`) and
+``track.preload.*`` (:mod:`railfw.assembly.preload`), the rail (``rail.*``: the static beam's bending
+stiffness E I is the rail's, :func:`railfw.assembly.preload.static_bending_stiffness`, unless
+``track.preload.bending_stiffness`` sets it) and
 
 - ``study.excitations``: support layouts, ``sleeper`` (support n at n d, a support under the
   excitation point z = 0) and / or ``midspan`` (support n at (n - 1/2) d), as in Fig. 4.8;
@@ -15,8 +17,12 @@ Config: ``vehicle.wheel_positions`` / ``wheel_loads`` (at least one wheel), ``tr
   peaks at the solution's largest deflection; needs ``track.preload.method=exact`` for Fig. 4.7).
 
 Supports n = -M ... M cover the whole solved domain (beyond it they are unloaded). Dataset: dims
-``ballast_class``, ``excitation``, ``support`` and ``position`` (m, the wheels' axis); see
-docs/theory/preload.md.
+``ballast_class``, ``excitation``, ``support`` and ``position`` (m, the wheels' axis); the attribute
+``bending_stiffness`` (N m^2) records the E I used; see docs/theory/preload.md.
+
+The rail and the ``track.*`` support values are built and checked as by every other study
+(:func:`railfw.assembly.track.build_track`), although the static solution reads only the rail's
+E I: the pad and ballast stiffnesses of a loaded track follow the preload laws.
 """
 
 from __future__ import annotations
@@ -32,12 +38,18 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.layout import layout_kind
-from railfw.assembly.preload import PreloadSettings, preload_settings
-from railfw.assembly.track import EXCITATIONS
+from railfw.assembly.preload import PreloadSettings, preload_settings, static_bending_stiffness
+from railfw.assembly.track import EXCITATIONS, build_track
 from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.kernels.preload_laws import BALLAST_STATIC_FACTORS
-from railfw.kernels.static_beam import SupportPreloads, equal_deflection_modulus, support_preloads, winkler_deflection
+from railfw.kernels.static_beam import (
+    RAIL_BENDING_STIFFNESS,
+    SupportPreloads,
+    equal_deflection_modulus,
+    support_preloads,
+    winkler_deflection,
+)
 from railfw.studies.dataset import data_array
 
 __all__ = ["PreloadStudy", "PreloadPlan", "layout", "LINEAR_MODULI"]
@@ -75,6 +87,8 @@ class PreloadPlan:
     ballast_classes: list[str]
     count: int
     linear_modulus: str = "fit"
+    #: E I of the static beam, N m^2 (the rail's, or ``track.preload.bending_stiffness``)
+    bending_stiffness: float = RAIL_BENDING_STIFFNESS
 
 
 class PreloadStudy(Study):
@@ -97,28 +111,31 @@ class PreloadStudy(Study):
                               "(study.excitations); for an irregular layout run study=receptance with vehicle.*")
         spacing = p.positive(track, "spacing", "track")
         excitations = _names(study, "excitations", EXCITATIONS, ["sleeper"])
+        # the rail and the support values, checked as every study checks them (the static beam takes the rail's EI)
+        problem = build_track(cfg["rail"], track, excitations[0], "free")
+        bending = static_bending_stiffness(problem.rail, settings)
         classes = _names(study, "ballast_classes", tuple(BALLAST_STATIC_FACTORS), [settings.ballast])
         linear = p.choice({"linear_modulus": "fit", **{k: v for k, v in study.items() if v is not None}},
                           "linear_modulus", LINEAR_MODULI, "study")
         reach = float(np.max(np.abs(wheels.positions))) + settings.domain_length
         count = int(np.ceil(reach / spacing)) + 1
-        return PreloadPlan(wheels, settings, spacing, excitations, classes, count, linear)
+        return PreloadPlan(wheels, settings, spacing, excitations, classes, count, linear, bending)
 
     @staticmethod
     def _linear(plan: PreloadPlan, state: SupportPreloads, grid: NDArray) -> tuple[float, NDArray]:
         """Modulus (N/m^2) and deflection (m) on ``grid`` of the linear foundation beside ``state``."""
-        zw, pw = plan.wheels.positions, plan.wheels.loads
+        zw, pw, ei = plan.wheels.positions, plan.wheels.loads, plan.bending_stiffness
         if plan.linear_modulus == "fit":
             k = state.equivalent_modulus
         else:  # eq. 4.8, generalised: the Winkler superposition peaks at the solution's largest deflection
-            k = equal_deflection_modulus(float(pw.max()), float(np.max(state.deflection)))
+            k = equal_deflection_modulus(float(pw.max()), float(np.max(state.deflection)), ei)
             for _ in range(60):  # one wheel: exact at once; several: fixed point on the peak ratio
-                peak = float(np.max(winkler_deflection(grid, zw, pw, k)))
+                peak = float(np.max(winkler_deflection(grid, zw, pw, k, ei)))
                 ratio = peak / float(np.max(state.deflection))
                 if abs(ratio - 1) < 1e-10:
                     break
                 k *= ratio ** (4 / 3)
-        return float(k), winkler_deflection(grid, zw, pw, k)
+        return float(k), winkler_deflection(grid, zw, pw, k, ei)
 
     def compute(self, plan: PreloadPlan, progress: bool = False) -> xr.Dataset:
         """Solve every ballast class and support layout (a few static solves: no progress bar); one Dataset."""
@@ -129,7 +146,7 @@ class PreloadStudy(Study):
             for exc in plan.excitations:
                 state = support_preloads(
                     plan.wheels.positions, plan.wheels.loads, layout(exc, plan.count, plan.spacing), law.foundation,
-                    plan.spacing, plan.settings.method, plan.settings.domain_length,
+                    plan.spacing, plan.settings.method, plan.settings.domain_length, plan.bending_stiffness,
                 )
                 states[cls, exc] = state
                 stiff[cls, exc] = law.stiffnesses(state.pad_preload, state.ballast_preload)
@@ -192,6 +209,7 @@ class PreloadStudy(Study):
             pad_dynamic_ratio=float(plan.settings.pad.dynamic_ratio),
             spacing=float(plan.spacing),
             linear_modulus=plan.linear_modulus,
+            bending_stiffness=float(plan.bending_stiffness),
         )
         return ds
 

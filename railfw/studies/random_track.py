@@ -42,7 +42,7 @@ from railfw.assembly.random_layout import RandomSpec, RandomTrack, random_spec
 from railfw.assembly.track import build_track, support_positions
 from railfw.errors import ConfigError
 from railfw.interfaces import Study, WheelModel
-from railfw.kernels.bands import band_average, nominal_label, third_octave_bands
+from railfw.kernels.bands import band_average, nominal_label, occupied_bands, sparse_bands_note, third_octave_bands
 from railfw.kernels.decay import level_decay_rate
 from railfw.kernels.peaks import find_peaks, level_db
 from railfw.kernels.vibration import roughness_vibration, vibration_positions
@@ -53,6 +53,7 @@ from railfw.solvers.base import Attachments
 from railfw.studies import engine
 from railfw.studies.dataset import data_array
 from railfw.studies.random_track_samples import UNIFORM, SampleJob, SampleResult, solve_samples
+from railfw.studies.receptance import check_decay_distance, check_decay_resolved
 from railfw.studies.wheels import vehicle_attrs
 
 __all__ = ["RandomTrackStudy", "RandomTrackPlan", "pinned_pinned_prominence", "VIBRATION_SPANS", "VIBRATION_SLEEPERS"]
@@ -166,6 +167,7 @@ class RandomTrackStudy(Study):
         if solver["far_field"] == "free":
             reach = {"study.decay_spans": np.array([decay_distance])}
             engine.check_coverage(random_track.problem(uniform, random_track.mean_values()), reach)
+        check_decay_distance(spans, mean_spacing)
         warn_outside_validity(base.rail, frequency)
         return RandomTrackPlan(job, samples, n_jobs, excitation, decay_distance, plot_sample, roughness,
                                wheels.model if roughness is not None else None, contact_stiffness,
@@ -220,6 +222,9 @@ class RandomTrackStudy(Study):
         f = job.frequency
         count = len(results)
         alpha = np.stack([r.point for r in results])  # (S, F)
+        spans = round(plan.decay_distance / plan.job.track.mean_spacing())
+        check_decay_resolved(f, np.stack([r.point for r in [*results, uniform]]),
+                             np.stack([r.decay_transfer for r in [*results, uniform]]), plan.decay_distance, spans)
         decay = np.stack([level_decay_rate(r.point, r.decay_transfer, plan.decay_distance) for r in results])
         uniform_decay = level_decay_rate(uniform.point, uniform.decay_transfer, plan.decay_distance)
         ds = xr.Dataset(coords={
@@ -252,23 +257,26 @@ class RandomTrackStudy(Study):
                                               "point receptance of the uniform (mean) track")
         ds["uniform_decay_rate"] = data_array(uniform_decay, ("frequency",), "dB/m",
                                               "decay rate of the uniform (mean) track")
-        centre, lower, upper = third_octave_bands(f[0], f[-1])
+        bands = third_octave_bands(f[0], f[-1])
+        centre, lower, upper, counts = occupied_bands(f, *bands)  # a band without a frequency has no level
+        note = sparse_bands_note(bands[0].size, counts)
+        if note:
+            log.warning("random_track: frequency grid too coarse for one-third-octave bands: %s; raise "
+                        "frequency.num (now %d)", note, f.size)
         banded = band_average(f, np.stack([square.mean(axis=0), np.abs(uniform.point) ** 2]), lower, upper)
-        keep = np.isfinite(banded).all(axis=0)
-        ds.coords["band"] = data_array(centre[keep], ("band",), "Hz", "one-third-octave band centre frequency (exact)")
-        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre[keep]], ("band",), "Hz", "nominal band")
-        ds["receptance_band_level"] = data_array(10 * np.log10(banded[0, keep]), ("band",), "dB re 1 m^2/N^2",
+        ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
+        ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
+        ds["receptance_band_level"] = data_array(10 * np.log10(banded[0]), ("band",), "dB re 1 m^2/N^2",
                                                  "one-third-octave level of the mean |receptance|^2")
-        ds["uniform_receptance_band_level"] = data_array(10 * np.log10(banded[1, keep]), ("band",), "dB re 1 m^2/N^2",
+        ds["uniform_receptance_band_level"] = data_array(10 * np.log10(banded[1]), ("band",), "dB re 1 m^2/N^2",
                                                          "one-third-octave level of the uniform track's |receptance|^2")
         force = uniform_force = None
         if plan.roughness is not None:
             force, uniform_force = self._add_contact_force(ds, plan, alpha, uniform.point)
         if job.vibration is not None:
-            self._add_vibration(ds, results, uniform, lower[keep], upper[keep])
+            self._add_vibration(ds, results, uniform, lower, upper)
             if force is not None:
-                self._add_vibration(ds, results, uniform, lower[keep], upper[keep], plan.roughness,
-                                    force, uniform_force)
+                self._add_vibration(ds, results, uniform, lower, upper, plan.roughness, force, uniform_force)
         ds.attrs.update(self._attrs(plan, count))
         return ds
 

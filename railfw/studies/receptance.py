@@ -4,7 +4,10 @@ Config (besides ``rail``, ``track``, ``frequency``, ``n_jobs``, ``solver``):
 
 - ``study.excitation``: ``midspan`` | ``sleeper``
 - ``study.positions``: extra transfer-receptance positions, m from the excitation
-- ``study.decay_spans``: spans n of the thesis decay rate (level drop over n d, divided by n d)
+- ``study.decay_spans``: spans n of the thesis decay rate (level drop over n d, divided by n d); the
+  decay position n d must lie within :data:`MAX_DECAY_DISTANCE` (1000 m, as ``study.positions``), on
+  the modelled supports with ``solver.far_field=free``, and where the response is still a double
+  (:func:`check_decay_resolved`: refused after the solve where it underflows, e.g. 600 m at 50 Hz)
 - ``study.tdr``: also compute the EN 15461-style track decay rate (needs supports beyond 66 bays)
 - ``vehicle.*`` and ``track.preload.*``: with static wheel loads the track is the loaded one (each
   support's pad and ballast stiffness at its preload, :mod:`railfw.assembly.preload`); the Dataset then
@@ -31,9 +34,16 @@ from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_track
-from railfw.errors import ModelDomainError
+from railfw.errors import ConfigError, ModelDomainError
 from railfw.interfaces import Study
-from railfw.kernels.bands import MIN_BAND_POINTS, band_average, band_counts, nominal_label, third_octave_bands
+from railfw.kernels.bands import (
+    MIN_BAND_POINTS,
+    band_average,
+    nominal_label,
+    occupied_bands,
+    sparse_bands_note,
+    third_octave_bands,
+)
 from railfw.kernels.decay import en15461_positions, level_decay_rate, track_decay_rate
 from railfw.kernels.peaks import level_db, peaks
 from railfw.solvers import TrackProblem, TrackResponse, TrackSolver, WaveScatteringSolver, solver_for
@@ -41,9 +51,49 @@ from railfw.studies import engine
 from railfw.studies.dataset import data_array
 from railfw.studies.wheels import add_wheels, wheel_metrics
 
-__all__ = ["ReceptanceStudy", "ReceptancePlan"]
+__all__ = ["ReceptanceStudy", "ReceptancePlan", "MAX_DECAY_DISTANCE", "check_decay_distance",
+           "check_decay_resolved"]
 
 log = logging.getLogger(__name__)
+
+#: farthest decay position, m from the excitation (as ``study.positions``): beyond it the level drop of
+#: a track at low frequencies (about 11 dB/m at 50 Hz) leaves the range of double precision
+MAX_DECAY_DISTANCE = 1000.0
+
+
+def check_decay_distance(spans: int, spacing: float) -> float:
+    """The decay position ``spans`` x ``spacing`` (m), refused beyond :data:`MAX_DECAY_DISTANCE`."""
+    distance = spans * spacing
+    if distance > MAX_DECAY_DISTANCE:
+        most = int(MAX_DECAY_DISTANCE // spacing)
+        raise ConfigError("study.decay_spans", spans,
+                          f"puts the decay position {distance:.4g} m from the excitation, beyond the limit of "
+                          f"{MAX_DECAY_DISTANCE:g} m (there the response of a track falls below double precision): "
+                          f"at most {most} spans of {spacing:g} m")
+    return distance
+
+
+def check_decay_resolved(frequency: NDArray, point: NDArray, transfer: NDArray, distance: float, spans: int) -> None:
+    """Refuse a decay position where the response (``transfer``, (..., F)) underflows double precision.
+
+    There the level drop from ``point`` exceeds about 6000 dB: the decay rate would be inf or NaN.
+    Checked after the solve, the only place the drop is known (it grows with the distance at each
+    frequency's own rate, highest below the track's resonance).
+    """
+    a = np.abs(np.asarray(transfer))
+    lost = ~np.isfinite(a) | (a < np.finfo(float).tiny)
+    lost = lost.reshape(-1, lost.shape[-1]).any(axis=0)
+    if not lost.any():
+        return
+    f = np.asarray(frequency)[lost]
+    where = f"{f[0]:.4g} Hz" if f.size == 1 else f"{f.size} of {lost.size} frequencies, {f.min():.4g}-{f.max():.4g} Hz"
+    top = np.abs(np.asarray(point)).reshape(-1, lost.size)[:, lost]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        drop = float(np.nanmin(20 * np.log10(np.max(top, axis=0) / np.finfo(float).tiny)))
+    raise ConfigError("study.decay_spans", spans,
+                      f"the response {distance:.4g} m from the excitation underflows double precision at {where} "
+                      f"(a level drop of more than {drop:.0f} dB, i.e. above {drop / distance:.3g} dB/m): no decay "
+                      "rate there; lower study.decay_spans")
 
 
 def _check_output_groups(rail) -> None:
@@ -169,6 +219,7 @@ class ReceptanceStudy(Study):
         if solver["far_field"] == "free":
             engine.check_coverage(problem, {"study.decay_spans": np.array([decay_distance]), "study.tdr": tdr_x,
                                             "study.positions": requested})
+        check_decay_distance(spans, problem.spacing)  # after the coverage: too few supports is said first
         chosen = solver_for(problem, **solver)  # rejects impossible solver choices
         _check_output_groups(problem.rail)
         if isinstance(chosen, WaveScatteringSolver):
@@ -199,6 +250,9 @@ class ReceptanceStudy(Study):
 
     def _finish(self, plan: ReceptancePlan, response: TrackResponse, bare: TrackResponse | None = None) -> xr.Dataset:
         problem = plan.problem
+        decay_index = int(np.argmin(np.abs(plan.positions - plan.decay_distance)))
+        check_decay_resolved(plan.frequency, response.point[:, 0], response.transfer[:, decay_index],
+                             plan.decay_distance, round(plan.decay_distance / problem.spacing))
         ds = self._dataset(
             problem, plan.frequency, plan.positions, response, plan.decay_distance, plan.tdr_positions, plan.excitation
         )
@@ -246,7 +300,9 @@ class ReceptanceStudy(Study):
         point = response.point
         primary = point[:, 0]
         transfer = response.transfer
-        variables = {  # one Dataset call: each later ``ds[name] = ...`` costs about 0.5 ms of merging
+        # one Dataset call: each later ``ds[name] = ...`` would merge the whole Dataset again
+        # (docs/performance.md, "Two cores of a shared VM (2026-12-23)")
+        variables = {
             "receptance": data_array(primary, ("frequency",), outputs[0].units, outputs[0].long_name),
             "transfer_receptance": data_array(
                 transfer.T, ("position", "frequency"), outputs[0].units, f"transfer {outputs[0].long_name}"
@@ -325,19 +381,12 @@ class ReceptanceStudy(Study):
             "dB/m",
             "track decay rate, narrow band (EN 15461 positions)",
         )
-        centre, lower, upper = third_octave_bands(frequency[0], frequency[-1])
-        counts = band_counts(frequency, lower, upper)
-        keep = counts > 0
-        coarse = int(np.count_nonzero(keep & (counts < MIN_BAND_POINTS)))
-        dropped = int(np.count_nonzero(~keep))
-        if dropped or coarse:
-            parts = [f"{dropped} of {centre.size} bands hold no frequency (dropped)"] if dropped else []
-            parts += [f"{coarse} hold fewer than {MIN_BAND_POINTS} (see tdr_points)"] if coarse else []
-            log.warning(
-                "tdr: frequency grid too coarse for one-third-octave bands: %s; raise frequency.num (now %d)",
-                ", ".join(parts), frequency.size,
-            )
-        centre, lower, upper, counts = centre[keep], lower[keep], upper[keep], counts[keep]
+        bands = third_octave_bands(frequency[0], frequency[-1])
+        centre, lower, upper, counts = occupied_bands(frequency, *bands)
+        note = sparse_bands_note(bands[0].size, counts)
+        if note:
+            log.warning("tdr: frequency grid too coarse for one-third-octave bands: %s (see tdr_points); raise "
+                        "frequency.num (now %d)", note, frequency.size)
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
         coords = {
             "band": data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)"),

@@ -21,7 +21,9 @@ C), ``frequency``, ``solver`` (discrete: ``far_field=free``, the thesis's N supp
 - ``speed`` (m/s), ``roughness`` (:func:`railfw.models.roughness.combined.roughness_from_config`),
   ``radiation.rail`` / ``radiation.sleeper`` (``railfw.radiation`` plugins), ``foot_share``
   (share of the rail's radiation carried by the foot's velocity), ``bands`` ([first, last]
-  nominal one-third-octave centres, Hz)
+  nominal one-third-octave centres, Hz; a band holding no frequency of the grid is dropped with a
+  WARNING, :func:`railfw.kernels.bands.occupied_bands`, so that every band power and the A-weighted
+  totals are finite; a grid leaving every band empty is refused)
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ from railfw.assembly.frequency import frequency_axis, warn_outside_validity
 from railfw.assembly.track import build_track
 from railfw.errors import ConfigError
 from railfw.interfaces import RadiationModel, Study, WheelModel
-from railfw.kernels.bands import MIN_BAND_POINTS, band_counts, nominal_label, third_octave_bands
+from railfw.kernels.bands import nominal_label, occupied_bands, sparse_bands_note, third_octave_bands
 from railfw.kernels.train_noise import (
     band_mean,
     band_power,
@@ -176,10 +178,16 @@ class TrainNoiseStudy(Study):
             raise ConfigError(key, float(frequency[0] if key.endswith("start") else frequency[-1]),
                               f"the frequency grid ({frequency[0]:g}-{frequency[-1]:g} Hz) must cover the bands "
                               f"of study.bands ({lower[0]:.4g}-{upper[-1]:.4g} Hz)")
-        counts = band_counts(frequency, lower, upper)
-        if counts.min() < MIN_BAND_POINTS:
-            log.warning("train_noise: %d band(s) hold fewer than %d frequencies; raise frequency.num (now %d)",
-                        int(np.count_nonzero(counts < MIN_BAND_POINTS)), MIN_BAND_POINTS, frequency.size)
+        centre, lower, upper, counts = occupied_bands(frequency, centre, lower, upper)  # empty bands: no average
+        if counts.size == 0:
+            raise ConfigError("frequency.num", int(frequency.size),
+                              f"no band of study.bands ({bands[1][0]:.4g}-{bands[2][-1]:.4g} Hz) holds a frequency "
+                              "of the grid: raise frequency.num")
+        note = sparse_bands_note(bands[0].size, counts)
+        if note:
+            log.warning("train_noise: frequency grid too coarse for one-third-octave bands: %s; raise frequency.num "
+                        "(now %d)", note, frequency.size)
+        bands = (centre, lower, upper)
 
         from railfw.assembly.preload import loaded_problem, preload_settings
 

@@ -151,7 +151,7 @@ def test_layout_keys_need_their_layout_and_missing_file(tmp_path):
     with pytest.raises(ConfigError) as info:
         _run("track.layout=file")
     assert info.value.key == "track.layout_file"
-    with pytest.raises(ConfigError, match="cannot read") as info:
+    with pytest.raises(ConfigError, match="no such file") as info:
         _run("track.layout=file", f"track.layout_file={tmp_path / 'none.csv'}")
     with pytest.raises(ConfigError, match="must be one of") as info:
         _run("track.layout=surveyed")

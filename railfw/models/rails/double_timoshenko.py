@@ -105,6 +105,15 @@ class DoubleTimoshenkoRail(RailModel):
         factor = 1 + 1j * self.loss_factor
         return self.youngs * factor, self.shear * factor, self.foot_stiffness * factor
 
+    def vertical_bending_stiffness(self) -> float:
+        """E (I_head + I_foot), N m^2 (real modulus): the static beam under wheel loads (thesis ch. 4.3).
+
+        Under a static load the web spring k_f (UIC 60: 5.33e9 N/m^2) is two orders stiffer than the
+        foundation (about 3e7 N/m^2), so head and foot deflect together and bend as two beams side
+        by side, each about its own axis (the model has no composite action between them).
+        """
+        return self.youngs * (self.head_second_moment + self.foot_second_moment)
+
     def matrices(self, omega: NDArray) -> SectionMatrices:
         youngs, shear, foot_stiffness = self.complex_moduli()
         return SectionMatrices(

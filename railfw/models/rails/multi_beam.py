@@ -137,6 +137,14 @@ class MultiBeamRail(RailModel):
         factor = 1 + 1j * self.loss_factor
         return self.youngs * factor, self.shear * factor
 
+    def vertical_bending_stiffness(self) -> None:
+        """None: a lateral model states no vertical bending (its second moments are about the vertical axis).
+
+        The static beam under vertical wheel loads then takes ``track.preload.bending_stiffness`` or,
+        unset, the UIC 60 value of the thesis (:func:`railfw.assembly.preload.static_bending_stiffness`).
+        """
+        return None
+
     def torsion_constants(self) -> tuple[float, float]:
         """Head and foot torsion constants used in D, m^4 (web share added if ``include_web_torsion``)."""
         return effective_torsion_constants(

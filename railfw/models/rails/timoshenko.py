@@ -49,6 +49,10 @@ class TimoshenkoRail(RailModel):
         factor = 1 + 1j * self.loss_factor
         return self.youngs * factor, self.shear * factor
 
+    def vertical_bending_stiffness(self) -> float:
+        """E I of vertical bending, N m^2 (real modulus): the static beam under wheel loads (thesis ch. 4.3)."""
+        return self.youngs * self.second_moment
+
     def matrices(self, omega: NDArray) -> SectionMatrices:
         youngs, shear = self.complex_moduli()
         return SectionMatrices(

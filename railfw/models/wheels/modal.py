@@ -2,7 +2,8 @@
 
 Modes from ``vehicle.wheel.modes`` (a list of ``{frequency: Hz, modal_mass: kg, damping: loss
 factor}``) or ``vehicle.wheel.modes_file`` (a CSV file with those three columns, one header line
-allowed; a relative path is taken from the working directory). A mode of frequency 0 is a
+allowed; a relative path is taken from the working directory; a regular UTF-8 text file of at most
+16 MB, :func:`railfw.parameter_tables.read_text_file`). A mode of frequency 0 is a
 rigid-body mode: the unsprung mass enters as ``{frequency: 0, modal_mass: 600, damping: 0}``.
 Modal masses belong to mode shapes normalised to 1 at the contact point.
 """
@@ -11,7 +12,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -21,6 +21,7 @@ from railfw import plausibility
 from railfw.errors import ConfigError
 from railfw.interfaces import WheelModel
 from railfw.kernels.wheels import modal_wheel_receptance
+from railfw.parameter_tables import read_text_file
 
 __all__ = ["ModalWheel", "MODE_FIELDS"]
 
@@ -67,12 +68,11 @@ def _from_list(raw: Any) -> NDArray:
 
 def _from_file(path: Any) -> NDArray:
     key = "vehicle.wheel.modes_file"
+    what = "a CSV file (columns frequency Hz, modal_mass kg, damping)"
     if not isinstance(path, str) or not path:
-        raise ConfigError(key, path, "a path to a CSV file (columns frequency Hz, modal_mass kg, damping)")
-    file = Path(path).expanduser()
-    if not file.is_file():
-        raise ConfigError(key, path, f"no such file ({file.resolve()})")
-    lines = [ln for ln in file.read_text().splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+        raise ConfigError(key, path, f"a path to {what}")
+    text = read_text_file(path, key, what=what)
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     rows = []
     for number, line in enumerate(lines):
         cells = [c.strip() for c in line.split(",")]
