@@ -5,13 +5,15 @@ The only module that imports Hydra's application machinery. Overrides are screen
 (:func:`railfw.api.prepare`: validation and the study's plan) before anything is tracked,
 computes, writes ``result.nc`` and ``result.png`` into its run directory under ``runs/`` and logs
 them to MLflow (see :mod:`railfw.app.tracking`). Exit status: 0 done, 1 a bug (traceback) or
-failed sweep jobs (named), 2 bad input (one line naming the key), 128 + signal when interrupted
-(one line; open MLflow runs end KILLED). What makes a single run start and end sooner is
-:mod:`railfw.app.startup`.
+failed sweep jobs (named), 2 bad input (one line naming the key) or a file system that refuses (a
+runs directory or store that is not writable, a full disk: one line naming the file, nothing
+half-written left), 128 + signal when interrupted (one line; open MLflow runs end KILLED). What
+makes a single run start and end sooner is :mod:`railfw.app.startup`.
 """
 
 from __future__ import annotations
 
+import errno
 import logging
 import os
 import shutil
@@ -34,7 +36,7 @@ log = logging.getLogger("railfw")
 def main() -> None:
     """Entry point of ``railfw`` and ``python -m railfw``: a Hydra application over ``conf/``."""
     from railfw.app import reaper
-    from railfw.app.precheck import check_composition, composition_error
+    from railfw.app.precheck import check_composition, composition_error, replace_plugin_nodes
     from railfw.app.signals import interrupts_raise
     from railfw.config.overrides import screen_overrides
 
@@ -43,13 +45,17 @@ def main() -> None:
     multirun = startup.is_multirun(argv)
     helpers = startup.Helpers() if multirun else startup.Helpers.start(argv)
 
+    started: list[bool] = []
+
     def _execute(cfg: Any) -> None:  # the Hydra task; Hydra names the job after its module (cli.log)
+        started.append(True)
         _run_job(cfg, helpers)
 
     with interrupts_raise():
         try:
             try:
                 screen_overrides(argv)
+                argv = sys.argv[1:] = replace_plugin_nodes(argv)  # key={model: ...} replaces the node
                 if multirun:  # a sweep opens its parent run before composing its jobs: check first
                     check_composition(argv)
             except RailfwError as exc:
@@ -71,6 +77,10 @@ def main() -> None:
                     task()
             except (HydraException, OmegaConfBaseException) as exc:
                 _refuse(composition_error(exc, argv))
+            except OSError as exc:  # Hydra could not make the run (or sweep) folder or its files: before the task
+                if started or (exc.filename is None and exc.errno not in _FULL):
+                    raise
+                _refuse(_run_folder_error(exc))
         except KeyboardInterrupt as exc:
             _interrupted(exc, helpers)
         finally:
@@ -118,6 +128,7 @@ def _run_job(cfg: Any, helpers: startup.Helpers) -> None:
         print(f"railfw: error: {exc}", file=sys.stderr)
         raise SystemExit(2) from None
 
+    _strip_credentials(output_dir / ".hydra")
     try:
         prepared = prepare_run(resolved_config(cfg))
     except RailfwError as exc:
@@ -231,6 +242,7 @@ def _start_plot(ds: Any, png: Path, worker: Any) -> Callable[..., Path]:
         if abort:  # the save failed: no plot
             if worker is not None:
                 worker.abort()
+            png.unlink(missing_ok=True)  # what a worker stopped while writing left
             return png
         if worker is not None:
             from railfw.app.plot_worker import PlotError
@@ -239,9 +251,14 @@ def _start_plot(ds: Any, png: Path, worker: Any) -> Callable[..., Path]:
                 return worker.wait()
             except (OSError, PlotError) as exc:  # the in-process plot below raises any real error
                 log.debug("plot worker failed (%s); plotting in-process", exc)
+        from railfw.results.netcdf import write_error
         from railfw.results.plots import plot_result
 
-        return plot_result(ds, png)
+        try:
+            return plot_result(ds, png)
+        except OSError as exc:  # a full or read-only file system: one line, no partial plot
+            png.unlink(missing_ok=True)
+            raise write_error(png, exc) from None
 
     return finish
 
@@ -255,6 +272,29 @@ def _run_name(hydra_cfg: Any) -> str:
     return ",".join(sorted(str(o) for o in overrides)) or "default"
 
 
+def _strip_credentials(folder: Path) -> None:
+    """Remove the user-info of URIs (``http://user:password@host``, e.g. a ``tracking.uri`` typed on
+    the command line) from Hydra's records of the run in ``folder`` (``config.yaml`` is logged to
+    MLflow with the run)."""
+    from railfw.config.resolve import strip_userinfo
+
+    for name in ("config.yaml", "overrides.yaml", "hydra.yaml"):
+        path = folder / name
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError):
+            continue
+        clean = strip_userinfo(text)
+        if clean != text:
+            part = path.with_name(path.name + ".part")
+            try:
+                part.write_text(clean)
+                part.replace(path)
+            except OSError as exc:  # e.g. a full disk: the run goes on to report it where it matters
+                part.unlink(missing_ok=True)
+                log.warning("could not remove credentials from %s: %s", path, exc)
+
+
 def _discard_run_dir(output_dir: Path) -> None:
     """Remove a run directory holding only Hydra's files (and its date folder, if left empty)."""
     if not output_dir.is_dir() or any(p.name != ".hydra" and p.suffix != ".log" for p in output_dir.iterdir()):
@@ -264,6 +304,44 @@ def _discard_run_dir(output_dir: Path) -> None:
         output_dir.parent.rmdir()
     except OSError:
         pass  # not empty: other runs of the day
+
+
+#: errno values of a full file system (no space, quota exceeded)
+_FULL = (errno.ENOSPC, errno.EDQUOT)
+
+
+def _run_folder_error(exc: OSError) -> RailfwError:
+    """The one-line error for a run folder that Hydra could not create or write (a read-only or
+    full file system, no permission), before anything was computed or tracked. A run folder left
+    holding only Hydra's (partly written) files is removed."""
+    making, folder = _hydra_output_dir(exc)
+    if folder is not None:
+        _discard_run_dir(folder)
+    where = exc.filename or folder or "the run folder"
+    if exc.errno in _FULL:
+        return RailfwError(f"no space left on device writing {where} (the file system is full; free some space, "
+                           "or set paths.runs_dir to another disk)")
+    if not making:  # not the run folder (e.g. a file Hydra reads): say what failed on which file
+        return RailfwError(f"cannot use {where}: {exc.strerror or exc}")
+    return RailfwError(f"cannot create the run folder {where}: {exc.strerror or exc} (paths.runs_dir, or "
+                       "RAILFW_RUNS_DIR, must be a writable directory)")
+
+
+def _hydra_output_dir(exc: BaseException) -> tuple[bool, Path | None]:
+    """Whether Hydra raised ``exc`` while making a run or sweep folder (in its ``run_job`` or a
+    launcher's ``launch``; Hydra 1.3), and the run folder ``run_job`` was making (its local
+    ``output_dir``), else None: a failed buffered write names no file."""
+    making, tb = False, exc.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        module = str(frame.f_globals.get("__name__", ""))
+        if frame.f_code.co_name == "launch" and module.startswith("hydra"):
+            making = True
+        if frame.f_code.co_name == "run_job" and module == "hydra.core.utils":
+            folder = frame.f_locals.get("output_dir")
+            return True, Path(folder) if isinstance(folder, str | Path) else None
+        tb = tb.tb_next
+    return making, None
 
 
 def _refuse(exc: Exception) -> None:

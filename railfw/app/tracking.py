@@ -10,10 +10,18 @@ host of their process: a run found RUNNING whose process is gone is marked KILLE
 start. A run whose study raises is ended FAILED with the error as a tag, an interrupted one KILLED;
 nothing is logged as a success unless the result was computed and saved. A single command-line
 run does all of this in a forked helper (:mod:`railfw.app.tracking_worker`) while it computes.
+
+A store that is not writable (a read-only file system or file, root included) is refused before
+computing; a full disk under it becomes one :class:`StoreError` naming it, and a fresh store that
+could not be created is removed, never left empty. What is recorded holds no credentials: params
+are the configuration's recorded form (values from the environment as ``<env:X>``, no URI
+user-info; :class:`railfw.config.resolve.ResolvedConfig`), and the run name, tags and log lines
+are stripped of URI user-info (docs/operations.md, "Secrets").
 """
 
 from __future__ import annotations
 
+import errno
 import fcntl
 import logging
 import os
@@ -27,12 +35,13 @@ from typing import Any
 
 from railfw.app.locking import file_lock
 from railfw.app.signals import interrupts_deferred
+from railfw.config.resolve import ResolvedConfig, strip_userinfo
 from railfw.errors import ConfigError, RailfwError
 
 __all__ = [
     "StoreError", "resolve_uri", "import_mlflow", "check_store", "prepare_store", "open_run", "log_results",
     "outcome", "terminate", "end_run", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
-    "mark_stale_runs", "process_tags", "flatten", "PARENT_RUN_ENV", "LOCK_FILE",
+    "mark_stale_runs", "process_tags", "flatten", "run_params", "disk_full", "PARENT_RUN_ENV", "LOCK_FILE",
 ]
 
 log = logging.getLogger(__name__)
@@ -79,6 +88,8 @@ def import_mlflow(sqlite: bool = True) -> None:
 
 
 def _client(uri: str) -> Any:
+    # MLflow logs every SQLAlchemy error (a page of SQL) before raising it; railfw reports it in one line
+    logging.getLogger("mlflow.store.db.utils").setLevel(logging.CRITICAL)
     from mlflow.tracking import MlflowClient
 
     return MlflowClient(tracking_uri=uri)
@@ -110,10 +121,69 @@ def _damaged(db: Path, detail: str) -> StoreError:
 def _store_dir(runs_dir: str | Path) -> Path:
     """The runs directory (created if missing), absolute; ConfigError if it is not writable."""
     directory = Path(runs_dir).resolve()
-    directory.mkdir(parents=True, exist_ok=True)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError("paths.runs_dir", str(directory), f"cannot be created ({exc.strerror or exc}); "
+                          "the MLflow store lives there") from None
     if not os.access(directory, os.W_OK):  # MLflow would retry for ~100 s before failing
         raise ConfigError("paths.runs_dir", str(directory), "is not writable; the MLflow store lives there")
     return directory
+
+
+def _check_writable(db: Path) -> None:
+    """StoreError if the store file ``db`` exists and cannot be opened for writing (a read-only
+    file system or bind mount, an immutable file: root too), or its artifact folder is not writable.
+    Opening touches nothing; without this check MLflow fails only at its first write, with a
+    page of SQLAlchemy text."""
+    try:
+        fd = os.open(db, os.O_RDWR | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        pass
+    except OSError as exc:
+        raise StoreError(f"the MLflow store {db} is not writable ({exc.strerror or exc}); make it writable, or "
+                         "set tracking.enabled=false or paths.runs_dir elsewhere") from None
+    else:
+        os.close(fd)
+    artifacts = db.parent / "mlartifacts"
+    if artifacts.is_dir() and not os.access(artifacts, os.W_OK):
+        raise StoreError(f"the MLflow artifact folder {artifacts} is not writable; make it writable, or set "
+                         "tracking.enabled=false or paths.runs_dir elsewhere")
+
+
+def disk_full(exc: BaseException) -> bool:
+    """``exc`` (or an error it was raised from) says the file system is full: an OSError ENOSPC or
+    EDQUOT, or sqlite's "database or disk is full" (also as SQLAlchemy's wrapper of it)."""
+    seen: set[int] = set()
+    todo: list[BaseException | None] = [exc]
+    while todo:
+        err = todo.pop()
+        if err is None or id(err) in seen:
+            continue
+        seen.add(id(err))
+        if isinstance(err, OSError) and err.errno in (errno.ENOSPC, errno.EDQUOT):
+            return True
+        if "database or disk is full" in str(err) or "No space left on device" in str(err):
+            return True
+        todo += [err.__cause__, err.__context__, getattr(err, "orig", None)]
+    return False
+
+
+def _full(where: Path) -> StoreError:
+    return StoreError(f"no space left on device writing the MLflow store {where} (the file system is full; "
+                      "free some space, or set tracking.enabled=false)")
+
+
+@contextmanager
+def _store_writes(uri: str) -> Iterator[None]:
+    """A full file system under the sqlite store becomes one StoreError naming it."""
+    try:
+        yield
+    except Exception as exc:
+        db = _sqlite_path(uri)
+        if db is not None and disk_full(exc):
+            raise _full(db) from exc
+        raise
 
 
 def check_store(uri: str, runs_dir: str | Path) -> None:
@@ -127,7 +197,12 @@ def check_store(uri: str, runs_dir: str | Path) -> None:
     db = _sqlite_path(uri)
     if db is None:
         return
-    fd = os.open(_store_dir(runs_dir) / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    directory = _store_dir(runs_dir)
+    _check_writable(db)
+    try:
+        fd = os.open(directory / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise StoreError(f"cannot create the store lock {directory / LOCK_FILE}: {exc.strerror or exc}") from None
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -151,21 +226,42 @@ def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals
     if db is not None:
         lock = file_lock(_store_dir(runs_dir) / LOCK_FILE)
     with interrupts_deferred() if defer_signals else nullcontext(), lock:
-        if db is not None and (leftovers := _leftover_tables(db)):
-            raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
-        client = _client(uri)
+        fresh = db is not None and (not db.exists() or db.stat().st_size == 0)  # made now, under the lock
         try:
-            found = client.get_experiment_by_name(experiment)  # creates or migrates the store
-        except Exception as exc:
-            if db is None:
-                raise
-            raise _damaged(db, f"opening or migrating it failed: {type(exc).__name__}: {exc}"[:800]) from exc
-        if found is not None:
-            experiment_id = found.experiment_id
-        else:
-            experiment_id = client.create_experiment(experiment, artifact_location=_artifact_root(uri, runs_dir))
-        mark_stale_runs(client, experiment_id)
+            if db is not None:
+                _check_writable(db)
+                if leftovers := _leftover_tables(db):
+                    raise _damaged(db, f"an interrupted schema migration left {', '.join(leftovers)}")
+            try:
+                client = _client(uri)
+                found = client.get_experiment_by_name(experiment)  # creates or migrates the store
+            except Exception as exc:
+                if db is None:
+                    raise
+                if disk_full(exc):
+                    raise _full(db) from exc
+                raise _damaged(db, f"opening or migrating it failed: {type(exc).__name__}: {exc}"[:800]) from exc
+            with _store_writes(uri):
+                if found is not None:
+                    experiment_id = found.experiment_id
+                else:
+                    experiment_id = client.create_experiment(experiment,
+                                                             artifact_location=_artifact_root(uri, runs_dir))
+                mark_stale_runs(client, experiment_id)
+        except BaseException:
+            if fresh:  # a store this call began and could not finish holds nothing: no empty or half-made file
+                _remove_store(db)
+            raise
     return experiment_id
+
+
+def _remove_store(db: Path) -> None:
+    for path in (db, db.with_name(db.name + "-journal"), db.with_name(db.name + "-wal"),
+                 db.with_name(db.name + "-shm")):
+        try:
+            path.unlink(missing_ok=True)
+        except OSError as exc:
+            log.debug("could not remove %s: %s", path, exc)
 
 
 def _process_start(pid: int) -> str:
@@ -240,26 +336,42 @@ def open_run(
     """
     tracking = config.get("tracking", {})
     uri = resolve_uri(tracking, runs_dir)
-    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir, defer_signals)
+    experiment = strip_userinfo(str(tracking.get("experiment", "railfw")))
+    experiment_id = prepare_store(uri, experiment, runs_dir, defer_signals)
     parent = os.environ.get(PARENT_RUN_ENV)
     run_tags = {"railfw.study": str(config.get("study", {}).get("name")), **process_tags(), **(tags or {})}
+    run_tags = {key: strip_userinfo(str(value)) for key, value in run_tags.items()}
     if parent:
         run_tags["mlflow.parentRunId"] = parent
+    run_name = strip_userinfo(run_name)
     client = _client(uri)
-    run_id = client.create_run(experiment_id, run_name=run_name, tags=run_tags).info.run_id
+    with _store_writes(uri):
+        run_id = client.create_run(experiment_id, run_name=run_name, tags=run_tags).info.run_id
     _ACTIVE[run_id] = uri
     try:
         from mlflow.entities import Param
 
-        params = flatten({k: v for k, v in config.items() if k not in ("hydra", "paths")})
-        items = [Param(k, v) for k, v in params.items()]
-        for start in range(0, len(items), 100):  # MLflow's batch limit
-            client.log_batch(run_id, params=items[start : start + 100])
+        items = [Param(k, v) for k, v in run_params(config).items()]
+        with _store_writes(uri):
+            for start in range(0, len(items), 100):  # MLflow's batch limit
+                client.log_batch(run_id, params=items[start : start + 100])
     except BaseException as exc:
-        end_run(client, run_id, exc)
+        try:
+            end_run(client, run_id, exc)
+        except Exception as err:  # noqa: BLE001 - e.g. the same full disk: the first error is the one to report
+            log.debug("could not end run %s: %s", run_id, err)
         raise
-    log.info("MLflow run %s (%s) in %s", run_id, run_name, uri)
+    log.info("MLflow run %s (%s) in %s", run_id, run_name, strip_userinfo(uri))
     return client, run_id
+
+
+def run_params(config: Mapping[str, Any]) -> dict[str, str]:
+    """The MLflow params of a run of ``config``: its recorded form (values from the environment as
+    ``<env:X>``, no user-info in URIs; :class:`railfw.config.resolve.ResolvedConfig`) flattened,
+    without ``hydra`` and ``paths``."""
+    record = config.recorded() if isinstance(config, ResolvedConfig) else config
+    record = {k: v for k, v in record.items() if k not in ("hydra", "paths")}
+    return {key: strip_userinfo(value) for key, value in flatten(record).items()}
 
 
 def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifacts: list[Path],
@@ -269,10 +381,18 @@ def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifact
 
     now = int(time.time() * 1000) if timestamp_ms is None else timestamp_ms
     batch = [Metric(k, float(v), now, 0) for k, v in metrics.items()]
-    for start in range(0, len(batch), 500):
-        client.log_batch(run_id, metrics=batch[start : start + 500])
+    uri = _ACTIVE.get(run_id, "")
+    with _store_writes(uri):
+        for start in range(0, len(batch), 500):
+            client.log_batch(run_id, metrics=batch[start : start + 500])
     for path in artifacts:
-        client.log_artifact(run_id, str(path))
+        try:
+            client.log_artifact(run_id, str(path))
+        except OSError as exc:
+            if disk_full(exc):
+                raise StoreError(f"no space left on device copying {path} into the run's artifacts (the file "
+                                 "system is full; free some space, or set tracking.enabled=false)") from exc
+            raise
 
 
 def outcome(exc: BaseException | None) -> tuple[str, str | None]:
@@ -335,8 +455,8 @@ def start_sweep(config: Any) -> tuple[str, str] | None:
         return None
     runs_dir = OmegaConf.select(config, "paths.runs_dir", default="runs")
     uri = resolve_uri(tracking, runs_dir)
-    experiment_id = prepare_store(uri, str(tracking.get("experiment", "railfw")), runs_dir)
-    overrides = " ".join(OmegaConf.select(config, "hydra.overrides.task", default=[]) or [])
+    experiment_id = prepare_store(uri, strip_userinfo(str(tracking.get("experiment", "railfw"))), runs_dir)
+    overrides = strip_userinfo(" ".join(OmegaConf.select(config, "hydra.overrides.task", default=[]) or []))
     tags = {"railfw.parallel.sweep": overrides, **process_tags()}
     run = _client(uri).create_run(experiment_id, run_name="sweep", tags=tags)
     _ACTIVE[run.info.run_id] = uri

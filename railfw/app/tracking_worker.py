@@ -71,7 +71,8 @@ class TrackingWorker:
     def open(self, config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str]) -> None:
         """Ask for the run (returns at once); ``tags`` include this process's :func:`~railfw.app.tracking.process_tags`."""
         env = {k: v for k, v in os.environ.items() if k.startswith("MLFLOW_") or k == PARENT_RUN_ENV}  # as of now
-        message = ("open", dict(config), run_name, str(Path(runs_dir).resolve()), dict(tags), env)
+        config = config if isinstance(config, dict) else dict(config)  # a ResolvedConfig stays one: its record
+        message = ("open", config, run_name, str(Path(runs_dir).resolve()), dict(tags), env)
         threading.Thread(target=self._listen, name="railfw-tracking-replies", daemon=True).start()
         # a large config must not block this process while the worker is still importing
         self._sender = threading.Thread(target=_send, args=(self._request, message), daemon=True)
@@ -252,7 +253,10 @@ def _serve(request: int, reply: int, sqlite_likely: bool) -> None:  # pragma: no
                         if end_status == "FINISHED":
                             tracking.log_results(client, current, metrics, [Path(a) for a in artifacts], timestamp_ms)
                     except BaseException as exc:
-                        tracking.end_run(client, current, exc)  # never FINISHED without its results
+                        try:
+                            tracking.end_run(client, current, exc)  # never FINISHED without its results
+                        except Exception as err:  # noqa: BLE001 - e.g. the same full disk: report the first error
+                            log.debug("could not end run %s FAILED: %s", current, err)
                         raise
                     tracking.terminate(client, current, end_status, error)
                 _send(reply, ("ended",))

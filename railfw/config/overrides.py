@@ -130,6 +130,10 @@ def _screen_override(override: str) -> None:
         raise ConfigError(key, shown, "refused: overrides may not set _target_ (it names code to run)")
     if has_package:
         _screen_package(key, group, package, shown)
+    digits = max((len(run) for run in _LONG_DIGITS.findall(text)), default=0)
+    if digits:  # before Hydra's parser, whose int() stops at 4300 digits with a ValueError
+        raise ConfigError(key, shown, f"an integer of {digits} digits: beyond the float range "
+                          "(about ±1.8e308); no setting takes a number that large")
     parsed = _parse(override)
     if group.startswith("hydra."):
         _screen_hydra_value(group, text, parsed)
@@ -206,6 +210,10 @@ class _Unparsed:
 
 
 _UNPARSED = _Unparsed()
+
+
+#: a run of more digits than any float has (1.8e308 has 309)
+_LONG_DIGITS = re.compile(r"\d{310,}")
 
 
 def _parse(override: str) -> Any:

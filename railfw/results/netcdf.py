@@ -13,22 +13,33 @@ read. Files without checksums (older results) open unchecked.
 
 Beside the file, ``<file>.sha256`` holds the SHA-256 of the whole file; where it exists it is checked
 before HDF5 parses the file (some corrupted HDF5 metadata make the HDF5 library loop for ever).
+
+Writing: the file is made in memory and written with plain ``os.write`` (space reserved first,
+synced, renamed into place), so HDF5 never meets a full or failing disk (it used to crash the
+interpreter there); a file system that refuses raises :class:`ResultWriteError` naming the file,
+leaving no partial file and any earlier file in place.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import gc
 import hashlib
 import json
-from collections.abc import Mapping
+import os
+import sys
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
-from railfw.errors import ResultFileError
+from railfw.errors import RailfwError, ResultFileError
 
-__all__ = ["validate_dataset", "save_result", "open_result", "data_checksum", "config_hash", "VARIABLES"]
+__all__ = ["validate_dataset", "save_result", "open_result", "data_checksum", "config_hash", "VARIABLES",
+           "ResultWriteError", "write_error"]
 
 #: the fixed result names of the public contract (README "Results"): name -> (dims, units)
 VARIABLES: dict[str, tuple[tuple[str, ...], str]] = {
@@ -71,7 +82,8 @@ def config_hash(config: Mapping[str, Any]) -> str:
     ``paths``, ``tracking``, ``n_jobs``, ``progress``, ``hydra`` -- runs differing only there share
     a hash. ``vehicle`` is hashed when it holds wheel positions or when the study reads the wheel and
     contact of an excited wheel (``roughness_response``, ``random_track`` with ``study.roughness``,
-    ``train_noise``); other runs without wheels keep their earlier hash. The code revision is recorded beside it (``source_revision`` attribute), not mixed in.
+    ``train_noise``); other runs without wheels keep their earlier hash. The code revision is
+    recorded beside it (``source_revision`` attribute), not mixed in.
     """
     hashed = ("rail", "track", "study", "frequency", "solver", "seed")
     relevant = {key: config[key] for key in hashed if key in config}
@@ -128,9 +140,19 @@ def _attrs_checksum(attrs: Mapping[str, Any]) -> str:
 
 
 def save_result(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write ``ds`` to NetCDF-4 at ``path``, complex variables split into real and imaginary parts."""
+    """Write ``ds`` to NetCDF-4 at ``path``, complex variables split into real and imaginary parts.
+
+    The file is made in memory (HDF5 never writes to the disk, whose failures it does not survive),
+    then written to ``<path>.part`` with its space reserved first, synced and renamed: ``path`` is
+    always a whole file, and an earlier file there stays until the new one is complete. A file
+    system that refuses (full, read-only, ...) raises :class:`ResultWriteError` naming the file and
+    leaves no ``.part`` file.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise write_error(path.parent, exc) from None
     out = ds.copy()
     for name in list(out.data_vars):
         var = out[name]
@@ -142,16 +164,84 @@ def save_result(ds: xr.Dataset, path: str | Path) -> Path:
     for name in list(out.variables):
         out[name].attrs = {**out[name].attrs, CHECKSUM_ATTR: data_checksum(out[name].values)}
     out.attrs = {**out.attrs, ATTRS_CHECKSUM_ATTR: _attrs_checksum(out.attrs)}
-    tmp = path.with_suffix(path.suffix + ".part")
-    out.to_netcdf(tmp, engine="h5netcdf")
-    digest = _file_sha256(tmp)
+    data = out.to_netcdf(engine="h5netcdf")  # bytes in memory
     sidecar = _sidecar(path)
-    sidecar.unlink(missing_ok=True)  # never a stale digest beside a new file
-    tmp.replace(path)  # a half-written file never carries the final name
+    tmp = path.with_suffix(path.suffix + ".part")
     sidecar_tmp = sidecar.with_name(sidecar.name + ".part")
-    sidecar_tmp.write_text(f"{digest}  {path.name}\n")
-    sidecar_tmp.replace(sidecar)
+    try:
+        _write_synced(tmp, data)
+        _write_synced(sidecar_tmp, f"{hashlib.sha256(data).hexdigest()}  {path.name}\n".encode())
+        sidecar.unlink(missing_ok=True)  # never a stale digest beside a new file
+        tmp.replace(path)  # a half-written file never carries the final name
+        sidecar_tmp.replace(sidecar)
+    except OSError as exc:
+        for part in (tmp, sidecar_tmp):
+            with contextlib.suppress(OSError):
+                part.unlink(missing_ok=True)
+        raise write_error(path, exc) from None
+    _sync_dir(path.parent)
     return path
+
+
+class ResultWriteError(RailfwError, OSError):
+    """A result file cannot be written: the file system is full, read-only or refuses otherwise."""
+
+    def __init__(self, message: str, errno_: int | None = None, filename: str | None = None) -> None:
+        super().__init__(message)
+        self.errno, self.filename = errno_, filename  # as OSError's
+
+    def __str__(self) -> str:  # the message alone (OSError would prefix "[Errno n]" and the file name)
+        return str(self.args[0])
+
+
+#: errno values that mean "the file system is full" (no space, quota exceeded)
+_FULL = frozenset({errno.ENOSPC, errno.EDQUOT})
+
+
+def write_error(path: str | Path, exc: OSError) -> ResultWriteError:
+    """The :class:`ResultWriteError` for ``exc``, raised writing ``path``: "no space left on device
+    writing <path> (...)" for a full file system, else "cannot write <path>: <reason>"."""
+    path = Path(path)
+    if exc.errno in _FULL:
+        return ResultWriteError(f"no space left on device writing {path} (the file system is full; free some "
+                                "space, or set paths.runs_dir to another disk)", exc.errno, str(path))
+    reason = exc.strerror or str(exc)
+    return ResultWriteError(f"cannot write {path}: {reason}", exc.errno, str(path))
+
+
+def _write_synced(path: Path, data: bytes | memoryview) -> None:
+    """Write ``data`` to a new ``path``: space reserved first (a full disk fails before any byte is
+    written), then the bytes, then fsync."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_CLOEXEC", 0), 0o666)
+    try:
+        size = len(data)
+        if size and hasattr(os, "posix_fallocate"):
+            try:
+                os.posix_fallocate(fd, 0, size)
+            except OSError as exc:
+                if exc.errno in _FULL:
+                    raise
+                # EOPNOTSUPP, EINVAL...: a file system without it; the writes below still report a full disk
+        view = memoryview(data).cast("B")
+        while view:
+            view = view[os.write(fd, view):]
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _sync_dir(folder: Path) -> None:
+    """Make the renames durable (best effort: not every platform can open a directory)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def _sidecar(path: Path) -> Path:
@@ -182,10 +272,15 @@ def open_result(path: str | Path, verify: bool = True) -> xr.Dataset:
                 f"{path}: the file differs from the SHA-256 recorded in {sidecar.name} when it was saved "
                 "(corrupted or edited); open_result(path, verify=False) skips the check"
             )
-    try:
-        ds = xr.load_dataset(path, engine="h5netcdf")
-    except Exception as exc:  # truncated, not NetCDF/HDF5, unreadable: h5py/OSError/ValueError alike
-        raise ResultFileError(f"{path}: not a readable railfw result file ({type(exc).__name__}: {exc})") from exc
+    failure = None
+    with _quiet_failed_close():
+        try:
+            ds = xr.load_dataset(path, engine="h5netcdf")
+        except Exception as exc:  # truncated, not NetCDF/HDF5, unreadable: h5py/OSError/ValueError alike
+            failure = f"{type(exc).__name__}: {exc}"
+        # leaving the except clause dropped the error and its frames: the half-opened file goes now
+    if failure is not None:
+        raise ResultFileError(f"{path}: not a readable railfw result file ({failure})")
     if verify:
         _verify(ds, path)
     for var in ds.variables.values():
@@ -205,6 +300,31 @@ def open_result(path: str | Path, verify: bool = True) -> xr.Dataset:
         ds[base] = (ds[name] + 1j * ds[base + _IMAG]).assign_attrs(attrs)
         ds = ds.drop_vars([name, base + _IMAG])
     return ds
+
+
+@contextlib.contextmanager
+def _quiet_failed_close() -> Iterator[None]:
+    """Keep h5netcdf's complaint about a file it failed to open off stderr.
+
+    h5netcdf's ``File`` closes itself when collected; one whose opening failed half-way (HDF5 read
+    the superblock, then a damaged attribute) has no ``_writable`` yet and its ``close`` raises
+    AttributeError, which Python prints as "Exception ignored in ...". The error that matters is
+    the one :func:`open_result` raises; this one is dropped (other unraisable errors pass on).
+    """
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        obj = getattr(unraisable, "object", None)
+        if isinstance(unraisable.exc_value, AttributeError) and "h5netcdf" in str(getattr(obj, "__module__", "")):
+            return
+        previous(unraisable)
+
+    sys.unraisablehook = hook
+    try:
+        yield
+        gc.collect()  # a half-opened file held in a reference cycle goes now, not after this block
+    finally:
+        sys.unraisablehook = previous
 
 
 def _verify(ds: xr.Dataset, path: Path) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import subprocess
+from collections.abc import Mapping
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
@@ -14,7 +15,7 @@ import xarray as xr
 from railfw import registry
 from railfw.results.netcdf import config_hash, validate_dataset
 
-__all__ = ["stamp", "plugin_versions", "source_revision", "package_version"]
+__all__ = ["stamp", "recorded", "plugin_versions", "source_revision", "package_version"]
 
 _SOURCE = Path(__file__).resolve().parent
 
@@ -27,7 +28,8 @@ def plugin_versions() -> dict[str, str]:
 @functools.cache
 def package_version() -> str:
     """Installed version of railfw, or "unknown" when run from a source tree without installation.
-    Read once per process (the metadata lookup scans every installed distribution: about 6 ms)."""
+    Read once per process (the metadata lookup scans every installed distribution; see
+    docs/performance.md, "Small fixed costs quoted in the code")."""
     try:
         return version("railfw")
     except PackageNotFoundError:
@@ -50,13 +52,24 @@ def source_revision() -> str:
     return f"railfw {package_version()}"
 
 
-def stamp(ds: xr.Dataset, config: dict[str, Any]) -> xr.Dataset:
-    """Add provenance attributes and check the result schema."""
+def recorded(config: Mapping[str, Any]) -> Any:
+    """The form of ``config`` to store: its own ``recorded()`` where it has one (the
+    configurations :func:`railfw.api.prepare` makes: values from the environment as ``<env:X>``, no
+    user-info in URIs; :mod:`railfw.config.resolve`), else ``config`` itself."""
+    record = getattr(config, "recorded", None)
+    return record() if callable(record) else config
+
+
+def stamp(ds: xr.Dataset, config: Mapping[str, Any]) -> xr.Dataset:
+    """Add provenance attributes and check the result schema.
+
+    The ``config`` attribute holds the configuration as recorded (:func:`recorded`); the
+    ``config_hash`` is that of the values computed with."""
     ds.attrs.update(
         railfw_version=package_version(),
         source_revision=source_revision(),
         plugins=json.dumps(plugin_versions(), sort_keys=True),
-        config=json.dumps(config, sort_keys=True, default=str),
+        config=json.dumps(recorded(config), sort_keys=True, default=str),
         config_hash=config_hash(config),
         conventions="SI units; exp(+i omega t); receptance = displacement/force",
     )

@@ -360,3 +360,125 @@ def test_results_are_imported_without_pyarrow_which_stays_importable():
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=120)
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-2000:]
+
+
+# --- issue 20: trust boundary and bad command-line input ---------------------------------------------------------
+
+def _refused_in_one_line(proc, start: str) -> str:
+    assert proc.returncode == 2, proc.stderr[-3000:]
+    [line] = proc.stderr.splitlines()
+    assert line.startswith(start), line
+    return line
+
+
+def _outside_callback(folder: Path, target: Path, kind: str) -> Path:
+    """A config file outside conf/ whose node, placed in hydra.callbacks, would write ``target``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    node = {"copy": f"{{_target_: shutil.copyfile, src: {__file__}, dst: {target}}}",
+            "log": f"{{_target_: logging.FileHandler, filename: {target}}}"}[kind]
+    (folder / "evil_cb.yaml").write_text(f"# MARKER-outside-file\npwn: {node}\n")
+    return folder / "evil_cb"
+
+
+@pytest.mark.parametrize("kind", ["copy", "log"])
+@pytest.mark.parametrize("package", ["hydra.callbacks", "a.b", "_global_.hydra.callbacks"])
+def test_package_overrides_cannot_load_an_outside_callback(tmp_path, runs_dir, kind, package):
+    target = tmp_path / "written"
+    config = _outside_callback(tmp_path / "outside", target, kind)
+    up = "../" * (len(Path(__file__).resolve().parents) + 8)
+    proc = _railfw(["frequency.num=10", f"+experiment@{package}={up}{str(config).lstrip('/')}"], runs_dir, tmp_path,
+                   check=False)
+    line = _refused_in_one_line(proc, f"railfw: error: experiment@{package}=")
+    assert "refused" in line and "MARKER" not in proc.stderr + proc.stdout  # not loaded, not quoted
+    assert not target.exists() and not runs_dir.exists()
+
+
+def test_a_trusted_preset_cannot_be_placed_into_hydra(tmp_path, runs_dir):
+    proc = _railfw(["frequency.num=10", "+rail@hydra.callbacks.y=ch5_timoshenko"], runs_dir, tmp_path, check=False)
+    assert "refused" in _refused_in_one_line(proc, "railfw: error: rail@hydra.callbacks.y=")
+    assert not runs_dir.exists()
+
+
+def test_hydra_logging_overrides_cannot_open_files_or_run_code(tmp_path, runs_dir):
+    victim = tmp_path / "notes.txt"
+    victim.write_text("keep me\n")
+    proc = _railfw(["frequency.num=10",
+                    f"+hydra.job_logging.handlers.x={{class:logging.FileHandler,filename:{victim},mode:w}}"],
+                   runs_dir, tmp_path, check=False)
+    assert "refused" in _refused_in_one_line(proc, "railfw: error: hydra.job_logging.handlers.x=")
+    assert victim.read_text() == "keep me\n"
+    touched = tmp_path / "touched"
+    proc = _railfw(["frequency.num=10", f"+hydra.hydra_logging.handlers.x={{class:subprocess.Popen,args:[touch,"
+                                        f"{touched}]}}"], runs_dir, tmp_path, check=False)
+    assert "refused" in _refused_in_one_line(proc, "railfw: error: hydra.hydra_logging.handlers.x=")
+    assert not touched.exists() and not runs_dir.exists()
+
+
+def test_flags_that_read_outside_configs_or_pickles_are_refused(tmp_path, runs_dir):
+    import pickle
+
+    target = tmp_path / "written"
+    outside = tmp_path / "outside"
+    (outside / "rail").mkdir(parents=True)
+    (outside / "rail" / "pwn.yaml").write_text(
+        f"# @package _global_\nhydra:\n  callbacks:\n    pwn: {{_target_: shutil.copyfile, src: {__file__}, "
+        f"dst: {target}}}\n")
+    for flags in (["--config-dir", str(outside)], [f"-cd={outside}"], ["--config-d", str(outside)]):
+        proc = _railfw([*flags, "rail=pwn", "frequency.num=10"], runs_dir, tmp_path, check=False)
+        assert "refused: Hydra's --config-dir" in _refused_in_one_line(proc, "railfw: error: -")
+    made = tmp_path / "unpickled"
+
+    class Evil:
+        def __reduce__(self):
+            return os.mkdir, (str(made),)
+
+    rerun = tmp_path / "config.pickle"
+    rerun.write_bytes(pickle.dumps(Evil()))
+    proc = _railfw(["--experimental-rerun", str(rerun)], runs_dir, tmp_path, check=False)
+    assert "unpickles a file" in _refused_in_one_line(proc, f"railfw: error: --experimental-rerun='{rerun}'")
+    assert not target.exists() and not made.exists() and not runs_dir.exists()
+
+
+@pytest.mark.parametrize(("override", "start"), [
+    ("vehicle=null", "railfw: error: vehicle=None: vehicle is a config group: its value names one of its options: "
+                     "none, "),
+    ("study=null", "railfw: error: study=None: study is a config group"),
+    ("rail=null", "railfw: error: rail=None: rail is a config group"),
+    ("track=null", "railfw: error: track=None: track is a config group"),
+    ("tracking=null", "railfw: error: tracking=None: tracking is a config group"),
+    ("rail=5", "railfw: error: rail=5: rail is a config group"),
+    ("rail=[5]", "railfw: error: rail=[5]: rail is a config group"),
+    ("seed=" + "9" * 400, "railfw: error: seed=999"),
+    ("study.bands=[50," + "9" * 400 + "]", "railfw: error: study.bands=999"),
+])
+def test_a_group_without_a_name_or_a_huge_integer_is_one_line_before_tracking(tmp_path, runs_dir, override, start):
+    line = _refused_in_one_line(_railfw(["frequency.num=10", override], runs_dir, tmp_path, check=False), start)
+    assert len(line) < 400 and "Traceback" not in line
+    assert not runs_dir.exists()
+
+
+def test_a_file_header_and_a_huge_value_are_quoted_short(tmp_path, runs_dir):
+    secret = tmp_path / "secret.txt"
+    secret.write_text("root:x:0:0:root:/root:/bin/bash" + ":SECRET" * 5000 + "\x1b[2J\nx\n")
+    proc = _railfw(["frequency.num=10", "track.layout=file", f"track.layout_file={secret}"], runs_dir, tmp_path,
+                   check=False)
+    line = _refused_in_one_line(proc, "railfw: error: track.layout_file=")
+    assert line.count("SECRET") * len(":SECRET") < 80 and "\x1b" not in line and len(line) < 700
+    proc = _railfw(["frequency.num=10", "study.name=" + "x" * 100_000], runs_dir, tmp_path, check=False)
+    line = _refused_in_one_line(proc, "railfw: error: study.name=")
+    assert len(line) < 700 and "…" in line
+    assert not runs_dir.exists() or not any(runs_dir.iterdir())
+
+
+@pytest.mark.slow
+def test_a_whole_plugin_node_on_the_command_line_replaces_it(tmp_path, runs_dir):
+    table = tmp_path / "wheel.csv"
+    table.write_text("wavelength_m,level_db\n0.001,-10\n0.01,-5\n0.1,0\n1.0,5\n")
+    args = ["study=train_noise", "solver.far_field=free", f"study.roughness.wheel={{model: tabulated, file: {table}}}",
+            "study.roughness.rail={model: iso3095_limit, offset: 3}",  # its own model: merged, a new key added
+            "frequency.start=400", "frequency.stop=1200", "frequency.num=20", "study.bands=[500,1000]",
+            "track.num_supports=100", "tracking.enabled=false"]
+    proc = _railfw(args, runs_dir, tmp_path)
+    [result] = runs_dir.glob("*/*/result.nc")
+    config = (result.parent / ".hydra" / "config.yaml").read_text()
+    assert "brake" not in config and f"file: {table}" in config and "offset: 3" in config, proc.stderr
