@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import functools
 import re
+import sys
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -130,8 +131,12 @@ def _screen_override(override: str) -> None:
         raise ConfigError(key, shown, "refused: overrides may not set _target_ (it names code to run)")
     if has_package:
         _screen_package(key, group, package, shown)
+    items = text.count(",") + 1
+    if items > MAX_LIST_ITEMS:  # Hydra's override grammar takes seconds to minutes on such lists
+        raise ConfigError(key, shown, f"{items} comma-separated items on the command line, more than "
+                          f"{MAX_LIST_ITEMS}: give a long layout as a file (track.layout_file) instead")
     digits = max((len(run) for run in _LONG_DIGITS.findall(text)), default=0)
-    if digits:  # before Hydra's parser, whose int() stops at 4300 digits with a ValueError
+    if digits:  # before Hydra's parser, whose int() stops at Python's digit limit with a ValueError
         raise ConfigError(key, shown, f"an integer of {digits} digits: beyond the float range "
                           "(about ±1.8e308); no setting takes a number that large")
     parsed = _parse(override)
@@ -212,8 +217,11 @@ class _Unparsed:
 _UNPARSED = _Unparsed()
 
 
-#: a run of more digits than any float has (1.8e308 has 309)
-_LONG_DIGITS = re.compile(r"\d{310,}")
+#: most comma-separated items one override may hold (Hydra parses 1000 in 0.06 s, 4000 in 0.9 s)
+MAX_LIST_ITEMS = 2000
+#: a run of more digits than Python's int() reads from text (its limit, 4300 by default): Hydra's
+#: parser would fail on it with a ValueError; shorter huge integers are refused after parsing
+_LONG_DIGITS = re.compile(r"\d{%d,}" % ((sys.get_int_max_str_digits() or 4300) + 1))
 
 
 def _parse(override: str) -> Any:

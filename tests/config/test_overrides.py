@@ -180,3 +180,20 @@ def test_a_long_value_is_quoted_short():
     with pytest.raises(ConfigError) as info:
         screen_overrides(["+experiment=" + "../" * 40000])
     assert len(str(info.value)) < 400 and "…" in str(info.value)
+
+
+def test_a_list_too_long_for_the_command_line_is_refused_at_once():
+    """Issue 20 item 11: a 20 000-entry list took 30-37 s to refuse (Hydra's parser); now one line at once."""
+    import time
+
+    from railfw.config.overrides import MAX_LIST_ITEMS, screen_overrides
+    from railfw.errors import ConfigError
+
+    positions = ",".join(f"{0.6 * i:.1f}" for i in range(20_000))
+    start = time.perf_counter()
+    with pytest.raises(ConfigError, match="track.layout_file") as info:
+        screen_overrides(["track.layout=explicit", f"track.positions=[{positions}]"])
+    assert time.perf_counter() - start < 1.0
+    assert info.value.key == "track.positions" and "20000 comma-separated items" in str(info.value)
+    screen_overrides([f"track.positions=[{','.join(['0.6'] * MAX_LIST_ITEMS)}]"])  # at the limit: passes
+
