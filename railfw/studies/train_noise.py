@@ -70,6 +70,8 @@ __all__ = ["TrainNoiseStudy", "TrainNoisePlan", "COMPONENTS"]
 log = logging.getLogger(__name__)
 
 #: components of the sound power
+#: radiating components of a rail with a head and a foot output; a rail without a foot (a single
+#: beam) has ("rail_head", "rail", "sleeper"): its head is the whole rail
 COMPONENTS = ("rail_head", "rail_foot", "rail", "sleeper")
 #: rail output names -> velocity component (double beam: head and foot; single beam: the rail head)
 _FOOT_OUTPUT = "foot_response"
@@ -334,14 +336,17 @@ class TrainNoiseStudy(Study):
         r_b = plan.roughness.amplitude(centre, plan.speed, "study.speed")
         p_rail = plan.rail_radiation.sound_power_per_velocity(centre)
         p_sleeper = plan.sleeper_radiation.sound_power_per_velocity(centre)
-        shares = (1.0 - plan.foot_share, plan.foot_share) if rail_band.shape[0] == 2 else (1.0,)
-        head = band_power(rail_band[0], r_b, p_rail) * shares[0]
-        foot = band_power(rail_band[1], r_b, p_rail) * shares[1] if rail_band.shape[0] == 2 else np.zeros_like(head)
         sleeper = band_power(sleeper_band, r_b, p_sleeper)
-        power = np.stack([head, foot, head + foot, sleeper])
+        if rail_band.shape[0] == 2:  # head and foot radiate their shares of the rail's radiation
+            head = band_power(rail_band[0], r_b, p_rail) * (1.0 - plan.foot_share)
+            foot = band_power(rail_band[1], r_b, p_rail) * plan.foot_share
+            components, power = COMPONENTS, np.stack([head, foot, head + foot, sleeper])
+        else:  # a rail without a foot output: the head is the whole rail, and there is no foot component
+            head = band_power(rail_band[0], r_b, p_rail)
+            components, power = ("rail_head", "rail", "sleeper"), np.stack([head, head, sleeper])
         ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
         ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")
-        ds.coords["component"] = data_array(list(COMPONENTS), ("component",), "1", "radiating component")
+        ds.coords["component"] = data_array(list(components), ("component",), "1", "radiating component")
         ds["roughness_level"] = data_array(plan.roughness.levels(centre, plan.speed, "study.speed"), ("band",),
                                            "dB re 1 um", "combined wheel and rail roughness band level at f = v/lambda")
         ds["rail_radiation"] = data_array(p_rail, ("band",), "W/(m/s)^2/m",

@@ -223,20 +223,13 @@ def _empty_bands(ds) -> np.ndarray:
 
 
 def _known_non_finite(ds, name: str, var, values: np.ndarray) -> np.ndarray:
-    """Non-finite values of two known, still open findings of issue 20 (docs/operations.md, "Probes"),
+    """Non-finite values of a known, still open finding of issue 20 (docs/operations.md, "Probes"),
     exempted narrowly so that the fuzzer keeps failing on anything else:
 
-    - the ``rail_foot`` component of a rail without a foot output radiates zero power, whose level
-      is -inf dB (``sound_power_level*``, -inf only, on that component only);
     - ``excitation_comparison`` stacks per-support variables of excitations with different support
       counts, padding the shorter with NaN (NaN only, on the ``support`` axis only).
     """
     known = np.zeros(values.shape, dtype=bool)
-    if name.startswith("sound_power_level") and "component" in var.dims:
-        foot = np.asarray(ds["component"].values == "rail_foot")
-        shape = [1] * values.ndim
-        shape[var.dims.index("component")] = foot.size
-        known |= np.isneginf(values.real if np.iscomplexobj(values) else values) & foot.reshape(shape)
     if ds.attrs.get("study") == "excitation_comparison" and "support" in var.dims:
         known |= np.isnan(values)
     return known

@@ -122,3 +122,15 @@ def test_random_track_underflow_names_decay_spans():
     with pytest.raises(ConfigError) as info:
         railfw.run_study(cfg)
     assert info.value.key == "study.decay_spans"
+
+
+def test_a_rail_without_a_foot_has_no_foot_component_and_finite_levels():
+    """Issue 20 (the fuzzer's finding): a single-beam rail's zero foot power gave a -inf dB level."""
+    ds = railfw.run_study(railfw.compose(["study=train_noise", "solver.far_field=free", "study.bands=[100,1000]",
+                                          "frequency.num=10", "track.num_supports=105", "n_jobs=1",
+                                          "progress=false"]))
+    assert list(ds["component"].values) == ["rail_head", "rail", "sleeper"]
+    assert np.all(np.isfinite(ds["sound_power_level"].values))
+    assert np.all(np.isfinite(ds["sound_power_level_a"].values))
+    np.testing.assert_array_equal(ds["sound_power"].sel(component="rail_head").values,
+                                  ds["sound_power"].sel(component="rail").values)
