@@ -6,7 +6,6 @@ from __future__ import annotations
 import os
 import re
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -14,6 +13,7 @@ from collections import Counter
 from pathlib import Path
 
 import pytest
+from mlflow_server import mlflow_server
 
 FAST = ["frequency.num=60", "track.num_supports=160"]
 #: a run that computes for a minute or more (to be interrupted), far longer than a fresh MLflow store takes
@@ -288,41 +288,15 @@ def test_two_joblib_sweeps_at_once_on_a_fresh_store_keep_both_parents(tmp_path, 
     assert per_parent == dict.fromkeys(parents, 2)
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.mark.slow
 def test_tracking_server_by_configuration(tmp_path, runs_dir):
-    port = _free_port()
-    store = tmp_path / "server"
-    store.mkdir()
-    env = {**os.environ, "MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false"}
-    server = subprocess.Popen(
-        [sys.executable, "-m", "mlflow", "server", "--backend-store-uri", f"sqlite:///{store / 'db.sqlite'}",
-         "--default-artifact-root", (store / "artifacts").as_uri(), "--host", "127.0.0.1", "--port", str(port),
-         "--workers", "1"], cwd=store, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        start_new_session=True)
-    try:
+    with mlflow_server(tmp_path / "server") as port:
         uri = f"http://127.0.0.1:{port}"
-        deadline = time.time() + 120
-        while time.time() < deadline:
-            try:
-                with socket.create_connection(("127.0.0.1", port), timeout=1):
-                    break
-            except OSError:
-                time.sleep(0.5)
-        time.sleep(2)
         _railfw([*FAST, f"tracking.uri={uri}"], runs_dir, tmp_path)
         _railfw([*FAST, "study.excitation=sleeper"], runs_dir, tmp_path, env_extra={"MLFLOW_TRACKING_URI": uri})
         runs = _runs(uri)
         assert len(runs) == 2 and all(r.info.status == "FINISHED" for r in runs)
         assert not (runs_dir / "mlflow.db").exists()  # nothing went to the embedded store
-    finally:
-        os.killpg(server.pid, 15)
-        server.wait(timeout=30)
 
 
 def test_plugin_listing_shows_every_group():

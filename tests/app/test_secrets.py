@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from mlflow_server import mlflow_server
 
 import railfw
 from railfw.config.resolve import resolved_config, strip_userinfo
@@ -123,36 +122,13 @@ def test_a_tracked_run_records_environment_values_unresolved(tmp_path):
     assert str(store) not in open_result(result).attrs["config"]
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.mark.slow
 def test_credentials_in_the_tracking_uri_never_reach_the_server_or_the_result(tmp_path):
     """A server URI with user-info, from the environment and from the command line: MLflow uses it,
     nothing railfw records (params, tags, run name, artifacts, result.nc, cli.log) holds the password."""
-    port = _free_port()
-    store = tmp_path / "server"
-    store.mkdir()
-    env = {**os.environ, "MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false"}
-    server = subprocess.Popen(
-        [sys.executable, "-m", "mlflow", "server", "--backend-store-uri", f"sqlite:///{store / 'db.sqlite'}",
-         "--default-artifact-root", (store / "artifacts").as_uri(), "--host", "127.0.0.1", "--port", str(port),
-         "--workers", "1"], cwd=store, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        start_new_session=True)
-    runs = tmp_path / "runs"
-    secret_uri = f"http://railfw:{SECRET}@127.0.0.1:{port}"
-    try:
-        deadline = time.time() + 120
-        while time.time() < deadline:
-            try:
-                with socket.create_connection(("127.0.0.1", port), timeout=1):
-                    break
-            except OSError:
-                time.sleep(0.5)
-        time.sleep(2)
+    with mlflow_server(tmp_path / "server") as port:
+        runs = tmp_path / "runs"
+        secret_uri = f"http://railfw:{SECRET}@127.0.0.1:{port}"
         first = _railfw(FAST, runs, tmp_path, {"MLFLOW_TRACKING_URI": secret_uri})
         assert first.returncode == 0, first.stderr[-3000:]
         second = _railfw([*FAST, f"tracking.uri={secret_uri}"], runs, tmp_path)
@@ -174,6 +150,3 @@ def test_credentials_in_the_tracking_uri_never_reach_the_server_or_the_result(tm
             if path.is_file():
                 assert SECRET.encode() not in path.read_bytes(), path
         assert SECRET not in first.stderr + second.stderr
-    finally:
-        os.killpg(server.pid, 15)
-        server.wait(timeout=30)
