@@ -377,6 +377,9 @@ class Study(ABC):
     config_keys: ClassVar[tuple[str, ...] | None] = None
     #: capability flag: the study reads ``track.random.*`` (a random track); others refuse the node
     reads_random_track: ClassVar[bool] = False
+    #: capability flag: the study computes one realisation of ``track.random.*`` where
+    #: ``track.random.sample`` is set (it passes the seed to :func:`railfw.assembly.track.build_track`)
+    random_realisation: ClassVar[bool] = False
     #: top-level config nodes of this study's own (name -> the keys it reads), e.g. ``calibration``;
     #: refused in a configuration of any other study
     config_nodes: ClassVar[dict[str, tuple[str, ...]]] = {}

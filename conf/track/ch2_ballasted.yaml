@@ -25,13 +25,14 @@ preload:                   # static wheel loads (vehicle.*): preload-dependent p
 layout: uniform            # uniform | explicit (track.positions) | file (track.layout_file: CSV, docs/theory/random_track.md)
 positions: null            # explicit layout: support positions, m from the excitation (sorted)
 layout_file: null          # file layout: CSV with columns position [, pad_stiffness, pad_loss_factor, sleeper_mass, ...]
-random:                    # random track, read by study=random_track only (thesis ch. 5)
+random:                    # random track (thesis ch. 5): statistics in study=random_track; one realisation elsewhere
   spacing: null            # [lo, hi] m: 2 sin^2(pi x) distribution (eq. 5.1); or {distribution: <scipy.stats name>, ...}
   ballast_factor: null     # random factor on ballast.stiffness, e.g. [0.5, 1.5]
   pad_factor: null         # random factor on pad.stiffness
   mass_factor: null        # random factor on sleeper.mass
   method: inverse_cdf      # inverse_cdf (exact) | table (the thesis's table method, sec. 5.2)
   table_size: 100          # table method: entries of the table
+  sample: null             # receptance, train_noise, pass_by: compute realisation k of this random track (seed)
 damper:                    # rail dampers in every span (docs/theory/dampers.md); model null: none
   model: null              # tuned_mass (or a railfw.dampers plugin)
   masses: null             # kg, one per mass

@@ -40,7 +40,7 @@ import numpy as np
 from railfw import params as p
 from railfw.assembly.vehicle import Wheels, check_on_track
 from railfw.errors import ConfigError
-from railfw.interfaces import RailModel
+from railfw.interfaces import RailModel, SupportValues
 from railfw.kernels.preload_laws import (
     BALLAST_STATIC_FACTORS,
     CLIP_LOAD,
@@ -228,14 +228,14 @@ def _uniform(
     return law.preloaded_values(values, pad, ballast, relative), uniform
 
 
-def _warn_replaced(problem: TrackProblem, law: PreloadedPadSleeperBallast) -> None:
+def _warn_replaced(values: SupportValues, law: PreloadedPadSleeperBallast) -> None:
     """WARNING when ``track.pad.stiffness`` / ``track.ballast.stiffness`` differ from the preload laws'
     unloaded values: on a loaded track the laws set every support's stiffness, the config values are unused."""
     unloaded = law.unloaded_stiffnesses()
     for key, given, law_value, how in (
-        ("track.pad.stiffness", problem.values.pad_stiffness, unloaded[0],
+        ("track.pad.stiffness", values.pad_stiffness, unloaded[0],
          "track.preload.pad_table / pad_table_file / pad_dynamic_ratio"),
-        ("track.ballast.stiffness", problem.values.ballast_stiffness, unloaded[1],
+        ("track.ballast.stiffness", values.ballast_stiffness, unloaded[1],
          "track.preload.ballast_dynamic_coefficient"),
     ):
         value = float(np.mean(given))
@@ -244,7 +244,8 @@ def _warn_replaced(problem: TrackProblem, law: PreloadedPadSleeperBallast) -> No
                         "(unloaded %.4g N/m); change it with %s", key, value, law_value, how)
 
 
-def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSettings) -> tuple[TrackProblem, SupportPreloads]:
+def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSettings,
+                   configured: SupportValues | None = None) -> tuple[TrackProblem, SupportPreloads]:
     """``problem`` with every support's pad and ballast stiffness at its static preload.
 
     Discrete supports: each at its own preload (``settings.method``). The periodic far field
@@ -254,11 +255,13 @@ def loaded_problem(problem: TrackProblem, wheels: Wheels, settings: PreloadSetti
     for one wheel, 7.4-7.6 for several; ``settings.method`` does not apply).
     ``settings.foundation`` ``uniform_soft`` / ``uniform_stiff``: every support unloaded / as the
     support nearest the wheel nearest the excitation point (the state records those preloads).
+    ``configured``: the support values the configuration gave, where ``problem``'s differ (a random
+    track's drawn factors), for the WARNING on stiffnesses the preload laws replace.
     """
     law = settings.law()
     relative = getattr(problem.rail, "direction", "vertical") == "lateral"
     if not relative:
-        _warn_replaced(problem, law)
+        _warn_replaced(problem.values if configured is None else configured, law)
     bending = static_bending_stiffness(problem.rail, settings)
     if problem.support != "discrete":
         values, state = law.uniform_loaded_values(

@@ -14,6 +14,7 @@ Kept free of xarray and the study so a worker process imports little (like
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -23,13 +24,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railfw import plausibility
-from railfw.assembly.layout import is_regular, with_mean_far_field
+from railfw.assembly.layout import is_regular, layout_kind, with_mean_far_field
 from railfw.errors import ConfigError
 from railfw.interfaces import SupportLaw, SupportValues
 from railfw.kernels import random_track as rt
 from railfw.solvers.base import Attachments, TrackProblem
 
-__all__ = ["Variable", "RandomSpec", "random_spec", "sampling_settings", "RandomTrack", "METHODS"]
+__all__ = ["Variable", "RandomSpec", "random_spec", "sampling_settings", "RandomTrack", "METHODS", "realisation_sample",
+           "random_realisation", "load_realisation"]
 
 METHODS = ("inverse_cdf", "table")
 #: random factor -> the SupportValues field it multiplies
@@ -230,3 +232,72 @@ class RandomTrack:
             positions, values = with_mean_far_field(positions, values, self.mean_spacing(), self.mean_values())
         return TrackProblem(self.rail, self.law, values, positions, "discrete", self.mean_spacing(), self.attachments,
                             self.damper)
+
+
+# -----------------------------------------------------------------------------------------------
+# one realisation of the random track in any study (track.random.sample)
+# -----------------------------------------------------------------------------------------------
+
+
+def realisation_sample(track_node: Mapping[str, Any]) -> int | None:
+    """``track.random.sample``: which realisation of the random track a study computes (None: none).
+
+    Sample k of a study is the random_track study's sample k (the same draws of the same seed),
+    so a train on one irregular track can be matched with the statistics over many.
+    """
+    node = track_node.get("random")
+    if not isinstance(node, Mapping) or node.get("sample") is None:
+        return None
+    value = node["sample"]
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value < 10**9:
+        raise ConfigError("track.random.sample", value, "the index of a realisation of the random track: an "
+                          "integer >= 0")
+    return int(value)
+
+
+def random_realisation(problem: TrackProblem, track_node: Mapping[str, Any], seed: int, sample: int,
+                       excitation: str, far_field: str) -> TrackProblem:
+    """Realisation ``sample`` of ``track.random.*`` on the uniform track ``problem`` (discrete, uniform
+    layout): its support positions and values as the random_track study's sample ``sample``; with
+    the periodic far field continued by the mean track (:meth:`RandomTrack.problem`)."""
+    if problem.support != "discrete":
+        raise ConfigError("track.support", problem.support, "a random track has discrete supports")
+    spec = random_spec(track_node, seed)
+    mean_spacing = spec.mean("spacing", problem.spacing)
+    if layout_kind(track_node) != "uniform":
+        raise ConfigError("track.layout", layout_kind(track_node), "a random track draws its own layout: use "
+                          "track.layout=uniform")
+    uniform = _uniform_positions(problem.positions.size, mean_spacing, excitation)
+    track = RandomTrack(spec, problem.rail, problem.support_law, problem.values, problem.spacing, uniform, excitation,
+                        far_field, problem.attachments, problem.damper)
+    return track.problem(*track.layout(sample))
+
+
+def _uniform_positions(count: int, spacing: float, excitation: str) -> NDArray:
+    """The uniform layout of ``count`` supports, m (:func:`railfw.assembly.track.support_positions`'s)."""
+    if excitation == "midspan":
+        return (np.arange(count) - (count - 1) / 2) * spacing
+    return (np.arange(count) - (count - 1) // 2) * spacing
+
+
+def load_realisation(problem: TrackProblem, wheels: Any, settings: Any,
+                     track_node: Mapping[str, Any]) -> tuple[TrackProblem, Any]:
+    """``problem`` under the static wheel loads (:func:`railfw.assembly.preload.loaded_problem`) and, for
+    a realisation of ``track.random.*`` (``track.random.sample``), its random pad and ballast factors
+    acting on the preloaded stiffnesses, as in the random_track study (docs/theory/random_track.md,
+    "Under load"). Returns the loaded problem and the static state."""
+    from railfw.assembly.preload import loaded_problem
+    from railfw.assembly.track import build_support_values
+
+    if realisation_sample(track_node) is None or problem.support != "discrete":
+        return loaded_problem(problem, wheels, settings)
+    nominal = build_support_values(track_node, 1)
+    loaded, state = loaded_problem(problem, wheels, settings, configured=nominal)
+    count = problem.positions.size
+    drawn = problem.values.broadcast(count)
+    pad = np.asarray(drawn.pad_stiffness) / float(np.asarray(nominal.pad_stiffness).ravel()[0])
+    ballast = np.asarray(drawn.ballast_stiffness) / float(np.asarray(nominal.ballast_stiffness).ravel()[0])
+    values = loaded.values.broadcast(count)
+    return dataclasses.replace(loaded, values=values.replace(
+        pad_stiffness=np.asarray(values.pad_stiffness) * pad,
+        ballast_stiffness=np.asarray(values.ballast_stiffness) * ballast)), state

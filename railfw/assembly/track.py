@@ -10,7 +10,9 @@ actual number).
 An explicit or file layout replaces ``track.spacing`` and ``track.num_supports``; the excitation is
 at its z = 0 and the problem's spacing is the mean spacing. With the periodic far field an
 irregular layout is continued by the mean uniform track (:func:`railfw.assembly.layout.with_mean_far_field`).
-``track.random.*`` is read only by the ``random_track`` study.
+``track.random.*`` is read by the ``random_track`` study (statistics over its samples) and, with
+``track.random.sample=k``, by the studies that compute one realisation of it (receptance, train
+noise, pass-by: :func:`railfw.assembly.random_layout.random_realisation`, passed ``seed``).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ EXCITATIONS = ("midspan", "sleeper")
 #: ``track.random.*`` keys (the random_track study; null / unset elsewhere)
 RANDOM_KEYS: tuple[str, ...] = (
     "random.spacing", "random.ballast_factor", "random.pad_factor", "random.mass_factor", "random.method",
-    "random.table_size",
+    "random.table_size", "random.sample",
 )
 #: ``track.*`` keys read by the track builder itself; the support law declares the rest
 #: (:attr:`railfw.interfaces.SupportLaw.parameter_names`, e.g. ``pad.stiffness``)
@@ -117,17 +119,28 @@ def support_positions(count: int, spacing: float, excitation: str) -> NDArray[np
     return (np.arange(n) - (n - 1) // 2) * spacing
 
 
-def check_not_random(track_node: Mapping[str, Any], reader: str = "this study") -> None:
-    """Refuse ``track.random.*`` settings outside the random_track study (they would be ignored)."""
+def check_not_random(track_node: Mapping[str, Any], reader: str = "this study", realises: bool = False) -> None:
+    """Refuse ``track.random.*`` settings a study would ignore: all outside the random_track study,
+    except, where the study computes one realisation (``realises``), with ``track.random.sample`` set."""
     node = track_node.get("random")
     if node is None:
         return
     if not isinstance(node, Mapping):
         raise ConfigError("track.random", node, "must be a mapping (spacing, ballast_factor, ...)")
+    from railfw.assembly.random_layout import realisation_sample
+
+    if realises and realisation_sample(track_node) is not None:
+        return
+    if node.get("sample") is not None:
+        raise ConfigError("track.random.sample", node.get("sample"),
+                          f"{reader} computes no realisation of a random track (receptance, train_noise and "
+                          "pass_by do); drop it")
     for key in ("spacing", "ballast_factor", "pad_factor", "mass_factor"):
         if node.get(key) is not None:
-            raise ConfigError(f"track.random.{key}", node.get(key),
-                              f"is read only by study=random_track, not by {reader}; drop it or set study=random_track")
+            hint = ("set track.random.sample=<k> for one realisation, study=random_track for statistics over "
+                    "many" if realises else "drop it or set study=random_track")
+            raise ConfigError(f"track.random.{key}", node.get(key), f"is read only by study=random_track, not by "
+                              f"{reader} alone; {hint}")
     from railfw.assembly.random_layout import sampling_settings
 
     sampling_settings(node)  # checked even where unused
@@ -156,18 +169,20 @@ def _layout(track_node: Mapping[str, Any], kind: str, spacing: float, count: int
 
 
 def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], excitation: str,
-                far_field: str = "periodic") -> TrackProblem:
+                far_field: str = "periodic", seed: int | None = None) -> TrackProblem:
     """Validate the rail and track config nodes and assemble the track problem.
 
     ``far_field``: the solver's (``solver.far_field``); ``periodic`` continues an irregular
-    explicit or file layout with its mean uniform track.
+    explicit or file layout with its mean uniform track. ``seed``: the configuration's seed, given
+    by a study that computes one realisation of a random track (``track.random.sample``); without
+    it ``track.random.*`` is refused.
     """
     if excitation not in EXCITATIONS:
         raise ConfigError("study.excitation", excitation, f"must be one of {', '.join(EXCITATIONS)}")
     rail = build_rail(rail_node)
     support = p.choice(track_node, "support", ("discrete", "continuous"), "track")
     kind = layouts.layout_kind(track_node)
-    check_not_random(track_node)
+    check_not_random(track_node, realises=seed is not None)
     if kind != "uniform" and support == "continuous":
         raise ConfigError("track.layout", kind, "a continuous foundation is uniform: use track.layout=uniform")
     spacing = p.positive(track_node, "spacing", "track")
@@ -177,7 +192,13 @@ def build_track(rail_node: Mapping[str, Any], track_node: Mapping[str, Any], exc
     law: SupportLaw = law_cls()
     positions, values, spacing = _layout(track_node, kind, spacing, count, excitation, far_field)
     rail = _with_pad_rotation(rail, track_node)
-    return TrackProblem(rail, law, values, positions, support, spacing, None, build_damper(track_node, spacing))
+    problem = TrackProblem(rail, law, values, positions, support, spacing, None, build_damper(track_node, spacing))
+    from railfw.assembly.random_layout import random_realisation, realisation_sample
+
+    sample = None if seed is None else realisation_sample(track_node)
+    if sample is None:
+        return problem
+    return random_realisation(problem, track_node, int(seed), sample, excitation, far_field)
 
 
 def _with_pad_rotation(rail: Any, track_node: Mapping[str, Any]) -> Any:

@@ -182,7 +182,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         if keys is not None:
             _check(plain.get(name), name, keys, reader, everything)
     if not study_cls.reads_random_track and isinstance(track, Mapping):
-        check_not_random(track, f"study={study_cls.name}")  # track.random.* would be ignored
+        check_not_random(track, f"study={study_cls.name}", study_cls.random_realisation)  # else ignored
     for name in ("solver", "tracking", "paths", "vehicle"):
         if plain.get(name) is not None and not isinstance(plain[name], Mapping):
             raise ConfigError(name, plain[name], f"must be a config node (keys: {', '.join(nodes[name][0] or ())})")

@@ -109,6 +109,8 @@ class PassByStudy(Study):
     description: ClassVar[str] = "pass-by level at a microphone (ISO 3095) and CNOSSOS-EU transfer functions"
     config_keys: ClassVar[tuple[str, ...]] = (*TrainNoiseStudy.config_keys, "vehicles", "receiver", "ground",
                                               "directivity", "points_per_band")
+    #: one realisation of track.random.* with track.random.sample (railfw.assembly.random_layout)
+    random_realisation: ClassVar[bool] = True
     uncertainty_outputs: ClassVar[tuple[str, ...]] = ("pass_by_level_a", "component_pass_by_level_a", "pass_by_level",
                                                       "sound_power_level_a")
 

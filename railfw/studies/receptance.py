@@ -41,6 +41,7 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.random_layout import load_realisation, realisation_sample
 from railfw.assembly.track import build_track
 from railfw.errors import ConfigError, ModelDomainError
 from railfw.interfaces import Study
@@ -139,6 +140,8 @@ class ReceptancePlan:
     tdr_direction: str = "vertical"
     #: ``study.uncertainty`` (None: one deterministic run; :mod:`railfw.studies.uncertainty`)
     uncertainty: Any = None
+    #: the realisation of ``track.random.*`` computed (``track.random.sample``), or None
+    random_sample: int | None = None
 
 
 def _lost_ranges(frequency: NDArray, positions: NDArray, lost: NDArray) -> str:
@@ -286,6 +289,8 @@ class ReceptanceStudy(Study):
     description: ClassVar[str] = "point/transfer receptance and decay rates (thesis 2.4-2.5, 4.5, 5.3)"
     config_keys: ClassVar[tuple[str, ...]] = ("name", "excitation", "positions", "decay_spans", "tdr", "without_wheels",
                                               "tdr_limits", "uncertainty")
+    #: one realisation of track.random.* with track.random.sample (railfw.assembly.random_layout)
+    random_realisation: ClassVar[bool] = True
     uncertainty_outputs: ClassVar[tuple[str, ...]] = ("decay_rate", "tdr")
 
     def prepare(self, cfg: Mapping[str, Any]) -> ReceptancePlan:
@@ -293,14 +298,14 @@ class ReceptanceStudy(Study):
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         solver = engine.solver_options(cfg)
-        problem = build_track(cfg["rail"], cfg["track"], excitation, solver["far_field"])
+        problem = build_track(cfg["rail"], cfg["track"], excitation, solver["far_field"], engine.seed(cfg))
         wheels = vehicle_config.wheels(cfg)
-        from railfw.assembly.preload import loaded_problem, preload_settings
+        from railfw.assembly.preload import preload_settings
 
         settings = preload_settings(cfg["track"])  # checked on unloaded runs too
         state = None
         if wheels.preloads:
-            problem, state = loaded_problem(problem, wheels, settings)
+            problem, state = load_realisation(problem, wheels, settings, cfg["track"])
         attached = vehicle_config.attachments(wheels, problem)
         bare = None
         if attached is not None:
@@ -333,7 +338,7 @@ class ReceptanceStudy(Study):
         return ReceptancePlan(
             problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field,
             state, settings, wheels if wheels.positions.size else None, bare, limits, direction,
-            uncertainty_spec(cfg, engine.seed(cfg)),
+            uncertainty_spec(cfg, engine.seed(cfg)), realisation_sample(cfg["track"]),
         )
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
@@ -374,6 +379,8 @@ class ReceptanceStudy(Study):
             solver=type(plan.solver).__name__,
             far_field=plan.far_field,
         )
+        if plan.random_sample is not None:
+            ds.attrs["random_track_sample"] = plan.random_sample
         if plan.preload is not None:
             self._add_preload(ds, plan)
         if plan.wheels is not None:

@@ -45,6 +45,7 @@ from numpy.typing import NDArray
 from railfw import params as p
 from railfw.assembly import vehicle as vehicle_config
 from railfw.assembly.frequency import frequency_axis, warn_outside_validity
+from railfw.assembly.random_layout import load_realisation, realisation_sample
 from railfw.assembly.track import build_track
 from railfw.errors import ConfigError
 from railfw.interfaces import RadiationModel, Study, WheelModel
@@ -140,6 +141,8 @@ class TrainNoiseStudy(Study):
         "name", "excitation", "groups", "group", "wagon_length", "wheel_load", "passive_wheels", "per_span",
         "speed", "roughness", "radiation", "foot_share", "bands", "velocity_convention", "uncertainty",
     )
+    #: one realisation of track.random.* with track.random.sample (railfw.assembly.random_layout)
+    random_realisation: ClassVar[bool] = True
     uncertainty_outputs: ClassVar[tuple[str, ...]] = ("sound_power_level_a", "sound_power_level")
 
     # ------------------------------------------------------------------ checks and cases
@@ -148,7 +151,7 @@ class TrainNoiseStudy(Study):
         study = cfg["study"]
         excitation = str(study.get("excitation"))
         options = engine.solver_options(cfg)
-        problem = build_track(cfg["rail"], cfg["track"], excitation, options["far_field"])
+        problem = build_track(cfg["rail"], cfg["track"], excitation, options["far_field"], engine.seed(cfg))
         if problem.support == "discrete" and options["far_field"] != "free":
             raise ConfigError("solver.far_field", options["far_field"],
                               "the train_noise study sums the response of the N modelled supports: "
@@ -222,7 +225,7 @@ class TrainNoiseStudy(Study):
             vehicle_config.check_on_track(wheels, problem.positions, problem.spacing)
         if wheels.preloads:
             if problem.support == "discrete":
-                problem, _ = loaded_problem(problem, wheels, settings)
+                problem, _ = load_realisation(problem, wheels, settings, cfg["track"])
             else:  # the uniform foundation at the preload under the wheel nearest the centre (ch. 8.4.2)
                 near = wheels.positions[int(np.argmin(np.abs(wheels.positions)))]
                 shifted = replace(wheels, positions=wheels.positions - near)
@@ -257,6 +260,8 @@ class TrainNoiseStudy(Study):
             "window_rail_points": int(points.size), "window_sleepers": float(sleeper_weights.sum()),
             "cases_solved": int(solve.size), "velocity_convention": convention,
         }
+        if realisation_sample(cfg["track"]) is not None:  # one realisation of the random track
+            attrs["random_track_sample"] = realisation_sample(cfg["track"])
         return TrainNoisePlan(
             track, solve, multiplicity, wheels.positions, wheel_case, frequency, engine.n_jobs(cfg),
             wheels.model, float(wheels.contact.stiffness_at(excited_load)[0]), components, roughness, speed,

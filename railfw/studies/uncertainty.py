@@ -16,8 +16,9 @@ docs/theory/random_track.md), so a sample is the same whoever computes it and ho
 the samples are mapped over the processes by the one map policy, each preparing its study plan from
 the replaced configuration (no composition) and keeping only the declared outputs. The study's
 Dataset gets, per output V, ``V_samples`` (sample, ...), ``V_quantiles`` (quantile, ...), ``V_mean``
-and ``V_std``, and the drawn values ``uncertainty_value`` (sample, uncertain_parameter).
-docs/uncertainty.md.
+and ``V_std``, and the drawn values ``uncertainty_value`` (sample, uncertain_parameter). A
+``track.random.*`` law among the parameters makes sample k compute realisation k of that random
+track (``track.random.sample``; its column of ``uncertainty_value`` is k). docs/uncertainty.md.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from railfw.parallel import policy
 from railfw.studies.dataset import data_array
 
 __all__ = ["UncertaintySpec", "UNCERTAINTY_KEYS", "PARAMETER_KEYS", "uncertainty_spec", "draw", "sample_outputs",
-           "with_uncertainty", "SEED_OFFSET"]
+           "with_uncertainty", "SEED_OFFSET", "RANDOM_TRACK_KEYS", "RANDOM_SAMPLE_KEY"]
 
 log = logging.getLogger(__name__)
 
@@ -49,6 +50,10 @@ UNCERTAINTY_KEYS = ("samples", "parameters", "quantiles", "measure", "calibratio
 PARAMETER_KEYS = ("distribution", "relative")
 #: spawn-key offset of the uncertain parameters (0-3 are the random track's variables)
 SEED_OFFSET = 16
+#: the random track's laws that may be uncertain inputs (``track.random.<name>``, a law as that key takes)
+RANDOM_TRACK_KEYS = tuple(f"track.random.{name}" for name in ("spacing", "ballast_factor", "pad_factor", "mass_factor"))
+#: the key that selects a realisation of the random track; in ``uncertainty_value`` its column is k
+RANDOM_SAMPLE_KEY = "track.random.sample"
 
 
 @dataclass(frozen=True)
@@ -69,11 +74,24 @@ class UncertaintySpec:
     #: a calibration's fitted values as one joint normal in its fitted variables: (keys, mean, the
     #: covariance's Cholesky factor, log flags), or None
     joint: tuple[tuple[str, ...], NDArray, NDArray, NDArray] | None = None
+    #: the random track as an uncertain input: ``track.random.*`` laws (full key -> law), sample k
+    #: computing realisation k of that random track (``track.random.sample``); empty: none
+    random_track: tuple[tuple[str, Any], ...] = ()
 
     @property
     def all_keys(self) -> tuple[str, ...]:
-        """Every uncertain key: the independent parameters, then the calibration's."""
-        return self.keys + (self.joint[0] if self.joint is not None else ())
+        """Every uncertain key: the independent parameters, the calibration's, then the random track's
+        realisation index (``track.random.sample``)."""
+        return (self.keys + (self.joint[0] if self.joint is not None else ())
+                + ((RANDOM_SAMPLE_KEY,) if self.random_track else ()))
+
+    def sample_config(self, sample: int) -> dict[str, Any]:
+        """The configuration of sample ``sample``: its drawn values and, with a random track, its realisation."""
+        values: dict[str, Any] = dict(draw(self, sample))
+        if self.random_track:
+            values.update({key: law for key, law in self.random_track})
+            values[RANDOM_SAMPLE_KEY] = int(sample)
+        return p.replaced(self.base, values)
 
 
 def _calibration_joint(path: Any, base: Mapping[str, Any], keys: tuple[str, ...]) -> tuple[
@@ -139,11 +157,17 @@ def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | Non
     if not isinstance(raw, Mapping) or (not raw and node.get("calibration") is None):
         raise ConfigError("study.uncertainty.parameters", raw,
                           "a node {config key: {distribution: <scipy.stats name>, ...}}")
-    keys, distributions, nominal = [], [], []
+    keys, distributions, nominal, random_track = [], [], [], []
     for key, spec in raw.items():
         key, full = str(key), f"study.uncertainty.parameters.{key}"
         if key.startswith("study.uncertainty"):
             raise ConfigError(full, spec, "the uncertainty cannot be uncertain")
+        if key in RANDOM_TRACK_KEYS:  # the random track's law: sample k is its realisation k
+            random_track.append((key, spec))
+            continue
+        if key.startswith("track.random."):
+            raise ConfigError(full, spec, f"of the random track only its laws can be uncertain inputs "
+                              f"({', '.join(RANDOM_TRACK_KEYS)})")
         try:
             value = p.value_at(cfg, key)
         except KeyError:
@@ -165,9 +189,29 @@ def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | Non
         measure = {str(k): v for k, v in measure.items()}
     joint = None if node.get("calibration") is None else _calibration_joint(node["calibration"], base, tuple(keys))
     spec = UncertaintySpec(samples, tuple(keys), tuple(distributions), tuple(nominal),
-                           tuple(float(q) for q in quantiles), int(seed), base, measure, joint)
+                           tuple(float(q) for q in quantiles), int(seed), base, measure, joint, tuple(random_track))
     draw(spec, 0)  # a distribution that cannot be sampled is refused here
+    if random_track:
+        _check_random_track(spec)
     return spec
+
+
+def _check_random_track(spec: UncertaintySpec) -> None:
+    """The random track's laws, checked as ``track.random.*`` is (naming the uncertain key)."""
+    from railfw.assembly.random_layout import random_spec
+
+    try:
+        cfg = spec.sample_config(0)
+    except ConfigError as exc:
+        raise ConfigError(f"study.uncertainty.parameters.{exc.key}", exc.value, exc.expected) from None
+    try:
+        random_spec(cfg["track"], spec.seed)
+    except ConfigError as exc:
+        key = exc.key if exc.key.startswith("study.") else f"study.uncertainty.parameters.{exc.key}"
+        raise ConfigError(key, exc.value, exc.expected) from None
+    if p.value_at(spec.base, "track.layout") not in (None, "uniform"):
+        raise ConfigError("study.uncertainty.parameters." + spec.random_track[0][0], spec.random_track[0][1],
+                          "a random track draws its own layout: use track.layout=uniform")
 
 
 def _distribution(spec: Any, key: str, nominal: float) -> tuple[str, dict[str, float], bool]:
@@ -238,7 +282,7 @@ def sample_outputs(study_cls: type, spec: UncertaintySpec, outputs: tuple[str, .
     logger.setLevel(logging.ERROR)  # the models' notes, once per sample, are held back
     try:
         for k in np.atleast_1d(samples):
-            cfg = p.replaced(spec.base, draw(spec, int(k)))
+            cfg = spec.sample_config(int(k))
             ds = study.compute(study.prepare(cfg))
             result = {name: np.asarray(ds[name].values) for name in outputs if name in ds}
             if spec.measure is not None:  # the same sample with the measure: a paired comparison
@@ -264,7 +308,8 @@ def with_uncertainty(ds: xr.Dataset, study_cls: type, spec: UncertaintySpec, out
         quantile=data_array(list(spec.quantiles), ("quantile",), "1", "probability of the quantile"),
         uncertain_parameter=data_array(list(spec.all_keys), ("uncertain_parameter",), "1", "uncertain config key"),
     )
-    drawn = np.array([[draw(spec, k)[key] for key in spec.all_keys] for k in range(spec.samples)])
+    drawn = np.array([[{**draw(spec, k), RANDOM_SAMPLE_KEY: float(k)}[key] for key in spec.all_keys]
+                      for k in range(spec.samples)])
     ds["uncertainty_value"] = data_array(drawn, ("sample", "uncertain_parameter"), "SI", "drawn value of each sample")
     for name in present:
         units, long_name = ds[name].attrs.get("units", "1"), ds[name].attrs.get("long_name", name)
@@ -280,6 +325,9 @@ def with_uncertainty(ds: xr.Dataset, study_cls: type, spec: UncertaintySpec, out
                             for k, (n, kw, r) in zip(spec.keys, spec.distributions, strict=True))
     if spec.joint is not None:
         description = "; ".join(filter(None, [description, f"{', '.join(spec.joint[0])}: joint normal of a calibration"]))
+    if spec.random_track:
+        laws = ", ".join(f"{key}={law}" for key, law in spec.random_track)
+        description = "; ".join(filter(None, [description, f"random track {laws}: sample k its realisation k"]))
     ds.attrs.update(uncertainty_samples=spec.samples, uncertainty_parameters=description)
     if spec.measure is not None:
         ds.attrs["uncertainty_measure"] = ", ".join(f"{k}={v}" for k, v in spec.measure.items())
