@@ -15,6 +15,7 @@ rank   where                                                        what
 6      ``studies/``                                                 a plan per study, one shared engine
 7      ``results/``, ``config/``                                    files, provenance, plots; validation
 8      ``api``                                                      the user API: compose, prepare, run
+8.5    ``testing/``                                                 the plugins' conformance suite (pytest)
 9      ``app/``                                                    the command line, tracking, workers
 10     ``__main__``                                                 ``python -m railfw``
 =====  ===========================================================  =====================================
@@ -45,7 +46,7 @@ RANKS: dict[str, float] = {
     "parallel": 5,
     "studies": 6,
     "results": 7, "config": 7,
-    "api": 8,
+    "api": 8, "testing": 8.5,
     "app": 9, "__main__": 10,
 }
 #: the package itself (``railfw/__init__.py``): lazy names only, imports nothing at import time
