@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 __all__ = ["new_figure", "receptance_figure", "plot_receptance", "import_matplotlib", "warm_up",
-           "save_png"]
+           "save_png", "wrap_title", "legend_outside", "LEGEND_WIDTH", "config_value"]
 
 #: resolution of written plots
 DPI = 100
@@ -32,6 +32,9 @@ LOG_MINOR_SUBS = (2.0, 5.0)
 #: a logarithmic y axis within these limits is labelled in plain numbers (decay rates in dB/m:
 #: 0.5, 1, 2, 5, 10); outside them (receptances in m/N) in powers of ten
 PLAIN_LOG_RANGE = (1e-2, 1e5)
+
+#: width (inches) kept right of the axes for legends placed outside them (:func:`legend_outside`)
+LEGEND_WIDTH = 2.7
 
 _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
 
@@ -70,8 +73,13 @@ def _label_log_axes(ax) -> None:
             axis.set_minor_formatter(plain)
         else:
             axis.set_major_formatter(powers)
-            axis.set_minor_formatter(powers if low > 0 and high / low < 10 else NullFormatter())
+            axis.set_minor_formatter(powers if low > 0 and _major_ticks(low, high) < 2 else NullFormatter())
         _align_minor_labels(axis, "x" if axis is ax.xaxis else "y")
+
+
+def _major_ticks(low: float, high: float) -> int:
+    """The powers of ten within [low, high] (> 0): fewer than two, and the minor ticks are labelled too."""
+    return int(np.floor(np.log10(high) + 1e-9) - np.ceil(np.log10(low) - 1e-9) + 1)
 
 
 def _align_minor_labels(axis, name: str) -> None:
@@ -90,28 +98,71 @@ def save_png(fig, path, dpi: float = DPI) -> None:
     fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
-def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6):
-    """A figure on an Agg canvas with ``rows`` stacked axes sharing x; returns (figure, axes array)."""
+def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6, legend: float = 0.0, title_lines: int = 1):
+    """A figure on an Agg canvas with ``rows`` stacked axes sharing x; returns (figure, axes array).
+
+    ``legend``: inches kept free right of the axes (the figure is that much wider) for legends placed
+    outside them by :func:`legend_outside`; ``title_lines``: lines of the title above the axes.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    height = row_height * rows + 0.9
+    top = 0.4 + 0.16 * (title_lines - 1)
+    height = row_height * rows + 0.5 + top
+    width = width + legend
     fig = Figure(figsize=(width, height))
     FigureCanvasAgg(fig)
     axes = np.atleast_1d(fig.subplots(rows, 1, sharex=True))
-    fig.subplots_adjust(left=0.9 / width, right=1 - 0.2 / width, bottom=0.55 / height, top=1 - 0.4 / height,
+    fig.subplots_adjust(left=0.9 / width, right=1 - (0.2 + legend) / width, bottom=0.55 / height, top=1 - top / height,
                         hspace=0.12)
     return fig, axes
+
+
+def config_value(ds: xr.Dataset, key: str):
+    """The value of the dotted configuration ``key`` recorded with ``ds`` (its ``config`` attribute), or None."""
+    import json
+
+    try:
+        node = json.loads(str(ds.attrs["config"]))
+        for part in key.split("."):
+            node = node[part]
+    except (KeyError, TypeError, ValueError):
+        return None
+    return node
+
+
+def wrap_title(text: str, width: float, fontsize: float = 9.0) -> str:
+    """``text`` broken into lines that fit a figure ``width`` inches wide at ``fontsize`` points."""
+    import textwrap
+
+    chars = max(40, int(0.92 * width * 72.0 / (0.55 * fontsize)))  # ~0.55 em per character of DejaVu Sans
+    return "\n".join(textwrap.wrap(text, chars, break_on_hyphens=False)) or text
+
+
+def legend_outside(ax, fontsize: float = 7.0, **kwargs):
+    """The legend of ``ax`` right of it, outside the axes (it covers no curve); see ``new_figure(legend=...)``."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=fontsize,
+                     **kwargs)
 
 
 def receptance_figure(ds: xr.Dataset, title: str | None = None):
     """Magnitude and phase of the point receptance (and further point outputs), decay rates.
 
-    Cross receptances (multiple beam) get a panel of their own, one curve per output.
+    Cross receptances (multiple beam) get a panel of their own, one curve per output; passive wheels
+    a panel of |α_w/α| (point receptance with / without the wheels, Fig. 6.8) and |P/F| per wheel
+    (the interaction force, Fig. 6.7). Such figures keep their legends right of the axes.
     """
     cross = "cross_receptance" in ds
-    fig, axes = new_figure(4 if cross else 3)
+    wheels = "receptance_unloaded" in ds
+    ratios = "receptance_ratio" in ds or "interaction_force" in ds
+    legend = LEGEND_WIDTH if cross or wheels or ratios else 0.0
+    text = wrap_title(title or _title(ds), 8.0 + legend)
+    fig, axes = new_figure(3 + cross + ratios, legend=legend, title_lines=text.count("\n") + 1)
     ax_mag, ax_phase, ax_decay = axes[0], axes[1], axes[-1]
+
+    def put_legend(ax, **kwargs):
+        return legend_outside(ax) if legend else ax.legend(fontsize=7, **kwargs)
+
     f = ds["frequency"].values
     if cross:
         ax_cross = axes[2]
@@ -123,9 +174,11 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
                 label=f"{name.replace('_', ' ')} ({units})",
             )
         ax_cross.set_ylabel("|cross receptance|")
-        ax_cross.legend(fontsize=7, ncol=2)
+        put_legend(ax_cross, ncol=2)
         ax_cross.grid(True, which="both", alpha=0.3)
-    wheels = "receptance_unloaded" in ds
+    if ratios:
+        _wheel_ratios(ds, axes[2 + cross])
+        put_legend(axes[2 + cross])
     ax_mag.loglog(f, np.abs(ds["receptance"].values), label="point receptance" + (", with wheels" if wheels else ""),
                   color="k")
     if wheels:
@@ -140,9 +193,13 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
             f, np.abs(ds["transfer_receptance"].sel(position=x).values), lw=0.8, ls="--", label=f"transfer {x:g} m"
         )
     ax_mag.set_ylabel("|receptance| (m/N)")
-    ax_mag.legend(fontsize=7, ncol=2)
+    put_legend(ax_mag, ncol=2)
     ax_mag.grid(True, which="both", alpha=0.3)
-    ax_phase.semilogx(f, np.degrees(np.angle(ds["receptance"].values)), color="k")
+    ax_phase.semilogx(f, np.degrees(np.angle(ds["receptance"].values)), color="k", label="point receptance")
+    if wheels:
+        ax_phase.semilogx(f, np.degrees(np.angle(ds["receptance_unloaded"].values)), color="0.5", ls=":",
+                          label="without wheels")
+        put_legend(ax_phase)
     ax_phase.set_ylabel("phase (deg)")
     ax_phase.set_ylim(-185, 5)
     ax_phase.grid(True, which="both", alpha=0.3)
@@ -155,10 +212,34 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
     ax_decay.set_xlim(f[0], f[-1])  # the axes end where the computed frequencies do (shared x)
     ax_decay.set_ylabel("decay (dB/m)")
     ax_decay.set_xlabel("frequency (Hz)")
-    ax_decay.legend(fontsize=7)
+    put_legend(ax_decay)
     ax_decay.grid(True, which="both", alpha=0.3)
-    fig.suptitle(title or _title(ds), fontsize=9)
+    fig.suptitle(text, fontsize=9)
     return fig
+
+
+#: passive wheels whose |P/F| the wheel panel shows: the nearest to the excitation
+NEAREST_WHEELS = 4
+
+
+def _wheel_ratios(ds: xr.Dataset, ax) -> None:
+    """|α_w/α| (``receptance_ratio``) and |P/F| per passive wheel (``interaction_force``) on ``ax``."""
+    f = ds["frequency"].values
+    if "receptance_ratio" in ds:
+        ax.semilogx(f, np.abs(ds["receptance_ratio"].values), color="k",
+                    label=r"$|\alpha_w / \alpha|$, point receptance"
+                    "\nwith / without the wheels")
+    if "interaction_force" in ds:
+        force = ds["interaction_force"]
+        where = np.atleast_1d(ds["wheel_position"].values if "wheel_position" in ds.coords
+                              else np.arange(force.sizes["wheel"], dtype=float))
+        for j in sorted(np.argsort(np.abs(where), kind="stable")[:NEAREST_WHEELS]):  # the nearest wheels
+            z = where[j]
+            ax.semilogx(f, np.abs(force.isel(wheel=j).values), color=f"C{j}", ls="--", lw=1.0,
+                        label=f"$|P/F|$, wheel at {float(z):g} m")
+    ax.axhline(1.0, color="0.6", lw=0.6)
+    ax.set_ylabel("ratio (–)")
+    ax.grid(True, which="both", alpha=0.3)
 
 
 def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) -> Path:
@@ -184,7 +265,9 @@ def _title(ds: xr.Dataset) -> str:
         where = ", ".join(f"{z:g}" for z in positions)
         title += f"; wheels at {where} m"
         if loads.size and str(attrs.get("wheel_preload", "true")) == "true":
-            title += f", loads {', '.join(f'{p / 1e3:g}' for p in loads)} kN"
+            same = np.allclose(loads, loads[0])
+            title += (f", {loads.size} × {loads[0] / 1e3:g} kN" if same and loads.size > 1
+                      else f", loads {', '.join(f'{p / 1e3:g}' for p in loads)} kN")
         if attrs.get("wheel_model") not in (None, "none"):
             title += f" ({attrs.get('wheel_model')} wheel)"
     return title

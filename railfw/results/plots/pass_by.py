@@ -30,15 +30,15 @@ def plot(ds: xr.Dataset, path: str | Path) -> Path:
             ax_p.semilogx(centre, level, marker=".", label=f"{c}: {total:.1f} dB(A)")
             ax_w.semilogx(centre, ds["sound_power_level"].sel(component=c).values, marker=".",
                           label=f"{c}: {float(ds['sound_power_level_a'].sel(component=c)):.1f} dB(A)")
-    ax_p.set_ylabel("L_pAeq,Tp (dB)")
-    ax_w.set_ylabel("L_W per wagon, one rail (dB)")
+    ax_p.set_ylabel("$L_{pAeq,T_p}$ (dB)")
+    ax_w.set_ylabel("$L_W$ per wagon, one rail\n(dB re 10⁻¹² W)")
     ax_h.semilogx(centre, ds["track_transfer_level"].values, marker=".", label="L_H,TR (track, per axle)")
     if "vehicle_transfer_level" in ds:
         ax_h.semilogx(centre, ds["vehicle_transfer_level"].values, marker=".", label="L_H,VEH (vehicle, per axle)")
     ax_r = ax_h.twinx()
     ax_r.semilogx(centre, ds["total_roughness_level"].values, color="0.5", ls="--", label="L_R,TOT (right)")
-    ax_r.set_ylabel("L_R,TOT (dB re 1 um)")
-    ax_h.set_ylabel("L_H (dB re 1 pW/um^2)")
+    ax_r.set_ylabel("$L_{R,TOT}$ (dB re 1 µm)")
+    ax_h.set_ylabel("$L_H$ (dB re 1 pW/µm²)")
     ax_h.set_xlabel("one-third-octave band centre (Hz)")
     for ax in (ax_p, ax_w, ax_h):
         ax.grid(True, which="both", alpha=0.3)

@@ -13,7 +13,7 @@ __all__ = ["plot"]
 
 
 def plot(ds: xr.Dataset, path: str | Path) -> Path:
-    """Like thesis Figs 5.6-5.11: mean +- std with the uniform track; the plotted sample beside it."""
+    """Like thesis Figs 5.6-5.11: mean ± std with the uniform track; the plotted sample beside it."""
     from railfw.results.plots.common import new_figure, save_png
 
     vibration = "rail_vibration" in ds
@@ -24,7 +24,7 @@ def plot(ds: xr.Dataset, path: str | Path) -> Path:
     def band(ax, name, uniform, ylabel, scale="linear"):
         mean, std = ds[f"{name}_mean"].values, ds[f"{name}_std"].values
         ax.plot(f, mean, color="k", lw=1.1, label="mean")
-        ax.plot(f, mean + std, color="k", lw=0.7, ls=":", label="mean +- std")
+        ax.plot(f, mean + std, color="k", lw=0.7, ls=":", label="mean ± std")
         ax.plot(f, mean - std, color="k", lw=0.7, ls=":")
         if uniform is not None:
             ax.plot(f, uniform, color="C3", lw=0.8, ls="--", label="uniform track")
@@ -44,7 +44,7 @@ def plot(ds: xr.Dataset, path: str | Path) -> Path:
         for ax, kind in zip(axes[4:], ("rail", "sleeper"), strict=True):
             name = f"{kind}_roughness_vibration" if rough else f"{kind}_vibration"
             band(ax, f"{name}_level", 10 * np.log10(ds[f"uniform_{name}"].values),
-                 f"{kind} (dB, {ds.attrs.get('roughness', 0):g} m roughness)" if rough else f"{kind} (dB, per N^2)")
+                 f"{kind} (dB, {ds.attrs.get('roughness', 0):g} m roughness)" if rough else f"{kind} (dB, per N²)")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     axes[-1].set_xlabel("frequency (Hz)")

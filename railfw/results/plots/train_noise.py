@@ -7,50 +7,78 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["plot"]
+__all__ = ["plot", "train_noise_figure"]
+
+#: roughness amplitude the per-unit-roughness levels are drawn for (m): 1 µm
+ROUGHNESS = 1e-6
 
 
-def plot(ds: xr.Dataset, path: str | Path) -> Path:
-    """Figs 8.3-8.6 and 8.15: receptance, receptance sum, contact force, velocity sums, band sound power."""
-    from railfw.results.plots.common import new_figure, save_png
+def train_noise_figure(ds: xr.Dataset):
+    """Figs 8.3-8.6 and 8.15 on one figure: four narrow-band panels over frequency (receptance, receptance
+    sum, contact force and velocity sums for 1 µm roughness) above the one-third-octave sound power."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    fig, axes = new_figure(5)
+    from railfw.results.plots.common import LEGEND_WIDTH, legend_outside, wrap_title
+
+    width, height = 8.0 + LEGEND_WIDTH, 14.2
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(6, 1, height_ratios=[1, 1, 1, 1, 0.32, 1.1], hspace=0.12)
+    narrow = [fig.add_subplot(grid[0])]
+    narrow += [fig.add_subplot(grid[i], sharex=narrow[0]) for i in (1, 2, 3)]
+    ax_band = fig.add_subplot(grid[5])
+    fig.subplots_adjust(left=0.95 / width, right=1 - (0.2 + LEGEND_WIDTH) / width, bottom=0.55 / height,
+                        top=1 - 0.55 / height)
     f = ds["frequency"].values
     z = ds["wheel_position"].values
     ref = int(np.argmin(np.where(z > 0, z, np.inf))) if np.any(z > 0) else 0
     label = f"wheel at {z[ref]:g} m"
-    axes[0].loglog(f, np.abs(ds["receptance"].values[ref]), color="k", label=label)
-    axes[0].set_ylabel("|alpha_R| (m/N)")
-    axes[1].loglog(f, np.abs(ds["receptance_sum"].values[ref]), color="k", label="sum")
-    axes[1].loglog(f, np.abs(ds["wheel_receptance"].values), ls="--", label="wheel")
-    axes[1].loglog(f, np.full(f.shape, float(ds["contact_receptance"].values)), ls="-.", label="contact")
-    axes[1].loglog(f, np.abs(ds["receptance"].values[ref]), ls=":", label="rail")
-    axes[1].set_ylabel("|receptance| (m/N)")
-    axes[2].semilogx(f, 20 * np.log10(np.abs(ds["contact_force"].values[ref]) * 1e-6), color="k", label=label)
-    axes[2].set_ylabel("|F| for 1 um (dB re 1 N)")
+    narrow[0].loglog(f, np.abs(ds["receptance"].values[ref]), color="k", label=label)
+    narrow[0].set_ylabel(r"rail $|\alpha_R|$ (m/N)")
+    narrow[1].loglog(f, np.abs(ds["receptance_sum"].values[ref]), color="k",
+                     label=r"sum $\alpha_W + \alpha_C + \alpha_R$")
+    narrow[1].loglog(f, np.abs(ds["wheel_receptance"].values), ls="--", label=r"wheel $\alpha_W$")
+    narrow[1].loglog(f, np.full(f.shape, float(ds["contact_receptance"].values)), ls="-.", label=r"contact $\alpha_C$")
+    narrow[1].loglog(f, np.abs(ds["receptance"].values[ref]), ls=":", label=r"rail $\alpha_R$")
+    narrow[1].set_ylabel("|receptance| (m/N)")
+    narrow[2].semilogx(f, 20 * np.log10(np.abs(ds["contact_force"].values[ref]) * ROUGHNESS), color="k", label=label)
+    narrow[2].set_ylabel("|F|, 1 µm roughness\n(dB re 1 N)")
     for name, values in zip(ds["rail_component"].values, ds["rail_velocity_sum"].values, strict=True):
-        axes[3].semilogx(f, 10 * np.log10(values * 1e-12), label=str(name).replace("_", " "))
-    axes[3].semilogx(f, 10 * np.log10(ds["sleeper_velocity_sum"].values * 1e-12), label="sleepers")
-    axes[3].set_ylabel("sum |v|^2 dz, |v_s|^2, 1 um (dB)")
+        part = str(name).replace("rail_", "").replace("_", " ")
+        narrow[3].semilogx(f, 10 * np.log10(values * ROUGHNESS**2), label=f"rail {part}: " + r"$\Sigma|v|^2\Delta z$")
+    narrow[3].semilogx(f, 10 * np.log10(ds["sleeper_velocity_sum"].values * ROUGHNESS**2),
+                       label=r"sleepers: $\Sigma|v_s|^2$")
+    narrow[3].set_ylabel("velocity sums, 1 µm roughness\n(dB re 1 m³/s², sleepers 1 m²/s²)", fontsize=9)
+    narrow[3].set_xlabel("frequency (Hz)")
+    for ax in narrow[:3]:
+        ax.tick_params(which="both", labelbottom=False)
     centre = ds["band"].values
     for c, level in zip(ds["component"].values, ds["sound_power_level"].values, strict=True):
         if c in ("rail", "sleeper", "wheel"):
             total = float(ds["sound_power_level_a"].sel(component=c))
-            line = axes[4].semilogx(centre, level, marker="o", label=f"{c}: {total:.1f} dB(A)")[0]
+            line = ax_band.semilogx(centre, level, marker="o", label=f"{c}: {total:.1f} dB(A)")[0]
             if "sound_power_level_quantiles" in ds:  # study.uncertainty: the outer quantiles as a band
                 q = ds["sound_power_level_quantiles"].sel(component=c).values
                 span = ds["sound_power_level_a_quantiles"].sel(component=c).values
-                axes[4].fill_between(centre, q[0], q[-1], color=line.get_color(), alpha=0.2, lw=0,
+                ax_band.fill_between(centre, q[0], q[-1], color=line.get_color(), alpha=0.2, lw=0,
                                      label=f"{c}: {span[0]:.1f}-{span[-1]:.1f} dB(A), quantiles "
                                            f"{ds['quantile'].values[0]:g}-{ds['quantile'].values[-1]:g}")
-    axes[4].set_ylabel("L_W (dB re 1e-12 W)")
-    axes[4].set_xlabel("one-third-octave band centre (Hz)")
-    for ax in axes:
-        ax.legend(fontsize=7)
+    ax_band.set_ylabel("sound power $L_W$\n(dB re 10⁻¹² W)")
+    ax_band.set_xlabel("one-third-octave band centre frequency (Hz)")
+    for ax in [*narrow, ax_band]:
+        legend_outside(ax)
         ax.grid(True, which="both", alpha=0.3)
-    fig.suptitle(f"train noise: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} "
-                 f"({ds.attrs.get('excitation')}), track type {ds.attrs.get('track_type')}, "
-                 f"{ds.attrs.get('wheel_load', 0) / 1e3:g} kN", fontsize=9)
+    fig.suptitle(wrap_title(f"train noise: {ds.attrs.get('rail_model')} rail, {ds.attrs.get('support')} "
+                            f"({ds.attrs.get('excitation')}), track type {ds.attrs.get('track_type')}, "
+                            f"{ds.attrs.get('wheel_load', 0) / 1e3:g} kN per wheel", width), fontsize=9)
+    return fig
+
+
+def plot(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write :func:`train_noise_figure` as a PNG to ``path``."""
+    from railfw.results.plots.common import save_png
+
     path = Path(path)
-    save_png(fig, path)
+    save_png(train_noise_figure(ds), path)
     return path
