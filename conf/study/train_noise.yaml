@@ -22,4 +22,9 @@ radiation:
 foot_share: 0.5            # share of the rail's radiation carried by the foot velocity (rest: head)
 velocity_convention: mean_square   # mean_square | thesis_peak (the thesis's -3.0 dB, sec. 8.4.3; docs/validation.md)
 bands: [50, 5000]          # first and last nominal one-third-octave band centres, Hz
-uncertainty: null           # Monte Carlo: {samples: 200, parameters: {track.pad.stiffness: {distribution: lognorm, s: 0.2}}} (docs/uncertainty.md)
+uncertainty:             # Monte Carlo over uncertain values (docs/uncertainty.md); off while parameters and calibration are null
+  samples: 200           # Monte Carlo samples (sample k: SeedSequence(seed, spawn_key=(k, ...)))
+  parameters: null       # {config key: {distribution: <scipy.stats name>, <its parameters>, relative: false}}
+  quantiles: [0.05, 0.5, 0.95]   # probabilities of the reported quantiles
+  measure: null          # {config key: value}: each sample also with this measure (a paired difference)
+  calibration: null      # a calibration run's result.nc: its fitted values' joint normal as input

@@ -38,6 +38,7 @@ from railfw.errors import ConfigError
 from railfw.interfaces import Study
 from railfw.studies.dataset import data_array
 from railfw.studies.receptance import ReceptancePlan, ReceptanceStudy
+from railfw.studies.uncertainty import requested as uncertainty_requested
 
 __all__ = ["ExcitationComparisonStudy", "ComparisonPlan", "DEFAULT_EXCITATIONS", "supports_of"]
 
@@ -147,7 +148,7 @@ class ExcitationComparisonStudy(Study):
         if study.get("excitation") is not None:
             raise ConfigError("study.excitation", study.get("excitation"),
                               "is not used by the excitation_comparison study; set study.excitations instead")
-        if study.get("uncertainty") is not None:
+        if uncertainty_requested(study.get("uncertainty")):
             raise ConfigError("study.uncertainty", study.get("uncertainty"),
                               "is taken by the receptance study (one excitation at a time: study=receptance "
                               "study.excitation=...), not by excitation_comparison")

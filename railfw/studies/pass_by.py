@@ -53,7 +53,13 @@ from railfw.parameter_tables import read_text_file
 from railfw.studies import engine
 from railfw.studies.dataset import data_array
 from railfw.studies.train_noise import TrainNoisePlan, TrainNoiseStudy
-from railfw.studies.uncertainty import UncertaintySpec, uncertainty_spec, with_uncertainty
+from railfw.studies.uncertainty import (
+    UncertaintySpec,
+    refuse_replaced_under_load,
+    uncertainty_metrics,
+    uncertainty_spec,
+    with_uncertainty,
+)
 
 __all__ = ["PassByStudy", "PassByPlan", "SOURCE_HEIGHTS", "RAIL_HEAD_HEIGHT", "transfer_table_text",
            "read_transfer_table", "DIRECTIVITIES"]
@@ -139,8 +145,11 @@ class PassByStudy(Study):
         wagon = float(noise.attrs["wagon_length"])
         group = np.asarray(study.get("group"), dtype=float)
         axles = np.sort(np.mod(group, wagon))  # each wheel of the group from its wagon's front (m)
+        uncertainty = uncertainty_spec(cfg, engine.seed(cfg))
+        if noise.attrs["preload"] == "true":
+            refuse_replaced_under_load(uncertainty)
         return PassByPlan(noise, vehicles, wagon, axles, distance, height, ground, directivity == "cnossos",
-                          float(noise.speed), uncertainty_spec(cfg, engine.seed(cfg)))
+                          float(noise.speed), uncertainty)
 
     def compute(self, plan: PassByPlan, progress: bool = False) -> xr.Dataset:
         """The train_noise Dataset with the pass-by levels and the transfer functions added."""
@@ -233,6 +242,7 @@ class PassByStudy(Study):
             metrics[f"pass_by_level_a_{c}"] = float(value)
             if c in TOTAL:
                 metrics[f"pass_by_share_{c}"] = 10 ** (float(value) / 10) / total  # share of the A-weighted energy
+        metrics.update(uncertainty_metrics(dataset, ("pass_by_level_a", "component_pass_by_level_a")))
         metrics.update(TrainNoiseStudy().summary(dataset))
         return {k: v for k, v in metrics.items() if np.isfinite(v)}
 

@@ -78,11 +78,15 @@ def loaded_sample(job: SampleJob, positions: NDArray, values: SupportValues) -> 
         loaded, _ = loaded_problem(problem, wheels, settings)
     finally:
         logger.setLevel(level)
-    base = job.track.base.broadcast(values.count)
-    pad = np.asarray(values.pad_stiffness) / np.asarray(base.pad_stiffness)
-    ballast = np.asarray(values.ballast_stiffness) / np.asarray(base.ballast_stiffness)
-    scaled = dataclasses.replace(loaded.values, pad_stiffness=loaded.values.pad_stiffness * pad,
-                                 ballast_stiffness=loaded.values.ballast_stiffness * ballast)
+    # the factors of every support of the problem: the sample's own and, with the periodic far
+    # field, the mean track's on the supports continuing it (with_mean_far_field)
+    count = problem.positions.size
+    drawn, base = problem.values.broadcast(count), job.track.base  # base: uniform, the configured values
+    pad = np.asarray(drawn.pad_stiffness) / float(np.asarray(base.pad_stiffness).ravel()[0])
+    ballast = np.asarray(drawn.ballast_stiffness) / float(np.asarray(base.ballast_stiffness).ravel()[0])
+    values = loaded.values.broadcast(count)
+    scaled = values.replace(pad_stiffness=np.asarray(values.pad_stiffness) * pad,
+                            ballast_stiffness=np.asarray(values.ballast_stiffness) * ballast)
     return dataclasses.replace(loaded, values=scaled)
 
 

@@ -59,7 +59,12 @@ from railfw.kernels.tdr_limits import DIRECTIONS, LIMIT_SOURCES, LIMITS, tdr_lim
 from railfw.solvers import TrackProblem, TrackResponse, TrackSolver, WaveScatteringSolver, solver_for
 from railfw.studies import engine
 from railfw.studies.dataset import data_array
-from railfw.studies.uncertainty import uncertainty_spec, with_uncertainty
+from railfw.studies.uncertainty import (
+    refuse_replaced_under_load,
+    uncertainty_metrics,
+    uncertainty_spec,
+    with_uncertainty,
+)
 from railfw.studies.wheels import add_wheels, wheel_metrics
 from railfw.suggest import closest_name
 
@@ -335,10 +340,13 @@ class ReceptanceStudy(Study):
             direction = tdr_direction(problem.rail)
             check_limit_coverage(limits, direction, frequency)
         far_field = solver["far_field"] if problem.support == "discrete" else "none"
+        uncertainty = uncertainty_spec(cfg, engine.seed(cfg))
+        if wheels.preloads:
+            refuse_replaced_under_load(uncertainty)
         return ReceptancePlan(
             problem, frequency, positions, decay_distance, tdr_x, excitation, n_jobs, chosen, far_field,
             state, settings, wheels if wheels.positions.size else None, bare, limits, direction,
-            uncertainty_spec(cfg, engine.seed(cfg)), realisation_sample(cfg["track"]),
+            uncertainty, realisation_sample(cfg["track"]),
         )
 
     def compute(self, plan: ReceptancePlan, progress: bool = False) -> xr.Dataset:
@@ -543,6 +551,7 @@ class ReceptanceStudy(Study):
         if "tdr" in dataset:
             for label, value in zip(dataset["band_label"].values, dataset["tdr"].values, strict=True):
                 metrics[f"tdr_{label}Hz"] = float(value)
+        metrics.update(uncertainty_metrics(dataset, ("tdr",)))  # a Monte Carlo's spread at 1 kHz
         metrics.update(wheel_metrics(dataset))
         metrics.update(preload_metrics(dataset))
         return {name: value for name, value in metrics.items() if np.isfinite(value)}

@@ -69,7 +69,13 @@ from railfw.solvers.discrete import support_mirror
 from railfw.studies import engine
 from railfw.studies.dataset import data_array
 from railfw.studies.train_noise_cases import CaseResult, TrainTrack, solve_track
-from railfw.studies.uncertainty import UncertaintySpec, uncertainty_spec, with_uncertainty
+from railfw.studies.uncertainty import (
+    UncertaintySpec,
+    refuse_replaced_under_load,
+    uncertainty_metrics,
+    uncertainty_spec,
+    with_uncertainty,
+)
 
 __all__ = ["TrainNoiseStudy", "TrainNoisePlan", "COMPONENTS", "VELOCITY_CONVENTIONS"]
 
@@ -262,12 +268,14 @@ class TrainNoiseStudy(Study):
         }
         if realisation_sample(cfg["track"]) is not None:  # one realisation of the random track
             attrs["random_track_sample"] = realisation_sample(cfg["track"])
+        uncertainty = uncertainty_spec(cfg, engine.seed(cfg))
+        if wheels.preloads:
+            refuse_replaced_under_load(uncertainty)
         return TrainNoisePlan(
             track, solve, multiplicity, wheels.positions, wheel_case, frequency, engine.n_jobs(cfg),
             wheels.model, float(wheels.contact.stiffness_at(excited_load)[0]), components, roughness, speed,
             rail_radiation, sleeper_radiation, foot_share, bands, attrs, wheel_radiation,
-            np.flatnonzero(np.abs(wheels.positions) < 0.5 * wagon), VELOCITY_CONVENTIONS[convention],
-            uncertainty_spec(cfg, engine.seed(cfg)),
+            np.flatnonzero(np.abs(wheels.positions) < 0.5 * wagon), VELOCITY_CONVENTIONS[convention], uncertainty,
         )
 
     @staticmethod
@@ -420,4 +428,5 @@ class TrainNoiseStudy(Study):
         values = dataset["sound_power_level_a"]
         metrics = {f"sound_power_level_a_{c}": float(v)
                    for c, v in zip(values["component"].values, values.values, strict=True)}
+        metrics.update(uncertainty_metrics(dataset, ("sound_power_level_a",)))  # a Monte Carlo's spread
         return {k: v for k, v in metrics.items() if np.isfinite(v)}

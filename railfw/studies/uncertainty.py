@@ -40,7 +40,8 @@ from railfw.parallel import policy
 from railfw.studies.dataset import data_array
 
 __all__ = ["UncertaintySpec", "UNCERTAINTY_KEYS", "PARAMETER_KEYS", "uncertainty_spec", "draw", "sample_outputs",
-           "with_uncertainty", "SEED_OFFSET", "RANDOM_TRACK_KEYS", "RANDOM_SAMPLE_KEY"]
+           "with_uncertainty", "SEED_OFFSET", "RANDOM_TRACK_KEYS", "RANDOM_SAMPLE_KEY", "requested",
+           "refuse_replaced_under_load", "REPLACED_UNDER_LOAD", "uncertainty_metrics"]
 
 log = logging.getLogger(__name__)
 
@@ -138,6 +139,12 @@ def _calibration_joint(path: Any, base: Mapping[str, Any], keys: tuple[str, ...]
     return names, mean, chol, log
 
 
+def requested(node: Any) -> bool:
+    """True if ``study.uncertainty`` asks for a Monte Carlo: its ``parameters`` or ``calibration`` set
+    (the node's other keys alone, e.g. the default ``samples``, leave the run deterministic)."""
+    return isinstance(node, Mapping) and (node.get("parameters") is not None or node.get("calibration") is not None)
+
+
 def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | None:
     """The checked ``study.uncertainty`` of ``cfg`` (None when it is null)."""
     node = (cfg.get("study") or {}).get("uncertainty")
@@ -153,6 +160,11 @@ def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | Non
     if (not isinstance(quantiles, list | tuple) or not quantiles
             or any(isinstance(q, bool) or not isinstance(q, int | float) or not 0 < q < 1 for q in quantiles)):
         raise ConfigError("study.uncertainty.quantiles", quantiles, "a list of probabilities strictly between 0 and 1")
+    if not requested(node):  # checked above even while off
+        if node.get("measure") is not None:
+            raise ConfigError("study.uncertainty.measure", node.get("measure"), "a measure is compared over uncertain "
+                              "samples: set study.uncertainty.parameters (or .calibration) too")
+        return None
     raw = node.get("parameters") or ({} if node.get("calibration") is not None else None)
     if not isinstance(raw, Mapping) or (not raw and node.get("calibration") is None):
         raise ConfigError("study.uncertainty.parameters", raw,
@@ -172,8 +184,15 @@ def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | Non
             value = p.value_at(cfg, key)
         except KeyError:
             raise ConfigError(full, spec, "no such key in this configuration (no model reads it)") from None
+        if value is None and _located(spec):  # a law's default (null) drawn around the location given
+            distributions.append(_distribution(spec, full, math.nan))
+            keys.append(key)
+            nominal.append(math.nan)
+            continue
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-            raise ConfigError(full, spec, f"{key} is {value!r}: only finite numeric values can be uncertain")
+            hint = (" (a null value takes a distribution with its own location: loc, or scale for lognorm, and "
+                    "relative: false)" if value is None else "")
+            raise ConfigError(full, spec, f"{key} is {value!r}: only finite numeric values can be uncertain{hint}")
         distributions.append(_distribution(spec, full, float(value)))
         keys.append(key)
         nominal.append(float(value))
@@ -190,10 +209,58 @@ def uncertainty_spec(cfg: Mapping[str, Any], seed: int) -> UncertaintySpec | Non
     joint = None if node.get("calibration") is None else _calibration_joint(node["calibration"], base, tuple(keys))
     spec = UncertaintySpec(samples, tuple(keys), tuple(distributions), tuple(nominal),
                            tuple(float(q) for q in quantiles), int(seed), base, measure, joint, tuple(random_track))
-    draw(spec, 0)  # a distribution that cannot be sampled is refused here
+    _check_draws(spec)  # every sample's values, before anything is computed
     if random_track:
         _check_random_track(spec)
     return spec
+
+
+def _check_draws(spec: UncertaintySpec) -> None:
+    """Refuse a distribution whose draws leave a value's range (naming the parameter and the sample):
+    outside its plausible range (:data:`railfw.plausibility.LIMITS`), or of the other sign than a
+    non-zero nominal value (a stiffness drawn negative)."""
+    from railfw import plausibility
+
+    keys = spec.keys + (spec.joint[0] if spec.joint is not None else ())
+    nominal = {key: p.value_at(spec.base, key) for key in keys}
+    for k in range(spec.samples):
+        for key, value in draw(spec, k).items():
+            full, limit = f"study.uncertainty.parameters.{key}", plausibility.LIMITS.get(key)
+            if spec.joint is not None and key in spec.joint[0]:
+                full = "study.uncertainty.calibration"
+            if limit is not None and limit.reject is not None and not limit.reject[0] <= value <= limit.reject[1]:
+                raise ConfigError(full, value, f"sample {k} draws {key}={value:.4g}, outside its plausible range "
+                                  f"({limit.reject[0]:g} to {limit.reject[1]:g} {limit.unit}): narrow or bound the "
+                                  "distribution (e.g. lognorm, truncnorm)")
+            base = nominal[key]
+            if isinstance(base, int | float) and not isinstance(base, bool) and base != 0 and value * base <= 0:
+                raise ConfigError(full, value, f"sample {k} draws {key}={value:.4g}, of another sign than its value "
+                                  f"{base:g}: use a distribution that stays {'positive' if base > 0 else 'negative'} "
+                                  "(e.g. lognorm, or truncnorm)")
+
+
+#: values the preload laws replace on a loaded track -> what to make uncertain instead
+REPLACED_UNDER_LOAD = {
+    "track.pad.stiffness": "track.preload.pad_dynamic_ratio (relative) or track.random.pad_factor",
+    "track.ballast.stiffness": ("track.preload.ballast_dynamic_coefficient (null by default: give it a loc, or a "
+                                "lognorm scale, of about 1.23e7 N^(2/3)/m) or track.random.ballast_factor"),
+}
+
+
+def refuse_replaced_under_load(spec: UncertaintySpec | None) -> None:
+    """On a loaded track the preload laws set every pad's and ballast's stiffness: an uncertain (or a
+    measure's) ``track.pad.stiffness`` / ``track.ballast.stiffness`` would change nothing; refused
+    naming the key and what to make uncertain instead. Called by a study whose track is loaded."""
+    if spec is None:
+        return
+    joint = spec.joint[0] if spec.joint is not None else ()
+    for key, instead in REPLACED_UNDER_LOAD.items():
+        where = ("study.uncertainty.parameters" if key in spec.keys else "study.uncertainty.calibration"
+                 if key in joint else "study.uncertainty.measure" if key in (spec.measure or {}) else None)
+        if where is not None:
+            raise ConfigError(f"{where}.{key}" if where != "study.uncertainty.calibration" else where, key,
+                              f"on this loaded track the preload laws set every support's stiffness, so {key} "
+                              f"changes nothing: make {instead} uncertain instead")
 
 
 def _check_random_track(spec: UncertaintySpec) -> None:
@@ -209,9 +276,21 @@ def _check_random_track(spec: UncertaintySpec) -> None:
     except ConfigError as exc:
         key = exc.key if exc.key.startswith("study.") else f"study.uncertainty.parameters.{exc.key}"
         raise ConfigError(key, exc.value, exc.expected) from None
+    if p.value_at(spec.base, RANDOM_SAMPLE_KEY) is not None:
+        raise ConfigError(RANDOM_SAMPLE_KEY, p.value_at(spec.base, RANDOM_SAMPLE_KEY),
+                          "is chosen per sample (realisation k) when a track.random.* law is an uncertain input: "
+                          "drop it")
     if p.value_at(spec.base, "track.layout") not in (None, "uniform"):
         raise ConfigError("study.uncertainty.parameters." + spec.random_track[0][0], spec.random_track[0][1],
                           "a random track draws its own layout: use track.layout=uniform")
+
+
+def _located(spec: Any) -> bool:
+    """True if an uncertain parameter's distribution is absolute and names its own location (``loc``,
+    or ``scale`` for lognorm, its median): it can stand for a value that is null by default."""
+    if not isinstance(spec, Mapping) or spec.get("relative") is True:
+        return False
+    return "loc" in spec or (spec.get("distribution") == "lognorm" and "scale" in spec)
 
 
 def _distribution(spec: Any, key: str, nominal: float) -> tuple[str, dict[str, float], bool]:
@@ -232,12 +311,16 @@ def _distribution(spec: Any, key: str, nominal: float) -> tuple[str, dict[str, f
             raise ConfigError(f"{key}.{k}", v, f"{name} takes {', '.join(sorted(allowed))}")
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             raise ConfigError(f"{key}.{k}", v, "a finite number")
+    missing = [k for k in (family.shapes.split(", ") if family.shapes else ()) if k not in shapes]
+    if missing:
+        raise ConfigError(f"{key}.{missing[0]}", None, f"{name} needs its shape parameter{'s' if len(missing) > 1 else ''} "
+                          f"{', '.join(missing)} (scipy.stats.{name})")
     kwargs = {k: float(v) for k, v in shapes.items()}
-    if not relative:
-        if name == "lognorm":
-            kwargs.setdefault("scale", nominal)  # the median: the nominal value
-        else:
-            kwargs.setdefault("loc", nominal)
+    centre = 1.0 if relative else nominal  # a relative draw is a factor on the nominal value
+    if name == "lognorm":
+        kwargs.setdefault("scale", centre)  # the median: the nominal value (factor 1)
+    else:
+        kwargs.setdefault("loc", centre)
     if kwargs.get("scale", 1.0) < 0:
         raise ConfigError(f"{key}.scale", kwargs["scale"], "a scale >= 0")
     return name, kwargs, relative
@@ -343,3 +426,40 @@ def _statistics(ds: xr.Dataset, name: str, values: NDArray, dims: tuple[str, ...
     ds[f"{name}_mean"] = data_array(values.mean(axis=0), dims, units, f"{long_name}: mean of the samples")
     ds[f"{name}_std"] = data_array(values.std(axis=0, ddof=1), dims, units,
                                    f"{long_name}: standard deviation of the samples")
+
+
+def uncertainty_metrics(ds: xr.Dataset, outputs: tuple[str, ...]) -> dict[str, float]:
+    """Tracking metrics of a Monte Carlo run: per scalar output (one value, or one per ``component``;
+    a ``band`` output at 1 kHz) its quantiles (``<name>_q05_<component>``), standard deviation and,
+    with a measure, the mean and standard deviation of the paired difference. Empty without samples."""
+    metrics: dict[str, float] = {}
+    if "quantile" not in ds.coords:
+        return metrics
+    percent = [f"q{round(100 * float(q)):02d}" for q in ds["quantile"].values]
+    for name in outputs:
+        if f"{name}_quantiles" not in ds:
+            continue
+        for suffix, label in (("", ""), ("_difference", "_difference")):
+            if f"{name}{suffix}_quantiles" not in ds:
+                continue
+            for where, select in _scalar_cells(ds[f"{name}{suffix}_std"]):
+                tail = f"_{where}" if where else ""
+                if not suffix:
+                    quantiles = ds[f"{name}_quantiles"].sel(select)
+                    metrics.update({f"{name}_{q}{tail}": float(v) for q, v in zip(percent, quantiles.values,
+                                                                                  strict=True)})
+                else:
+                    metrics[f"{name}{label}_mean{tail}"] = float(ds[f"{name}{suffix}_mean"].sel(select))
+                metrics[f"{name}{label}_std{tail}"] = float(ds[f"{name}{suffix}_std"].sel(select))
+    return {k: v for k, v in metrics.items() if math.isfinite(v)}
+
+
+def _scalar_cells(var: xr.DataArray) -> list[tuple[str, dict[str, Any]]]:
+    """The cells of ``var`` reported as metrics: itself (no dims), each component, or the 1 kHz band."""
+    if not var.dims:
+        return [("", {})]
+    if var.dims == ("component",):
+        return [(str(c), {"component": c}) for c in var["component"].values]
+    if var.dims == ("band",) and "band" in var.coords and np.any(np.isclose(var["band"].values, 1000.0)):
+        return [("1000Hz", {"band": float(var["band"].values[np.isclose(var["band"].values, 1000.0)][0])})]
+    return []

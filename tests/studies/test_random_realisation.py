@@ -41,6 +41,15 @@ def test_an_unloaded_realisation_on_the_periodic_far_field_is_the_random_track_s
     np.testing.assert_allclose(one["receptance"].values, samples["receptance"].values[1], rtol=1e-10)
 
 
+def test_a_loaded_random_track_on_the_periodic_far_field():
+    """The far field's continuing supports carry the mean factors (the sample's layout is two supports shorter)."""
+    common = [*LOADED[:-1], "solver.far_field=periodic", *RANDOM, "study.decay_spans=10"]
+    samples = _run(*common, "study=random_track", "study.samples=2")
+    one = _run(*common, "track.random.sample=1", "study.tdr=false", "study.positions=[]")
+    np.testing.assert_allclose(one["receptance"].values, samples["receptance"].values[1], rtol=1e-10)
+    assert np.all(np.isfinite(samples["receptance"].values))
+
+
 @pytest.fixture(scope="module")
 def cell():
     return _run(*CELL)

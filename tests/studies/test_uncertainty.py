@@ -9,6 +9,7 @@ import railfw
 from railfw.errors import ConfigError
 from railfw.parallel import policy
 from railfw.studies.uncertainty import draw, uncertainty_spec
+from railfw.studies.train_noise import TrainNoiseStudy
 
 COARSE = ["n_jobs=1", "frequency.num=120", "frequency.stop=1500", "study.positions=[]"]
 
@@ -105,8 +106,8 @@ def test_a_paired_comparison_of_a_damper_is_narrower_than_the_two_unpaired_bands
         "+experiment=thesis/tab8_2", "+track/preload=soft_pad", "+tab8_2/position=B", "+tab8_2/type=II", "n_jobs=1",
         "frequency.num=150",
         "study.uncertainty={samples: 8, measure: " + damper + ", parameters: {track.preload.pad_dynamic_ratio: "
-        "{distribution: uniform, loc: 0.7, scale: 0.6, relative: true}, track.ballast.stiffness: "
-        "{distribution: lognorm, s: 0.3}}}"]))
+        "{distribution: uniform, loc: 0.7, scale: 0.6, relative: true}, track.preload.ballast_dynamic_coefficient: "
+        "{distribution: lognorm, s: 0.3, scale: 1.2275e7}}}"]))
     rail = {"component": "rail"}
     without = ds["sound_power_level_a_std"].sel(**rail).item()
     with_measure = ds["sound_power_level_a_measure_std"].sel(**rail).item()
@@ -166,3 +167,45 @@ def test_a_roughness_offset_moves_every_level_by_itself():
     with pytest.raises(ConfigError) as info:
         railfw.prepare(railfw.compose([*cell, "study.roughness.offset_db=100"]))
     assert info.value.key == "study.roughness.offset_db"
+
+
+CELL = ["+experiment=thesis/tab8_2", "+track/preload=soft_pad", "+tab8_2/position=B", "+tab8_2/type=II", "n_jobs=1",
+        "frequency.num=150"]
+
+
+@pytest.mark.parametrize(("overrides", "key"), [
+    # on a loaded track the preload laws replace these: an uncertain value would change nothing
+    ([*CELL, "study.uncertainty.parameters={track.pad.stiffness: {distribution: lognorm, s: 0.2}}"],
+     "study.uncertainty.parameters.track.pad.stiffness"),
+    ([*CELL, "study.uncertainty.parameters={track.preload.pad_dynamic_ratio: {distribution: lognorm, s: 0.1}}",
+      "study.uncertainty.measure={track.ballast.stiffness: 3e8}"], "study.uncertainty.measure.track.ballast.stiffness"),
+    ([*COARSE, "study.uncertainty.parameters={track.pad.stiffness: {distribution: lognorm}}"],
+     "study.uncertainty.parameters.track.pad.stiffness.s"),  # its shape parameter missing
+    ([*COARSE, "study.uncertainty.parameters={track.pad.stiffness: {distribution: norm, scale: 3e8}}"],
+     "study.uncertainty.parameters.track.pad.stiffness"),  # draws negative stiffnesses
+    ([*COARSE, "study.uncertainty.parameters={track.spacing: {distribution: norm, scale: 5.0}}"],
+     "study.uncertainty.parameters.track.spacing"),  # draws outside the plausible spacings
+    ([*COARSE, "study.uncertainty.measure={track.pad.stiffness: 3e8}"], "study.uncertainty.measure"),
+    ([*COARSE, "track.random.spacing=[0.5,0.7]", "track.random.sample=1",
+      "study.uncertainty.parameters={track.random.spacing: [0.55, 0.65]}"], "track.random.sample"),
+])
+def test_uncertainty_that_would_mislead_is_refused_before_computing(overrides, key):
+    with pytest.raises(ConfigError) as info:
+        railfw.prepare(railfw.compose(overrides))
+    assert info.value.key == key
+
+
+def test_dotted_keys_a_relative_normal_around_one_and_the_spread_as_metrics():
+    ds = railfw.run_study(railfw.compose([
+        *CELL, "study.uncertainty.samples=6",
+        "study.uncertainty.parameters={track.preload.pad_dynamic_ratio: {distribution: norm, scale: 0.1, "
+        "relative: true}}",
+        "study.uncertainty.measure={study.roughness.offset_db: -3.0}"]))
+    ratio = ds["uncertainty_value"].values[:, 0]
+    assert ratio.size == 6 and 0.7 * 3.6 < ratio.min() and ratio.max() < 1.3 * 3.6  # a factor around 1, not 0
+    metrics = TrainNoiseStudy().summary(ds)
+    rail = ds["sound_power_level_a_quantiles"].sel(component="rail").values
+    assert metrics["sound_power_level_a_q50_rail"] == pytest.approx(rail[1])
+    assert metrics["sound_power_level_a_std_rail"] > 0
+    assert metrics["sound_power_level_a_difference_mean_rail"] == pytest.approx(-3.0, abs=1e-9)  # dB for dB
+    assert metrics["sound_power_level_a_difference_std_rail"] < 1e-9
