@@ -11,7 +11,7 @@ from railfw.config.location import config_dir, register_search_path
 from railfw.config.overrides import screen_overrides
 from railfw.config.resolve import resolved_config
 from railfw.errors import ConfigError
-from railfw.parallel import allocator, sweep
+from railfw.parallel import allocator, backend, sweep
 
 __all__ = ["CONFIG_DIR", "PreparedStudy", "compose", "prepare", "run_study", "resolved_config"]
 
@@ -91,12 +91,21 @@ def run_study(cfg: Any, progress: bool = False) -> Any:
 
     ``cfg``: a configuration (DictConfig or mapping), validated and prepared first by
     :func:`prepare`, or a :class:`PreparedStudy` from it (validated already). No tracking, no
-    run directory: the Dataset carries its provenance attributes.
+    run directory: the Dataset carries its provenance attributes. Its maps run on ``parallel.backend``
+    (joblib, or a Dask cluster: :func:`railfw.parallel.backend.using`, docs/scaling.md).
     """
+    from railfw.config.validation import parallel_settings
+
     prepared = cfg if isinstance(cfg, PreparedStudy) else prepare(cfg)
-    _warm_workers_for_a_loop(prepared.config.get("n_jobs"))
-    allocator.tune()  # the numerics' temporaries stay in the heap (docs/performance.md, "Allocator and ufunc buffer (2026-12-17, second stop)")
-    ds = prepared.study.compute(prepared.plan, progress=progress)
+    kind, address = parallel_settings(prepared.config)
+    n_jobs = prepared.config.get("n_jobs")
+    with backend.using(kind, address, 1 if n_jobs is None else int(n_jobs)) as cluster:
+        if cluster is None:
+            _warm_workers_for_a_loop(n_jobs)
+        # the numerics' temporaries stay in the heap
+        # (docs/performance.md, "Allocator and ufunc buffer (2026-12-17, second stop)")
+        allocator.tune()
+        ds = prepared.study.compute(prepared.plan, progress=progress)
     from railfw.results.provenance import stamp
 
     return stamp(ds, prepared.config)

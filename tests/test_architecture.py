@@ -56,7 +56,8 @@ PURE = ("kernels", "models", "solvers")
 FORBIDDEN_IN_PURE = {"mlflow", "hydra", "omegaconf", "joblib", "matplotlib", "xarray", "tqdm", "pandas", "h5py",
                      "h5netcdf", "dask", "submitit"}
 #: the one layer allowed to import each infrastructure library
-OWNER = {"mlflow": {"app"}, "joblib": {"parallel"}, "hydra": {"api", "app", "config"}, "matplotlib": {"results", "app"}}
+OWNER = {"mlflow": {"app"}, "joblib": {"parallel"}, "hydra": {"api", "app", "config"}, "matplotlib": {"results", "app"},
+         "dask": {"parallel"}, "distributed": {"parallel"}}
 
 
 def _layer(module: str) -> str | None:
@@ -180,6 +181,11 @@ def test_physics_imports_no_infrastructure(layer):
 def test_each_infrastructure_library_has_one_home(library):
     users = {_own_layer(p) for p in sources() if library in _third_party(p)}
     assert users <= OWNER[library], f"{library} imported by {sorted(users - OWNER[library])}"
+
+
+def test_dask_is_imported_by_its_backend_module_only():
+    users = {p.relative_to(PACKAGE).as_posix() for p in sources() if _third_party(p) & {"dask", "distributed"}}
+    assert users == {"parallel/dask_map.py"}, users
 
 
 def test_the_package_imports_nothing_at_import_time():

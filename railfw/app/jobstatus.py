@@ -1,7 +1,9 @@
 """Per-job status files of a multirun: failure accounting that does not depend on MLflow.
 
 Every sweep job writes ``railfw-status.json`` into its run directory; the launching process reads
-them back when the sweep ends. A job directory without one (the job died) counts as failed.
+them back when the sweep ends. A job directory without one (the job died) counts as failed; a
+launcher that knows a job died before making its directory (:mod:`railfw.app.submitit_launcher`)
+writes the status for it.
 """
 
 from __future__ import annotations
@@ -27,7 +29,9 @@ def record(output_dir: str | Path, name: str, status: str, error: str | None = N
 
 
 def _job_dirs(sweep_dir: Path) -> list[Path]:
-    return sorted(p.parent for p in sweep_dir.rglob(".hydra") if p.is_dir())
+    """Folders holding Hydra's ``.hydra`` record of a job, or a job status only."""
+    made = {p.parent for p in sweep_dir.rglob(".hydra") if p.is_dir()}
+    return sorted(made | {p.parent for p in sweep_dir.rglob(STATUS_FILE) if p.is_file()})
 
 
 def failed_jobs(sweep_dir: str | Path) -> list[str]:

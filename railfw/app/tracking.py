@@ -1,4 +1,4 @@
-"""MLflow experiment tracking: the only module that imports mlflow (lazily, on first use).
+"""MLflow experiment tracking: with :mod:`railfw.app.compare`, the only module that imports mlflow (lazily).
 
 Default store: an embedded sqlite database ``<runs_dir>/mlflow.db`` with artifacts under
 ``<runs_dir>/mlartifacts``; ``tracking.uri`` (or ``MLFLOW_TRACKING_URI``) selects a server
@@ -17,6 +17,12 @@ could not be created is removed, never left empty. What is recorded holds no cre
 are the configuration's recorded form (values from the environment as ``<env:X>``, no URI
 user-info; :class:`railfw.config.resolve.ResolvedConfig`), and the run name, tags and log lines
 are stripped of URI user-info (docs/operations.md, "Secrets").
+
+A tracking server (``http(s)://``) is probed before it is used (:func:`probe_server`: one line
+naming ``tracking.uri`` within seconds if it does not answer); MLflow's requests to it give up
+within seconds (:data:`HTTP_DEFAULTS`), and a failure to reach it becomes one :class:`ServerError`;
+an interrupt never waits for it (:func:`fail_fast`, :func:`end_interrupted`); processes that create
+the same experiment at once all get it (:func:`ensure_experiment`). docs/tracking_server.md.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import Any
 
+from railfw.app import mlflow_names
 from railfw.app.locking import file_lock
 from railfw.app.signals import interrupts_deferred
 from railfw.config.resolve import ResolvedConfig, strip_userinfo
@@ -42,6 +49,8 @@ __all__ = [
     "StoreError", "resolve_uri", "import_mlflow", "check_store", "prepare_store", "open_run", "log_results",
     "outcome", "terminate", "end_run", "tracked_run", "start_sweep", "finish_sweep", "end_interrupted",
     "mark_stale_runs", "process_tags", "flatten", "run_params", "disk_full", "PARENT_RUN_ENV", "LOCK_FILE",
+    "ServerError", "HTTP_DEFAULTS", "PROBE_TIMEOUT_S", "FAIL_FAST", "server_uri", "probe_server", "ensure_experiment",
+    "fail_fast",
 ]
 
 log = logging.getLogger(__name__)
@@ -57,6 +66,18 @@ _ACTIVE: dict[str, str] = {}
 
 class StoreError(RailfwError):
     """The MLflow store cannot be used (damaged by an interrupted migration, or not writable)."""
+
+
+class ServerError(StoreError):
+    """The MLflow tracking server at ``tracking.uri`` does not answer, or stopped answering."""
+
+
+#: MLflow's HTTP client settings railfw uses unless the environment sets them: MLflow's own (7 retries,
+#: backoff factor 2, 120 s timeout) retry a server that is down for minutes; these give up within ~10 s
+HTTP_DEFAULTS = {"MLFLOW_HTTP_REQUEST_MAX_RETRIES": "3", "MLFLOW_HTTP_REQUEST_BACKOFF_FACTOR": "1",
+                 "MLFLOW_HTTP_REQUEST_TIMEOUT": "20"}
+#: seconds the reachability probe of a tracking server (:func:`probe_server`) waits for an answer
+PROBE_TIMEOUT_S = 5.0
 
 
 def resolve_uri(tracking: Mapping[str, Any], runs_dir: str | Path) -> str:
@@ -90,9 +111,86 @@ def import_mlflow(sqlite: bool = True) -> None:
 def _client(uri: str) -> Any:
     # MLflow logs every SQLAlchemy error (a page of SQL) before raising it; railfw reports it in one line
     logging.getLogger("mlflow.store.db.utils").setLevel(logging.CRITICAL)
+    if server_uri(uri):
+        for name, value in HTTP_DEFAULTS.items():  # read by MLflow at every request
+            os.environ.setdefault(name, value)
+        # urllib3 logs a WARNING per retry; what failed is reported once, as a ServerError
+        logging.getLogger("urllib3.connectionpool").setLevel(logging.ERROR)
     from mlflow.tracking import MlflowClient
 
     return MlflowClient(tracking_uri=uri)
+
+
+def server_uri(uri: str) -> bool:
+    """``uri`` names a tracking server (``http://`` or ``https://``)."""
+    return uri.partition(":")[0].lower() in ("http", "https")
+
+
+def probe_server(uri: str, timeout: float = PROBE_TIMEOUT_S) -> None:
+    """Raise :class:`ServerError` unless the tracking server at ``uri`` answers an HTTP request
+    (``GET <uri>/health``) within ``timeout`` s. Any HTTP answer counts, an error status too (the
+    real requests report those), and so does a TLS handshake the probe cannot verify (MLflow's own
+    TLS settings decide); a refused or reset connection, a name that does not resolve or silence
+    do not. Standard library only (no MLflow import): milliseconds when the server is up."""
+    import http.client
+    import ssl
+    import urllib.error
+    import urllib.request
+
+    plain = strip_userinfo(uri).rstrip("/")  # the health endpoint needs no credentials
+    try:
+        with urllib.request.urlopen(f"{plain}/health", timeout=timeout):  # noqa: S310 - http(s) only
+            return
+    except urllib.error.HTTPError:
+        return  # it answered
+    except (urllib.error.URLError, OSError, http.client.HTTPException, ValueError) as exc:
+        reason = getattr(exc, "reason", exc)
+        if isinstance(reason, ssl.SSLError) or isinstance(exc, ssl.SSLError):
+            return  # it answered the handshake
+        raise _server_error(uri, _short_reason(reason, timeout), "does not answer") from None
+
+
+def _short_reason(exc: BaseException | str, timeout: float | None = None) -> str:
+    text = str(exc)
+    if isinstance(exc, TimeoutError) or "timed out" in text.lower():
+        return f"no answer within {timeout:g} s" if timeout else "timed out"
+    if isinstance(exc, ConnectionRefusedError) or "Connection refused" in text:
+        return "connection refused"
+    if isinstance(exc, socket.gaierror) or "Name or service not known" in text or "not resolve" in text:
+        return "the host name does not resolve"
+    return f"{type(exc).__name__}: {text}"[:300] if not isinstance(exc, str) else text[:300]
+
+
+def _server_error(uri: str, reason: str, what: str = "stopped answering") -> ServerError:
+    return ServerError(f"tracking.uri={strip_userinfo(uri)}: the MLflow tracking server {what} ({reason}); start "
+                       "it or point tracking.uri at a running one (docs/tracking_server.md), or set "
+                       "tracking.enabled=false")
+
+
+def _unreachable(exc: BaseException) -> str | None:
+    """Why ``exc`` (or an error it was raised from) says the tracking server could not be reached or
+    kept failing (connection refused or reset, a timeout, HTTP 5xx after MLflow's retries), else None."""
+    try:
+        import requests
+    except ImportError:  # pragma: no cover - a dependency of MLflow
+        return None
+    seen: set[int] = set()
+    todo: list[BaseException | None] = [exc]
+    while todo:
+        err = todo.pop()
+        if err is None or id(err) in seen:
+            continue
+        seen.add(id(err))
+        if isinstance(err, requests.exceptions.Timeout):
+            return f"no answer within {os.environ.get('MLFLOW_HTTP_REQUEST_TIMEOUT', '120')} s"
+        if isinstance(err, requests.exceptions.RetryError):
+            return f"it kept failing: {str(err)[-200:]}"
+        if isinstance(err, requests.exceptions.ConnectionError):
+            return _short_reason(err)
+        if isinstance(err, ConnectionError | TimeoutError):
+            return _short_reason(err)
+        todo += [err.__cause__, err.__context__]
+    return None
 
 
 def _sqlite_path(uri: str) -> Path | None:
@@ -176,13 +274,18 @@ def _full(where: Path) -> StoreError:
 
 @contextmanager
 def _store_writes(uri: str) -> Iterator[None]:
-    """A full file system under the sqlite store becomes one StoreError naming it."""
+    """A full file system under the sqlite store becomes one StoreError naming it; a tracking server
+    that could not be reached or kept failing, one :class:`ServerError` naming ``tracking.uri``."""
     try:
         yield
+    except RailfwError:
+        raise
     except Exception as exc:
         db = _sqlite_path(uri)
         if db is not None and disk_full(exc):
             raise _full(db) from exc
+        if server_uri(uri) and (reason := _unreachable(exc)) is not None:
+            raise _server_error(uri, reason) from exc
         raise
 
 
@@ -192,10 +295,13 @@ def check_store(uri: str, runs_dir: str | Path) -> None:
     For a sqlite store: the runs directory is writable, and the file is sqlite without the
     ``_alembic_tmp_*`` traces of an interrupted migration. The file is read only while the store
     lock is free: a process migrating the store right now holds it (its temporary tables are no
-    damage), and :func:`prepare_store` checks again under the lock anyway.
+    damage), and :func:`prepare_store` checks again under the lock anyway. For a tracking server:
+    it answers (:func:`probe_server`, within :data:`PROBE_TIMEOUT_S`).
     """
     db = _sqlite_path(uri)
     if db is None:
+        if server_uri(uri):
+            probe_server(uri)
         return
     directory = _store_dir(runs_dir)
     _check_writable(db)
@@ -219,13 +325,19 @@ def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals
 
     For a sqlite store all of it happens under the file lock ``<runs_dir>/.mlflow.lock``, with
     SIGINT/SIGTERM held back until it is done (an interrupted migration would damage the store);
-    ``defer_signals=False`` for a process that ignores them anyway (the tracking worker).
+    ``defer_signals=False`` for a process that ignores them anyway (the tracking worker). A
+    tracking server is probed first (:func:`probe_server`: one line within seconds if it does not
+    answer), and an interrupt takes effect at once; the experiment is made as
+    :func:`ensure_experiment` makes it, so processes starting together all get the same one.
     """
     db = _sqlite_path(uri)
     lock: Any = nullcontext()
     if db is not None:
         lock = file_lock(_store_dir(runs_dir) / LOCK_FILE)
-    with interrupts_deferred() if defer_signals else nullcontext(), lock:
+    elif server_uri(uri):
+        probe_server(uri)
+    deferred = defer_signals and db is not None  # the server migrates its own database
+    with interrupts_deferred() if deferred else nullcontext(), lock:
         fresh = db is not None and (not db.exists() or db.stat().st_size == 0)  # made now, under the lock
         try:
             if db is not None:
@@ -237,7 +349,10 @@ def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals
                 found = client.get_experiment_by_name(experiment)  # creates or migrates the store
             except Exception as exc:
                 if db is None:
-                    raise
+                    reason = _unreachable(exc) if server_uri(uri) else None
+                    if reason is None:
+                        raise
+                    raise _server_error(uri, reason) from exc
                 if disk_full(exc):
                     raise _full(db) from exc
                 raise _damaged(db, f"opening or migrating it failed: {type(exc).__name__}: {exc}"[:800]) from exc
@@ -245,14 +360,32 @@ def prepare_store(uri: str, experiment: str, runs_dir: str | Path, defer_signals
                 if found is not None:
                     experiment_id = found.experiment_id
                 else:
-                    experiment_id = client.create_experiment(experiment,
-                                                             artifact_location=_artifact_root(uri, runs_dir))
+                    experiment_id = ensure_experiment(client, experiment, _artifact_root(uri, runs_dir),
+                                                      mlflow_names.EXPERIMENT_TAGS)
                 mark_stale_runs(client, experiment_id)
         except BaseException:
             if fresh:  # a store this call began and could not finish holds nothing: no empty or half-made file
                 _remove_store(db)
             raise
     return experiment_id
+
+
+def ensure_experiment(client: Any, name: str, artifact_location: str | None = None,
+                      tags: Mapping[str, str] | None = None) -> str:
+    """The id of the experiment ``name``, created if missing. Processes that create it at the same
+    moment on a server (or a shared database) all get it: the loser's ``RESOURCE_ALREADY_EXISTS``
+    (or a database's unique-constraint error) is answered by taking the experiment the winner made."""
+    found = client.get_experiment_by_name(name)
+    if found is not None:
+        return found.experiment_id
+    try:
+        return client.create_experiment(name, artifact_location=artifact_location, tags=dict(tags or {}) or None)
+    except Exception:
+        found = client.get_experiment_by_name(name)  # made meanwhile by another process
+        if found is None:
+            raise
+        log.debug("experiment %s was created by another process at the same moment", name)
+        return found.experiment_id
 
 
 def _remove_store(db: Path) -> None:
@@ -376,12 +509,13 @@ def run_params(config: Mapping[str, Any]) -> dict[str, str]:
 
 def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifacts: list[Path],
                 timestamp_ms: int | None = None, params: Mapping[str, str] | None = None) -> None:
-    """Log scalar ``metrics`` (step 0, at ``timestamp_ms``, default now), the run's found ``params``
+    """Log ``metrics`` (step 0, at ``timestamp_ms``, default now; a ``(name, step)`` key: a point of
+    a history, :func:`railfw.app.mlflow_names.metric_points`), the run's found ``params``
     (e.g. a calibration's fitted values) and copy ``artifacts`` into the run."""
     from mlflow.entities import Metric, Param
 
     now = int(time.time() * 1000) if timestamp_ms is None else timestamp_ms
-    batch = [Metric(k, float(v), now, 0) for k, v in metrics.items()]
+    batch = [Metric(k, v, now, step) for k, v, step in mlflow_names.metric_points(metrics)]  # histories too
     found = [Param(k, str(v)) for k, v in (params or {}).items()]
     uri = _ACTIVE.get(run_id, "")
     with _store_writes(uri):
@@ -391,7 +525,8 @@ def log_results(client: Any, run_id: str, metrics: Mapping[str, float], artifact
             client.log_batch(run_id, params=found[start : start + 100])
     for path in artifacts:
         try:
-            client.log_artifact(run_id, str(path))
+            with _store_writes(uri):
+                client.log_artifact(run_id, str(path))
         except OSError as exc:
             if disk_full(exc):
                 raise StoreError(f"no space left on device copying {path} into the run's artifacts (the file "
@@ -412,10 +547,11 @@ def outcome(exc: BaseException | None) -> tuple[str, str | None]:
 
 def terminate(client: Any, run_id: str, status: str, error: str | None = None) -> None:
     """End a run with ``status``, tagging ``railfw.error`` first if given."""
-    _ACTIVE.pop(run_id, None)
-    if error is not None:
-        client.set_tag(run_id, "railfw.error", error)
-    client.set_terminated(run_id, status=status)
+    uri = _ACTIVE.pop(run_id, "")
+    with _store_writes(uri):
+        if error is not None:
+            client.set_tag(run_id, "railfw.error", error)
+        client.set_terminated(run_id, status=status)
 
 
 def end_run(client: Any, run_id: str, exc: BaseException | None) -> None:
@@ -436,9 +572,41 @@ def tracked_run(
     try:
         yield _Recorder(client, run_id)
     except BaseException as exc:
-        end_run(client, run_id, exc)
+        uri = _ACTIVE.get(run_id, "")
+        if isinstance(exc, ServerError):  # the server is gone: the run stays RUNNING (the sweep's end, or the
+            _ACTIVE.pop(run_id, None)     # next start's stale-run check, ends it); no second round of retries
+            raise
+        if isinstance(exc, KeyboardInterrupt) and server_uri(uri):
+            raise  # end_interrupted ends it KILLED, after one quick probe of the server
+        try:
+            end_run(client, run_id, exc)
+        except Exception as err:  # noqa: BLE001 - e.g. a full disk too: the body's error is the one to report
+            log.debug("could not end run %s: %s", run_id, err)
+            _ACTIVE.pop(run_id, None)  # left RUNNING: the next start marks it stale
         raise
     end_run(client, run_id, None)
+
+
+#: MLflow's HTTP settings while an interrupted process ends its runs: one try, a short timeout
+FAIL_FAST = {"MLFLOW_HTTP_REQUEST_MAX_RETRIES": "0", "MLFLOW_HTTP_REQUEST_TIMEOUT": "3"}
+
+
+@contextmanager
+def fail_fast(uri: str) -> Iterator[None]:
+    """MLflow's requests to the server ``uri`` fail fast inside the block (:data:`FAIL_FAST`)."""
+    if not server_uri(uri):
+        yield
+        return
+    saved = {name: os.environ.get(name) for name in FAIL_FAST}
+    os.environ.update(FAIL_FAST)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
 
 class _Recorder:
@@ -462,7 +630,8 @@ def start_sweep(config: Any) -> tuple[str, str] | None:
     experiment_id = prepare_store(uri, strip_userinfo(str(tracking.get("experiment", "railfw"))), runs_dir)
     overrides = strip_userinfo(" ".join(OmegaConf.select(config, "hydra.overrides.task", default=[]) or []))
     tags = {"railfw.parallel.sweep": overrides, **process_tags()}
-    run = _client(uri).create_run(experiment_id, run_name="sweep", tags=tags)
+    with _store_writes(uri):
+        run = _client(uri).create_run(experiment_id, run_name="sweep", tags=tags)
     _ACTIVE[run.info.run_id] = uri
     os.environ[PARENT_RUN_ENV] = run.info.run_id
     return uri, run.info.run_id
@@ -475,24 +644,44 @@ def _children(client: Any, run_id: str) -> list[Any]:
 
 
 def finish_sweep(uri: str, run_id: str, failed: list[str]) -> None:
-    """Close the parent run: FAILED (failures as the tag ``railfw.error``) if any job failed."""
-    client = _client(uri)
+    """Close the parent run: FAILED (failures as the tag ``railfw.error``) if any job failed. A job run
+    still RUNNING (every job has returned by now: its process died, or lost the server) ends FAILED.
+    A server that does not answer is found out at once (:func:`probe_server`: :class:`ServerError`)."""
     _ACTIVE.pop(run_id, None)
     os.environ.pop(PARENT_RUN_ENV, None)
-    if failed:
-        client.set_tag(run_id, "railfw.error", f"{len(failed)} job(s) failed: {'; '.join(failed)}"[:5000])
-    client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
+    if server_uri(uri):
+        probe_server(uri)
+    client = _client(uri)
+    with _store_writes(uri):
+        for child in _children(client, run_id):
+            if child.info.status == "RUNNING":
+                client.set_tag(child.info.run_id, "railfw.error", "its job ended without closing the run")
+                client.set_terminated(child.info.run_id, status="FAILED")
+        if failed:
+            client.set_tag(run_id, "railfw.error", f"{len(failed)} job(s) failed: {'; '.join(failed)}"[:5000])
+        client.set_terminated(run_id, status="FAILED" if failed else "FINISHED")
 
 
 def end_interrupted() -> None:
-    """After SIGINT/SIGTERM: end this process's open runs, and their RUNNING child runs, KILLED."""
+    """After SIGINT/SIGTERM: end this process's open runs, and their RUNNING child runs, KILLED.
+
+    On a tracking server this takes seconds at most, whatever the server does: one quick probe
+    (a server that does not answer leaves the runs RUNNING, for the stale-run check of the next
+    start: :class:`ServerError`), then one try per request with a short timeout (:data:`FAIL_FAST`)."""
     for run_id, uri in list(_ACTIVE.items()):
-        client = _client(uri)
-        for child in _children(client, run_id):
-            if child.info.status == "RUNNING":
-                client.set_tag(child.info.run_id, "railfw.error", "interrupted")
-                client.set_terminated(child.info.run_id, status="KILLED")
-        end_run(client, run_id, KeyboardInterrupt())
+        if server_uri(uri):
+            try:
+                probe_server(uri, timeout=2.0)
+            except ServerError:
+                _ACTIVE.clear()
+                raise
+        with fail_fast(uri), _store_writes(uri):
+            client = _client(uri)
+            for child in _children(client, run_id):
+                if child.info.status == "RUNNING":
+                    client.set_tag(child.info.run_id, "railfw.error", "interrupted")
+                    client.set_terminated(child.info.run_id, status="KILLED")
+            end_run(client, run_id, KeyboardInterrupt())
 
 
 def finished_runs(uri: str, experiment: str) -> list[dict[str, Any]]:

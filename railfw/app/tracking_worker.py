@@ -46,6 +46,8 @@ log = logging.getLogger(__name__)
 _HEADER = struct.Struct("!I")
 #: seconds to wait for the worker to mark an interrupted run KILLED
 INTERRUPT_WAIT_S = 30.0
+#: the same on a tracking server (which answered the quick probe); one that does not answer is not waited for
+SERVER_INTERRUPT_WAIT_S = 5.0
 
 
 class TrackingError(RuntimeError):
@@ -60,6 +62,7 @@ class TrackingWorker:
         self._answers: queue.Queue[tuple[Any, ...]] = queue.Queue()
         self._sender: threading.Thread | None = None
         self._pending = 0  # requests sent and not yet answered
+        self._uri = ""  # the run's tracking URI, once asked to open it
         self.opened = self.ended = False
 
     @classmethod
@@ -70,7 +73,10 @@ class TrackingWorker:
 
     def open(self, config: Mapping[str, Any], run_name: str, runs_dir: str | Path, tags: Mapping[str, str]) -> None:
         """Ask for the run (returns at once); ``tags`` include this process's :func:`~railfw.app.tracking.process_tags`."""
+        from railfw.app.tracking import resolve_uri
+
         env = {k: v for k, v in os.environ.items() if k.startswith("MLFLOW_") or k == PARENT_RUN_ENV}  # as of now
+        self._uri = resolve_uri(config.get("tracking") or {}, runs_dir)
         config = config if isinstance(config, dict) else dict(config)  # a ResolvedConfig stays one: its record
         message = ("open", config, run_name, str(Path(runs_dir).resolve()), dict(tags), env)
         threading.Thread(target=self._listen, name="railfw-tracking-replies", daemon=True).start()
@@ -88,13 +94,23 @@ class TrackingWorker:
 
         Raises :class:`railfw.app.tracking.StoreError` (a RailfwError: bad store or runs directory) or
         :class:`TrackingError` if the worker failed to open, log or end the run; the first failure wins.
+        An interrupted run on a tracking server waits at most :data:`SERVER_INTERRUPT_WAIT_S`, and not
+        at all for a server that does not answer a quick probe (the run stays RUNNING: the next start's
+        stale-run check ends it), whatever the worker's requests are doing.
         """
-        from railfw.app.tracking import outcome
+        from railfw.app.tracking import ServerError, outcome, probe_server, server_uri
 
         if not self.opened or self.ended:
             return
         self.ended = True
         status, error = outcome(exc)
+        if isinstance(exc, KeyboardInterrupt) and server_uri(self._uri):
+            try:
+                probe_server(self._uri, timeout=1.0)
+            except ServerError as down:
+                self.close()  # SIGKILL: it may be inside MLflow's retries
+                raise down from None
+            timeout = SERVER_INTERRUPT_WAIT_S if timeout is None else min(timeout, SERVER_INTERRUPT_WAIT_S)
         message = ("end", status, error, {k: float(v) for k, v in (metrics or {}).items()},
                    [str(path) for path in artifacts or []], int(time.time() * 1000),
                    {str(k): str(v) for k, v in (params or {}).items()})
@@ -261,7 +277,9 @@ def _serve(request: int, reply: int, sqlite_likely: bool) -> None:  # pragma: no
                         except Exception as err:  # noqa: BLE001 - e.g. the same full disk: report the first error
                             log.debug("could not end run %s FAILED: %s", current, err)
                         raise
-                    tracking.terminate(client, current, end_status, error)
+                    interrupted = end_status == "KILLED"
+                    with tracking.fail_fast(client.tracking_uri) if interrupted else contextlib.nullcontext():
+                        tracking.terminate(client, current, end_status, error)
                 _send(reply, ("ended",))
                 break  # nothing more to do: exit without waiting for the request pipe to close
             except BrokenPipeError:

@@ -17,8 +17,14 @@ Every map of a study (over frequencies, or over random-track samples) is planned
    (progress, and balance on long runs).
 3. A run estimated above :data:`LONG_RUN_WARNING` s per process logs a WARNING before it starts.
 
+Under the Dask backend (:func:`railfw.parallel.backend.active`) "process" reads "worker of the
+cluster": a parallel map (``n_jobs`` other than 1) is planned for the cluster's worker count, which
+this machine's cores do not bound, and only the warm threshold :data:`SERIAL_BELOW` applies (the
+cluster's workers are running already).
+
 The plan never changes a result: every item is computed independently (tested bitwise for any
-``n_jobs`` and chunking). The measurements behind the numbers are in docs/performance.md.
+``n_jobs``, chunking and backend). The measurements behind the numbers are in docs/performance.md
+and docs/scaling.md.
 """
 
 from __future__ import annotations
@@ -31,7 +37,7 @@ from typing import TypeVar
 
 from numpy.typing import NDArray
 
-from railfw.parallel import sweep
+from railfw.parallel import backend, sweep
 
 __all__ = [
     "MapPlan", "plan_map", "map_planned", "per_item_seconds", "frequency_chunks", "MEMORY_BUDGET", "SERIAL_BELOW",
@@ -73,11 +79,13 @@ def frequency_chunks(num_frequencies: int, bytes_per_frequency: float, parts: in
 
 @dataclass(frozen=True)
 class MapPlan:
-    """Where a map runs: ``jobs`` processes, its ``chunks`` of the items, the estimated wall time (s)."""
+    """Where a map runs: ``jobs`` processes (or cluster workers), its ``chunks`` of the items, the
+    estimated wall time (s), and ``where`` (``"this machine"`` or the Dask cluster's description)."""
 
     jobs: int
     chunks: list[slice]
     seconds: float
+    where: str = "this machine"
 
 
 def plan_map(
@@ -94,18 +102,25 @@ def plan_map(
     model (per-chunk steps included); ``bytes_per_item``: working memory per item (0: none worth
     bounding). ``description`` and ``unit`` name the map in the long-run WARNING.
     """
-    jobs = sweep.effective_jobs(n_jobs)
-    if jobs > 1 and seconds([slice(0, count)]) < (SERIAL_BELOW if sweep.pool_is_warm(jobs) else COLD_POOL_BELOW):
-        jobs = 1  # starting worker processes would cost more than it saves
+    runner = None if n_jobs == 1 or sweep.serial_here() else backend.active()
+    if runner is None:
+        jobs, where = sweep.effective_jobs(n_jobs), "this machine"
+        short = SERIAL_BELOW if sweep.pool_is_warm(jobs) else COLD_POOL_BELOW
+    else:
+        jobs, where, short = runner.workers(), runner.where, SERIAL_BELOW
+    if jobs > 1 and seconds([slice(0, count)]) < short:
+        jobs = 1  # starting worker processes (or tasks) would cost more than it saves
+    if jobs == 1:
+        where = "this machine"  # (a cluster of one worker thread gains nothing over this process either)
     chunks = frequency_chunks(count, bytes_per_item, 1 if jobs == 1 else CHUNKS_PER_PROCESS * jobs)
     estimate = seconds(chunks) / jobs
     if estimate > PROGRESS_CHUNKS_AFTER:
         chunks = frequency_chunks(count, bytes_per_item, PROGRESS_CHUNKS_PER_PROCESS * jobs)
         estimate = seconds(chunks) / jobs
     if estimate > LONG_RUN_WARNING:
-        log.warning("%s, %d %s in %d chunks on %d process(es): estimated run time %.0f s", description, count, unit,
-                    len(chunks), jobs, estimate)
-    return MapPlan(jobs, chunks, estimate)
+        log.warning("%s, %d %s in %d chunks on %d process(es) of %s: estimated run time %.0f s", description, count,
+                    unit, len(chunks), jobs, where, estimate)
+    return MapPlan(jobs, chunks, estimate, where)
 
 
 def map_planned(

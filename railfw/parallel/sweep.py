@@ -24,6 +24,9 @@ gives the same values). Workers idle for :data:`WORKER_TIMEOUT` s end. The desig
 this map: docs/performance.md, "n_jobs: this process and n_jobs − 1 workers share the chunks
 (2026-12-17)".
 
+Under the Dask backend (:func:`railfw.parallel.backend.using`) a parallel map's chunks all go to
+the cluster instead (:mod:`railfw.parallel.dask_map`), with the same progress.
+
 Progress: a tqdm bar on a terminal when asked for; otherwise INFO lines on the ``railfw.parallel.sweep``
 logger at most every :data:`PROGRESS_INTERVAL` s (nothing for runs shorter than that).
 """
@@ -32,6 +35,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import contextvars
 import functools
 import logging
 import os
@@ -44,9 +48,10 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from railfw.parallel import allocator
+from railfw.parallel import allocator, backend
 
-__all__ = ["map_chunks", "effective_jobs", "worker_pool", "pool_is_warm", "warm_pool", "computing", "UFUNC_BUFFER"]
+__all__ = ["map_chunks", "effective_jobs", "serial_here", "serial_inside", "worker_pool", "pool_is_warm", "warm_pool",
+           "computing", "UFUNC_BUFFER"]
 
 T = TypeVar("T")
 
@@ -59,14 +64,31 @@ WORKER_TIMEOUT = 300.0
 
 
 def effective_jobs(n_jobs: int) -> int:
-    """Worker count: ``n_jobs`` (-1 = all cores), 1 inside a worker process (no oversubscription).
-
-    ``RAILFW_INNER_SERIAL=1`` forces serial evaluation (for other process pools).
-    """
-    if os.environ.get("RAILFW_INNER_SERIAL") == "1" or _inside_worker():
+    """Worker count: ``n_jobs`` (-1 = all cores), 1 inside a worker (:func:`serial_here`: no oversubscription)."""
+    if serial_here():
         return 1
     cores = os.cpu_count() or 1
     return cores if n_jobs == -1 else max(1, min(int(n_jobs), cores))
+
+
+#: set while a chunk runs as a task of another pool (a Dask worker): maps inside it stay serial
+_SERIAL_INSIDE: contextvars.ContextVar[bool] = contextvars.ContextVar("railfw_serial_inside", default=False)
+
+
+def serial_here() -> bool:
+    """True where every map must run serially: inside a joblib/loky worker, inside a chunk run by
+    :func:`serial_inside` (a Dask task), or with ``RAILFW_INNER_SERIAL=1`` (for other process pools)."""
+    return os.environ.get("RAILFW_INNER_SERIAL") == "1" or _SERIAL_INSIDE.get() or _inside_worker()
+
+
+@contextlib.contextmanager
+def serial_inside() -> Iterator[None]:
+    """Within the block (a chunk computed as a task of a cluster), maps run serially in this thread."""
+    token = _SERIAL_INSIDE.set(True)
+    try:
+        yield
+    finally:
+        _SERIAL_INSIDE.reset(token)
 
 
 def worker_pool(n_jobs: int) -> Any:
@@ -222,7 +244,8 @@ def map_chunks(
     description: str = "frequencies",
     unit: str = "frequencies",
 ) -> list[T]:
-    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` worker processes (this one helps while they start).
+    """``[func(values[c]) for c in chunks]``, over ``n_jobs`` worker processes (this one helps while they start),
+    or as tasks of the active Dask cluster (:func:`railfw.parallel.backend.active`; all on the cluster).
 
     ``progress``: a tqdm bar when stderr is a terminal; without a bar, runs longer than
     :data:`PROGRESS_INTERVAL` log INFO progress lines, counting ``unit`` (the elements of
@@ -230,7 +253,9 @@ def map_chunks(
     module-level function or a ``functools.partial`` of one) and give the same result for a
     chunk wherever it runs.
     """
-    jobs = effective_jobs(n_jobs)
+    runner = None if serial_here() else backend.active()
+    # on a cluster: n_jobs tasks at once (-1: its worker count), not bounded by this machine's cores
+    jobs = effective_jobs(n_jobs) if runner is None else runner.workers() if n_jobs == -1 else max(1, int(n_jobs))
     tracker = _Progress(sum(c.stop - c.start for c in chunks), description, bool(progress), unit)
     try:
         if jobs == 1 or len(chunks) == 1:
@@ -240,6 +265,8 @@ def map_chunks(
                     results.append(func(values[c]))
                     tracker.update(c.stop - c.start)
             return results
+        if runner is not None:
+            return runner.map(func, values, list(chunks), tracker.update)
         return _map_over_workers(func, values, list(chunks), jobs, tracker)
     finally:
         tracker.close()

@@ -17,6 +17,8 @@ def test_failed_and_dead_jobs_are_reported_finished_ones_not(tmp_path):
     jobstatus.record(_job(sweep, "1"), "a=2", "FAILED", "a=2: too large")
     _job(sweep, "2")  # started (Hydra wrote .hydra) but never wrote a status: the process died
     (sweep / "notes").mkdir()  # not a job directory
-    assert jobstatus.failed_jobs(sweep) == ["a=2: a=2: too large", "2: no status (the job died)"]
+    jobstatus.record(sweep / "3", "a=4", "FAILED", "never started")  # by a launcher: the job made no folder
+    assert jobstatus.failed_jobs(sweep) == ["a=2: a=2: too large", "2: no status (the job died)",
+                                            "a=4: never started"]
     assert jobstatus.failed_jobs(tmp_path / "missing") == []
     assert not list(sweep.rglob("*.tmp"))

@@ -1,0 +1,1 @@
+"""railfw's launchers for Hydra's submitit plugin (railfw.app.submitit_launcher says what they do)."""
