@@ -13,11 +13,17 @@ frequency:
   stop: 1500.0      # Hz (inclusive)
   num: 1451
   spacing: linear   # linear | log
+  values: null      # Hz: a list of exact frequencies (e.g. measured points); replaces start/stop/num/spacing
+  file: null        # a CSV file of frequencies (column frequency or frequency_hz, Hz); replaces the grid
 
 n_jobs: 2           # frequency-chunk worker processes (1 inside a parallel sweep job)
 fitted: null        # a calibration's fitted.yaml: its values replace the configuration's (docs/calibration.md)
 seed: 0
 progress: auto      # auto (when stderr is a terminal) | true | false
+
+parallel:           # where every map of a study runs (docs/scaling.md); results are identical on each
+  backend: joblib   # joblib: this machine's cores (n_jobs) | dask: a Dask cluster (pip install 'railfw[dask]')
+  address: null     # dask: null = a local cluster of n_jobs workers on 127.0.0.1 | tcp://host:8786 = a running scheduler
 
 solver:
   name: auto        # auto | wave (O(N) scattering) | dense (Green's function superposition, any rail)
@@ -41,6 +47,15 @@ hydra:
     footer: |
       Installed plugins: railfw-plugins. Documentation: README.md and docs/ of the repository.
       Hydra's own options: railfw --hydra-help
+    # $APP_CONFIG_GROUPS: Hydra's list of the groups; ${railfw_keys:}: every key with its unit (railfw.app.help)
+    template: |
+      ${hydra.help.header}
+      == Configuration groups (group=option; experiment: +experiment=thesis/<name>) ==
+      $APP_CONFIG_GROUPS
+      == Keys (key=value on the command line; SI units; the composed configuration, its value and meaning) ==
+      ${railfw_keys:}
+
+      ${hydra.help.footer}
   run:
     dir: ${paths.runs_dir}/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
   sweep:

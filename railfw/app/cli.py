@@ -18,6 +18,7 @@ import logging
 import os
 import shutil
 import sys
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -28,7 +29,7 @@ from railfw.app.held_logs import held_log_records
 from railfw.config.resolve import resolved_config
 from railfw.errors import ConfigError, RailfwError
 
-__all__ = ["main", "console_main", "list_plugins_main", "prepare_run"]
+__all__ = ["main", "console_main", "list_plugins_main", "prepare_run", "one_case_warning"]
 
 log = logging.getLogger("railfw")
 
@@ -71,6 +72,9 @@ def main() -> None:
             from railfw.config.location import register_search_path
 
             register_search_path()  # the installed plugins' config folders after CONFIG_DIR (railfw.config.location)
+            from railfw.app import help as help_text
+
+            help_text.register()  # ${railfw_keys:} of the --help template (conf/config.yaml)
             task = hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_execute)
             try:
                 with startup.composed_once(argv):
@@ -117,6 +121,10 @@ def _run_job(cfg: Any, helpers: startup.Helpers) -> None:
     output_dir = Path(hydra_cfg.runtime.output_dir)
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
     run_name = _run_name(hydra_cfg)
+    from railfw.app import run_naming  # the MLflow experiment (tracking.experiment: auto) and run name
+
+    settled = run_naming.settle_experiment(cfg, hydra_cfg.runtime.choices) is not None
+    mlflow_name = run_naming.run_name(_task_overrides(hydra_cfg), settled, hydra_cfg.job.num if multirun else None)
 
     def fail(exc: Exception, validating: bool) -> None:
         if multirun:  # the sweep goes on; SweepCallback reports failed jobs at the end
@@ -133,6 +141,9 @@ def _run_job(cfg: Any, helpers: startup.Helpers) -> None:
         prepared = prepare_run(resolved_config(cfg))
     except RailfwError as exc:
         return fail(exc, validating=True)
+    hint = None if multirun else one_case_warning(hydra_cfg)
+    if hint:
+        log.warning("%s", hint)
     if prepared.config.get("fitted") is not None:
         _record_fitted(output_dir / ".hydra" / "config.yaml", prepared.config["fitted"])
     try:
@@ -140,7 +151,7 @@ def _run_job(cfg: Any, helpers: startup.Helpers) -> None:
 
         if validation.tracking_enabled(prepared.config):
             tags = {"railfw.output_dir": str(output_dir), "railfw.config.overrides": run_name}
-            _tracked(prepared, run_name, output_dir, tags, helpers)
+            _tracked(prepared, mlflow_name, output_dir, tags, helpers)
         else:
             helpers.close_tracker()  # the config turned tracking off: free the worker's core at once
             _compute(prepared, output_dir, helpers.take_plotter())
@@ -182,7 +193,7 @@ def _tracked(prepared: PreparedStudy, run_name: str, output_dir: Path, tags: dic
     if worker is None:
         with tracking.tracked_run(plain, run_name, plain["paths"]["runs_dir"], tags=tags) as recorder:
             recorder.log(*_compute(prepared, output_dir, helpers.take_plotter()))  # metrics, artifacts, params
-        return
+        return _say_where(plain, run_name)
     runs_dir = Path(plain["paths"]["runs_dir"]).resolve()
     tracking.check_store(tracking.resolve_uri(plain.get("tracking") or {}, runs_dir), runs_dir)  # bad store: exit 2
     worker.open(plain, run_name, runs_dir, {**tracking.process_tags(), **tags})
@@ -197,6 +208,17 @@ def _tracked(prepared: PreparedStudy, run_name: str, output_dir: Path, tags: dic
             log.error("could not end the MLflow run FAILED: %s: %s", type(err).__name__, err)
         raise
     worker.end(None, metrics, artifacts, params=params)  # FINISHED only now, with the results
+    _say_where(plain, run_name)
+
+
+def _say_where(plain: Mapping[str, Any], run_name: str) -> None:
+    """Log where the run went and how to browse it (:func:`railfw.app.mlflow_names.where_logged`)."""
+    from railfw.app import tracking
+    from railfw.app.mlflow_names import where_logged
+
+    tracking_node = plain.get("tracking") or {}
+    uri = tracking.resolve_uri(tracking_node, plain["paths"]["runs_dir"])
+    log.info("%s", where_logged(uri, str(tracking_node.get("experiment", "railfw")), run_name))
 
 
 def _compute(prepared: PreparedStudy, output_dir: Path,
@@ -208,7 +230,9 @@ def _compute(prepared: PreparedStudy, output_dir: Path,
     from railfw.config import validation
     from railfw.results.netcdf import save_result
 
+    started = time.perf_counter()
     ds = run_study(prepared, progress=_progress(validation.progress_setting(prepared.config)))
+    seconds = time.perf_counter() - started
     plotted = _start_plot(ds, output_dir / "result.png", plotter)
     try:
         artifacts = [save_result(ds, output_dir / "result.nc")]
@@ -232,7 +256,9 @@ def _compute(prepared: PreparedStudy, output_dir: Path,
         log.info("  %s = %.6g", key, metrics[key])
     if len(metrics) > len(shown):
         log.info("  ... and %d more metrics (MLflow, or the study's summary of result.nc)", len(metrics) - len(shown))
-    return metrics, artifacts, params
+    from railfw.app.mlflow_names import tracked_metrics  # MLflow's names (with units), curves, compute_seconds
+
+    return tracked_metrics(metrics, ds, seconds), artifacts, params
 
 
 def _record_fitted(config_file: Path, fitted: str) -> None:
@@ -303,6 +329,43 @@ def _start_plot(ds: Any, png: Path, worker: Any) -> Callable[..., Path]:
             raise write_error(png, exc) from None
 
     return finish
+
+
+def one_case_warning(hydra_cfg: Any) -> str | None:
+    """The WARNING line for a single run (no ``-m``) of a preset that sweeps (``hydra.sweeper.params``
+    of the Hydra config ``hydra_cfg``, e.g. ``thesis/fig4_11``): it computes one of the sweep's N
+    cases, and ``railfw -m ...`` computes them all. None without such a sweep; keys the command line
+    sets itself are not counted."""
+    import shlex
+
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from omegaconf import OmegaConf
+
+    params = OmegaConf.select(hydra_cfg, "sweeper.params", default=None)
+    if not params:
+        return None
+    parser = OverridesParser.create()
+    task = [str(o) for o in (OmegaConf.to_container(hydra_cfg.overrides.task, resolve=False) or [])]
+    given = {o.key_or_group for o in parser.parse_overrides([t for t in task if "=" in t])}
+    cases, keys = 1, []
+    for key, value in params.items():
+        override = parser.parse_override(f"{key}={value}")
+        if override.is_sweep_override() and override.key_or_group not in given:
+            cases *= len(list(override.sweep_string_iterator()))
+            keys.append(f"{key}={value}")
+    if not keys:
+        return None
+    preset = hydra_cfg.runtime.choices.get("experiment")
+    what = f"+experiment={preset}" if preset else "this configuration"
+    return (f"{what} is a sweep of {cases} cases ({'; '.join(keys)}): this run without -m computes one of them; "
+            f"for all {cases}: {shlex.join(['railfw', '-m', *task])}")
+
+
+def _task_overrides(hydra_cfg: Any) -> list[str]:
+    """The job's task overrides as typed (unresolved)."""
+    from omegaconf import OmegaConf
+
+    return [str(o) for o in OmegaConf.to_container(hydra_cfg.overrides.task, resolve=False) or []]
 
 
 def _run_name(hydra_cfg: Any) -> str:

@@ -5,8 +5,9 @@
 Each finished train_noise run is a cell, identified by its params: the pad (``track.pad.stiffness``:
 68.8 / 270 / 1191 MN/m), the position (``track.support``, ``study.excitation``, ``study.wheel_load``:
 A above a sleeper, B mid-span, C continuous, A* 125 kN), the track type (``vehicle.preload``,
-``study.passive_wheels``: I-IV). Values: the metrics ``sound_power_level_a_rail`` and
-``sound_power_level_a_sleeper``, printed "rail (sleeper)" in dB(A) re 1e-12 W; the newest run of a
+``study.passive_wheels``: I-IV). Values: the metrics ``sound_power_level_a_rail_dba`` and
+``sound_power_level_a_sleeper_dba`` (runs logged before MLflow's names carried units: without
+``_dba``), printed "rail (sleeper)" in dB(A) re 1e-12 W; the newest run of a
 cell wins. MLflow is read through :func:`railfw.app.tracking.finished_runs`.
 
 Under the table the printer says what differs from the thesis (:func:`format_notes`): the velocity
@@ -100,6 +101,15 @@ def cell_of(params: Mapping[str, str]) -> tuple[str, str, str] | None:
     return pad, position, kind
 
 
+def _levels(metrics: Mapping[str, float]) -> tuple[float, float] | None:
+    """(rail, sleeper) dB(A) of a run's MLflow metrics: the names with ``_dba``, else the older ones."""
+    for suffix in ("_dba", ""):
+        rail, sleeper = f"sound_power_level_a_rail{suffix}", f"sound_power_level_a_sleeper{suffix}"
+        if rail in metrics and sleeper in metrics:
+            return float(metrics[rail]), float(metrics[sleeper])
+    return None
+
+
 def cells_from_runs(runs: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str, str], tuple[float, float]]:
     """Cell -> (rail, sleeper) dB(A) from runs ordered newest first (the first run of a cell wins)."""
     cells: dict[tuple[str, str, str], tuple[float, float]] = {}
@@ -108,8 +118,9 @@ def cells_from_runs(runs: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str, s
         metrics = run["metrics"]
         if cell is None or cell in cells:
             continue
-        if "sound_power_level_a_rail" in metrics and "sound_power_level_a_sleeper" in metrics:
-            cells[cell] = (float(metrics["sound_power_level_a_rail"]), float(metrics["sound_power_level_a_sleeper"]))
+        levels = _levels(metrics)
+        if levels is not None:
+            cells[cell] = levels
     return cells
 
 
@@ -154,7 +165,7 @@ def settings_from_runs(runs: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str
         metrics = run["metrics"]
         if cell is None or cell in settings:
             continue
-        if "sound_power_level_a_rail" in metrics and "sound_power_level_a_sleeper" in metrics:
+        if _levels(metrics) is not None:
             settings[cell] = settings_of(run["params"])
     return settings
 

@@ -16,12 +16,14 @@ The study's capability hooks (:meth:`~railfw.interfaces.Study.check_rail_model`,
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import Iterable, Mapping
 from typing import Any, Literal
 
 from railfw import params as p
 from railfw import registry
-from railfw.assembly.frequency import FREQUENCY_KEYS
+from railfw.assembly.dampers import check_random_spans
+from railfw.assembly.frequency import FREQUENCY_KEYS, check_frequency_node
 from railfw.assembly.track import TRACK_KEYS, check_not_random
 from railfw.assembly.vehicle import vehicle_keys
 from railfw.errors import ConfigError
@@ -31,6 +33,7 @@ from railfw.suggest import closest_key
 __all__ = [
     "TOP_LEVEL_KEYS", "REQUIRED_NODES", "SOLVER_KEYS", "TRACKING_KEYS", "PATHS_KEYS", "PROGRESS_SETTINGS",
     "validate", "validate_keys", "tracking_enabled", "progress_setting", "n_jobs", "seed",
+    "PARALLEL_KEYS", "parallel_settings",
 ]
 
 log = logging.getLogger(__name__)
@@ -38,7 +41,7 @@ log = logging.getLogger(__name__)
 #: every key allowed at the top level of a configuration
 TOP_LEVEL_KEYS: tuple[str, ...] = (
     "rail", "track", "study", "frequency", "vehicle", "n_jobs", "seed", "progress", "solver", "paths", "tracking",
-    "fitted", "hydra",
+    "fitted", "hydra", "parallel",
 )
 #: top-level nodes of the built-in studies' own (Study.config_nodes) -> the study, for the refusal elsewhere
 _STUDY_NODES: dict[str, str] = {"calibration": "calibration"}
@@ -50,6 +53,8 @@ SOLVER_KEYS: tuple[str, ...] = ("name", "far_field", "symmetry")
 TRACKING_KEYS: tuple[str, ...] = ("enabled", "uri", "experiment")
 #: ``paths.*`` keys
 PATHS_KEYS: tuple[str, ...] = ("runs_dir",)
+#: ``parallel.*`` keys (the backend of every map: railfw.parallel.backend, docs/scaling.md)
+PARALLEL_KEYS: tuple[str, ...] = ("backend", "address")
 #: values of ``progress``
 PROGRESS_SETTINGS: tuple[str, ...] = ("auto", "true", "false")
 
@@ -157,6 +162,7 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
         "solver": (SOLVER_KEYS, "solver"),
         "tracking": (TRACKING_KEYS, "tracking option"),
         "paths": (PATHS_KEYS, "path option"),
+        "parallel": (PARALLEL_KEYS, "parallel option"),
         "vehicle": (vehicle_keys(plain.get("vehicle")), "vehicle option or wheel model"),
         "frequency": (FREQUENCY_KEYS, "frequency option"),
         "study": (_declared(study_cls, "config_keys", f"study {study_cls.name!r}"), f"{study_cls.name!r} study"),
@@ -183,7 +189,10 @@ def validate_keys(plain: Mapping[str, Any]) -> None:
             _check(plain.get(name), name, keys, reader, everything)
     if not study_cls.reads_random_track and isinstance(track, Mapping):
         check_not_random(track, f"study={study_cls.name}", study_cls.random_realisation)  # else ignored
-    for name in ("solver", "tracking", "paths", "vehicle"):
+    if study_cls.reads_random_track and isinstance(track, Mapping):
+        check_random_spans(track)  # its track is built without track.random: the dampers against the spacing law
+    check_frequency_node(plain.get("frequency"), study_cls.name)  # frequency.values/file: not where a grid of its own
+    for name in ("solver", "tracking", "paths", "vehicle", "parallel"):
         if plain.get(name) is not None and not isinstance(plain[name], Mapping):
             raise ConfigError(name, plain[name], f"must be a config node (keys: {', '.join(nodes[name][0] or ())})")
 
@@ -224,10 +233,40 @@ def seed(plain: Mapping[str, Any]) -> int:
     return p.integer(plain, "seed", low=0, high=2**32 - 1)
 
 
+#: ``parallel.address``: a Dask scheduler, ``tcp://`` or ``tls://`` host (name, IPv4 or [IPv6]) and port
+_ADDRESS = re.compile(r"(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})")
+
+
+def parallel_settings(plain: Mapping[str, Any]) -> tuple[str, str | None]:
+    """``(parallel.backend, parallel.address)``: ``joblib`` (the default) or ``dask`` (installed),
+    and None (a local cluster) or a scheduler's ``tcp://host:port`` (docs/scaling.md)."""
+    from railfw.parallel.backend import BACKENDS, DASK_EXTRA, dask_installed
+
+    node = plain.get("parallel") or {}
+    if not isinstance(node, Mapping):
+        raise ConfigError("parallel", node, f"must be a config node (keys: {', '.join(PARALLEL_KEYS)})")
+    backend = p.choice({"backend": "joblib" if node.get("backend") is None else node["backend"]}, "backend",
+                       BACKENDS, "parallel")
+    address = node.get("address")
+    if address is not None:
+        match = _ADDRESS.fullmatch(address) if isinstance(address, str) else None
+        if match is None or not 1 <= int(match.group(4)) <= 65535:
+            raise ConfigError("parallel.address", address, "a Dask scheduler's tcp://host:port (port 1-65535), "
+                              "or null for a local cluster")
+        if backend != "dask":
+            raise ConfigError("parallel.address", address, "is read by parallel.backend=dask only; set it or drop "
+                              "the address")
+    if backend == "dask" and not dask_installed():
+        raise ConfigError("parallel.backend", backend, f"needs the dask extra: {DASK_EXTRA}")
+    return backend, address
+
+
 def validate(plain: Mapping[str, Any]) -> None:
-    """All framework-level checks: :func:`validate_keys`, ``n_jobs``, ``seed``, ``progress``, ``tracking.enabled``."""
+    """All framework-level checks: :func:`validate_keys`, ``n_jobs``, ``seed``, ``progress``, ``tracking.enabled``,
+    ``parallel.*``."""
     validate_keys(plain)
     n_jobs(plain)
     seed(plain)
     progress_setting(plain)
     tracking_enabled(plain)
+    parallel_settings(plain)

@@ -37,7 +37,7 @@ def test_a_tracked_calibration_run_and_the_next_study_on_its_fitted_track(tmp_pa
     import mlflow
 
     mlflow.set_tracking_uri(f"sqlite:///{runs / 'mlflow.db'}")
-    (run,) = mlflow.search_runs(experiment_names=["railfw"], output_format="list")
+    (run,) = mlflow.search_runs(experiment_names=["calibration"], output_format="list")  # the study's experiment
     assert run.info.status == "FINISHED"
     stiffness = float(run.data.params["fitted.track.pad.stiffness"])
     assert stiffness == pytest.approx(2.0e8, rel=0.03)  # the example's true value

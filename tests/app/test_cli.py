@@ -35,7 +35,7 @@ def _runs(uri: str):
     import mlflow
 
     mlflow.set_tracking_uri(uri)
-    return mlflow.search_runs(experiment_names=["railfw"], output_format="list")
+    return mlflow.search_runs(experiment_names=["receptance"], output_format="list")  # tracking.experiment: auto
 
 
 def _sqlite(runs_dir: Path) -> str:
@@ -52,7 +52,7 @@ def test_default_run_writes_result_plot_and_mlflow_run(tmp_path, runs_dir):
     [run] = _runs(_sqlite(runs_dir))
     assert run.info.status == "FINISHED"
     assert run.data.params["track.pad.stiffness"] == "68800000.0"
-    assert 120 < run.data.metrics["first_peak_frequency"] < 140
+    assert 120 < run.data.metrics["first_peak_frequency_hz"] < 140  # MLflow names carry units
     from mlflow.tracking import MlflowClient
 
     names = {a.path for a in MlflowClient(_sqlite(runs_dir)).list_artifacts(run.info.run_id)}
@@ -91,9 +91,9 @@ def test_bad_input_is_refused_before_tracking_and_keeps_earlier_results(tmp_path
 
 
 @pytest.mark.parametrize(("override", "message"), [
-    ("~frequency", "railfw: error: frequency=None: missing"),
-    ("~rail", "railfw: error: rail=None: missing"),
-    ("~track", "railfw: error: track=None: missing"),
+    ("~frequency", "railfw: error: frequency=null: missing"),
+    ("~rail", "railfw: error: rail=null: missing"),
+    ("~track", "railfw: error: track=null: missing"),
     ("rail.E=${oc.env:RAILFW_TEST_NOPE}",
      "railfw: error: rail.E='${oc.env:RAILFW_TEST_NOPE}': cannot be resolved: "
      "\"Environment variable 'RAILFW_TEST_NOPE' not found"),
@@ -414,12 +414,12 @@ def test_flags_that_read_outside_configs_or_pickles_are_refused(tmp_path, runs_d
 
 
 @pytest.mark.parametrize(("override", "start"), [
-    ("vehicle=null", "railfw: error: vehicle=None: vehicle is a config group: its value names one of its options: "
+    ("vehicle=null", "railfw: error: vehicle=null: vehicle is a config group: its value names one of its options: "
                      "none, "),
-    ("study=null", "railfw: error: study=None: study is a config group"),
-    ("rail=null", "railfw: error: rail=None: rail is a config group"),
-    ("track=null", "railfw: error: track=None: track is a config group"),
-    ("tracking=null", "railfw: error: tracking=None: tracking is a config group"),
+    ("study=null", "railfw: error: study=null: study is a config group"),
+    ("rail=null", "railfw: error: rail=null: rail is a config group"),
+    ("track=null", "railfw: error: track=null: track is a config group"),
+    ("tracking=null", "railfw: error: tracking=null: tracking is a config group"),
     ("rail=5", "railfw: error: rail=5: rail is a config group"),
     ("rail=[5]", "railfw: error: rail=[5]: rail is a config group"),
     ("seed=" + "9" * 400, "railfw: error: seed=999"),

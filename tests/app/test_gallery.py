@@ -170,14 +170,17 @@ def test_page_in_headless_browser(gallery_run, tmp_path):
               or (e["method"] == "Log.entryAdded" and e["params"]["entry"]["level"] == "error")]
     assert errors == [], errors
     assert [s[0] for s in seen["sections"]] == sorted(SUBSET) and all("ok" in s[1] for s in seen["sections"])
-    assert len(seen["images"]) == 3 + 3, seen["images"]  # one figure per preset, the multirun's 3 cases beside
+    # one figure per preset, each multirun's cases beside it (fig4_11: 3 foundations; fig6_8: 2 wheel positions)
+    assert len(seen["images"]) == 3 + 3 + 2, seen["images"]
     assert all(complete and width > 0 for _, complete, width in seen["images"]), seen["images"]
-    assert len(seen["links"]) == 5 and all(re.fullmatch(r"http://127\.0\.0\.1:5000/#/experiments/\d+/runs/[0-9a-f]{32}",
+    assert len(seen["links"]) == 1 + 3 + 2 and all(re.fullmatch(r"http://127\.0\.0\.1:5000/#/experiments/\d+/runs/[0-9a-f]{32}",
                                                         h) for h in seen["links"]), seen["links"]
     assert seen["cases"] == 3
     ratio = next(r for r in seen["rows"] if r and r[0] == "max |α_w/α|, wheel at 1.8 m")
     assert ratio[2:4] == ["1.38", "1.38"]  # thesis, railfw (stated)
-    assert float(ratio[5]) == pytest.approx(1.380, abs=RATIO_TOLERANCE)  # this run's metric
+    cases = dict(part.split(": ") for part in ratio[5].split("; "))  # this sweep's metric, case by case
+    assert float(cases["wheel_positions=[1.8]"]) == pytest.approx(1.380, abs=RATIO_TOLERANCE)
+    assert float(cases["wheel_positions=[3.6]"]) == pytest.approx(1.23, abs=RATIO_TOLERANCE)  # ~1.23 (thesis text)
 
 
 def test_failed_preset_is_shown_failed(tmp_path, monkeypatch):

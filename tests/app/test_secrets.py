@@ -134,10 +134,10 @@ def test_credentials_in_the_tracking_uri_never_reach_the_server_or_the_result(tm
         second = _railfw([*FAST, f"tracking.uri={secret_uri}"], runs, tmp_path)
         assert second.returncode == 0, second.stderr[-3000:]
         client = _client(f"http://127.0.0.1:{port}")
-        experiment = client.get_experiment_by_name("railfw")
+        experiment = client.get_experiment_by_name("receptance")  # tracking.experiment: auto, the study
         found = client.search_runs([experiment.experiment_id])
         assert len(found) == 2 and all(r.info.status == "FINISHED" for r in found)
-        params = {r.info.run_name: r.data.params for r in found}
+        params = {r.info.run_id: r.data.params for r in found}  # both runs share a name (tracking.* is not shown)
         assert {p["tracking.uri"] for p in params.values()} == {"<env:MLFLOW_TRACKING_URI>",
                                                                  f"http://127.0.0.1:{port}"}
         for run in found:

@@ -25,3 +25,7 @@ frequency:
   start: 50.0
   stop: 5000.0
   num: 4951
+hydra:
+  sweeper:
+    params:   # the cases of the figure: railfw -m +experiment=thesis/fig6_8
+      vehicle.wheel_positions: '[1.8],[3.6]'

@@ -41,3 +41,7 @@ frequency:
 solver:
   name: dense          # the thesis's Green's function superposition of supports and wheels
   far_field: free
+hydra:
+  sweeper:
+    params:   # the cases of the figure: railfw -m +experiment=thesis/fig7_8
+      vehicle.preload: true,false

@@ -9,3 +9,8 @@ defaults:
 track:
   preload:
     bending_stiffness: 6.4e6   # the thesis's static beam, EI = 6.4e6 N m^2 (ch. 4.3.2; the rail's own EI differs, docs/validation.md)
+hydra:
+  sweeper:
+    params:   # the cases of the figure: railfw -m +experiment=thesis/fig8_4
+      vehicle.preload: false,true
+      study.passive_wheels: false,true
