@@ -131,7 +131,9 @@ def _run_job(cfg: Any, helpers: startup.Helpers) -> None:
             log.error("job %s failed: %s", run_name, exc)
             jobstatus.record(output_dir, run_name, "FAILED", str(exc))
             return
-        if validating:
+        from railfw.app.tracking import StoreError
+
+        if validating or isinstance(exc, StoreError):  # refused before any run was opened or computed
             _discard_run_dir(output_dir)
         print(f"railfw: error: {exc}", file=sys.stderr)
         raise SystemExit(2) from None

@@ -160,6 +160,7 @@ def test_a_server_that_does_not_answer_is_refused_in_seconds_before_computing(tm
             for process in started.values():
                 process.kill()
     assert not list((tmp_path / "runs").rglob("result.nc"))
+    assert not [p for p in (tmp_path / "runs").rglob("cli.log") if "multirun" not in p.parts]  # no run folder left
 
 
 def test_sigterm_ends_railfw_at_once_while_the_server_hangs(server, tmp_path):
