@@ -174,13 +174,7 @@ def _unreachable(exc: BaseException) -> str | None:
         import requests
     except ImportError:  # pragma: no cover - a dependency of MLflow
         return None
-    seen: set[int] = set()
-    todo: list[BaseException | None] = [exc]
-    while todo:
-        err = todo.pop()
-        if err is None or id(err) in seen:
-            continue
-        seen.add(id(err))
+    for err in error_chain(exc):
         if isinstance(err, requests.exceptions.Timeout):
             return f"no answer within {os.environ.get('MLFLOW_HTTP_REQUEST_TIMEOUT', '120')} s"
         if isinstance(err, requests.exceptions.RetryError):
@@ -189,8 +183,21 @@ def _unreachable(exc: BaseException) -> str | None:
             return _short_reason(err)
         if isinstance(err, ConnectionError | TimeoutError):
             return _short_reason(err)
-        todo += [err.__cause__, err.__context__]
     return None
+
+
+def error_chain(exc: BaseException) -> Iterator[BaseException]:
+    """``exc`` and every error it was raised from or during (``__cause__``, ``__context__``, and a
+    SQLAlchemy wrapper's ``orig``), each once."""
+    seen: set[int] = set()
+    todo: list[BaseException | None] = [exc]
+    while todo:
+        err = todo.pop()
+        if err is None or id(err) in seen:
+            continue
+        seen.add(id(err))
+        yield err
+        todo += [err.__cause__, err.__context__, getattr(err, "orig", None)]
 
 
 def _sqlite_path(uri: str) -> Path | None:
@@ -252,18 +259,11 @@ def _check_writable(db: Path) -> None:
 def disk_full(exc: BaseException) -> bool:
     """``exc`` (or an error it was raised from) says the file system is full: an OSError ENOSPC or
     EDQUOT, or sqlite's "database or disk is full" (also as SQLAlchemy's wrapper of it)."""
-    seen: set[int] = set()
-    todo: list[BaseException | None] = [exc]
-    while todo:
-        err = todo.pop()
-        if err is None or id(err) in seen:
-            continue
-        seen.add(id(err))
+    for err in error_chain(exc):
         if isinstance(err, OSError) and err.errno in (errno.ENOSPC, errno.EDQUOT):
             return True
         if "database or disk is full" in str(err) or "No space left on device" in str(err):
             return True
-        todo += [err.__cause__, err.__context__, getattr(err, "orig", None)]
     return False
 
 
