@@ -21,7 +21,19 @@ EXPECTED_CHARS = 600
 #: the longest message of any :class:`RailfwError` (a plugin name of 100 kB in a PluginError: cut)
 MESSAGE_CHARS = 1000
 
-_REPR = reprlib.Repr()
+
+class _ConfigRepr(reprlib.Repr):
+    """reprlib's bounded repr, with None, True and False as a configuration writes them: null, true, false."""
+
+    def repr1(self, x: object, level: int) -> str:
+        if x is None:
+            return "null"
+        if isinstance(x, bool) or (type(x).__module__ == "numpy" and type(x).__name__ in ("bool", "bool_")):
+            return "true" if x else "false"
+        return super().repr1(x, level)
+
+
+_REPR = _ConfigRepr()
 _REPR.maxlevel, _REPR.maxdict, _REPR.maxlist, _REPR.maxtuple, _REPR.maxset = 4, 12, 24, 24, 24
 _REPR.maxstring = _REPR.maxlong = _REPR.maxother = 4 * EXCERPT_CHARS  # then cut to EXCERPT_CHARS below
 
@@ -44,9 +56,10 @@ def _shorten(text: str, limit: int) -> str:
 
 
 def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
-    """A short, safe quotation of ``value`` for a message: its ``repr`` (a string in quotes),
-    bounded (huge numbers, lists and strings are not written out in full), unprintable characters
-    escaped, at most ``limit`` characters ("…" marks the cut)."""
+    """A short, safe quotation of ``value`` for a message: its ``repr`` (a string in quotes; None,
+    True and False as the configuration writes them: null, true, false, also inside lists), bounded
+    (huge numbers, lists and strings are not written out in full), unprintable characters escaped,
+    at most ``limit`` characters ("…" marks the cut)."""
     try:
         text = _REPR.repr(value)
     except Exception:  # noqa: BLE001 - a broken __repr__ must not hide the error being reported

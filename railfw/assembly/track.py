@@ -96,9 +96,6 @@ def build_support_values(node: Mapping[str, Any], count: int) -> SupportValues:
         rotational = p.non_negative(pad, "rotational_stiffness", "track.pad")
     if pad.get("length") is not None:  # eq. A4: Z_r = b^2 K_p (1 + i eta_p) / 12 (the loss factor: the law's)
         length = p.positive(pad, "length", "track.pad", low=0.02, high=0.5, unit="m")
-        if pad.get("rotational_stiffness"):
-            raise ConfigError("track.pad.length", pad.get("length"), "set track.pad.length or "
-                              "track.pad.rotational_stiffness, not both")
         rotational = length**2 * p.positive(pad, "stiffness", "track.pad") / 12.0
     return SupportValues(
         pad_stiffness=ones * p.positive(pad, "stiffness", "track.pad"),
@@ -206,13 +203,20 @@ def _with_pad_rotation(rail: Any, track_node: Mapping[str, Any]) -> Any:
     ``track.pad.rotational_stiffness`` asks for the pad's rotational stiffness on a vertical rail
     (Appendix A); a lateral model, whose ports carry the rotation already, is unchanged."""
     pad = track_node.get("pad") or {}
-    wanted = pad.get("length") is not None or bool(pad.get("rotational_stiffness"))
+    length, rotational = pad.get("length"), pad.get("rotational_stiffness")
+    wanted = length is not None or bool(rotational)
     lateral = any(port.kind == "rotational" for port in rail.support_ports())
     if lateral:
-        if pad.get("length") is not None:
-            raise ConfigError("track.pad.length", pad.get("length"), f"rail model {rail.name!r} carries the pad "
-                              "rotation on its own port: set track.pad.rotational_stiffness")
+        if length is not None:
+            given = "unset" if rotational is None else f"{rotational:g} N m/rad per support"
+            raise ConfigError("track.pad.length", length, f"the lateral rail model {rail.name!r} carries the pad "
+                              f"rotation on its own port, stiffness track.pad.rotational_stiffness ({given}, from "
+                              "the track preset or an override); track.pad.length applies to the vertical rails "
+                              "only: drop it")
         return rail
+    if length is not None and rotational:
+        raise ConfigError("track.pad.length", length, f"track.pad.rotational_stiffness = {rotational:g} N m/rad is "
+                          "set too (from the track preset or an override): set one of them, not both")
     if not wanted:
         return rail
     if rail.rotation_port() is None:
@@ -225,15 +229,15 @@ def _with_pad_rotation(rail: Any, track_node: Mapping[str, Any]) -> Any:
 
 
 def build_damper(track_node: Mapping[str, Any], spacing: float) -> Any:
-    """The rail damper of ``track.damper`` (a ``railfw.dampers`` plugin), or None (null or no model)."""
-    node = track_node.get("damper")
-    if node is None or (isinstance(node, Mapping) and node.get("model") is None):
-        return None
+    """The rail damper of ``track.damper`` (a ``railfw.dampers`` plugin), or None (no model; a damper
+    value without one is refused); its offsets must fit the shortest span (:mod:`railfw.assembly.dampers`)."""
+    from railfw.assembly.dampers import check_offsets_fit, damper_node
     from railfw.interfaces import DamperModel
     from railfw.registry import build_plugin
 
+    node = damper_node(track_node)
+    if node is None:
+        return None
     damper = build_plugin("dampers", node, "track.damper", DamperModel)
-    if damper.offsets.max() >= spacing:
-        raise ConfigError("track.damper.offsets", damper.offsets.tolist(),
-                          f"offsets within a span: below track.spacing = {spacing:g} m")
+    check_offsets_fit(damper.offsets, track_node, spacing)
     return damper

@@ -23,7 +23,7 @@ def test_a_huge_value_is_quoted_as_a_short_excerpt():
 def test_short_values_are_quoted_as_before():
     assert str(ConfigError("seed", 1.5, "x")) == "seed=1.5: x"
     assert str(ConfigError("rail.model", "timoshenk", "y")) == "rail.model='timoshenk': y"
-    assert str(ConfigError("track", None, "missing")) == "track=None: missing"
+    assert str(ConfigError("track", None, "missing")) == "track=null: missing"
     assert str(ConfigError("k", {"a": [1, 2]}, "z")) == "k={'a': [1, 2]}: z"
 
 

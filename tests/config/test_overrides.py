@@ -145,12 +145,12 @@ def test_flags_that_print_or_pick_run_or_sweep_pass(argv):
 
 
 @pytest.mark.parametrize(("override", "says"), [
-    ("vehicle=null", r"^vehicle=None: vehicle is a config group: its value names one of its options: none, .*"
+    ("vehicle=null", r"^vehicle=null: vehicle is a config group: its value names one of its options: none, .*"
                      r"not null; did you mean vehicle=none\?$"),
-    ("study=null", r"^study=None: study is a config group: .*receptance.*, not null$"),
-    ("rail=null", r"^rail=None: rail is a config group: .*ch5_timoshenko.*, not null$"),
-    ("track=null", r"^track=None: track is a config group"),
-    ("tracking=null", r"^tracking=None: tracking is a config group: its value names one of its options: default"),
+    ("study=null", r"^study=null: study is a config group: .*receptance.*, not null$"),
+    ("rail=null", r"^rail=null: rail is a config group: .*ch5_timoshenko.*, not null$"),
+    ("track=null", r"^track=null: track is a config group"),
+    ("tracking=null", r"^tracking=null: tracking is a config group: its value names one of its options: default"),
     ("rail=5", r"^rail=5: rail is a config group: .*, not a number$"),
     ("rail=true", r"not a boolean$"),
     ("rail=[5]", r"^rail=\[5\]: .*not a number$"),
@@ -158,7 +158,7 @@ def test_flags_that_print_or_pick_run_or_sweep_pass(argv):
     ("rail=ch5_timoshenko,5", r"^rail='ch5_timoshenko,5': .*not a number$"),
     ("rail=range(1,3)", r"not a sweep of numbers$"),
     ("+tab8_2/position=1", r"^tab8_2/position=1: tab8_2/position is a config group: .*A, .*B"),
-    ("hydra/launcher=null", r"^hydra/launcher=None: hydra/launcher is a config group: its value names one of its "
+    ("hydra/launcher=null", r"^hydra/launcher=null: hydra/launcher is a config group: its value names one of its "
                             r"options, not null$"),
 ])
 def test_a_config_group_given_no_name_is_one_line_naming_the_key(override, says):

@@ -43,9 +43,12 @@ class TunedMassDamper(DamperModel):
         self.masses = number_list(params, "masses", prefix, minimum=1)
         self.frequencies = number_list(params, "frequencies", prefix, minimum=1)
         self.loss_factors = number_list(params, "loss_factors", prefix, minimum=1)
-        for name, values in (("frequencies", self.frequencies), ("loss_factors", self.loss_factors)):
+        for name, what, values in (("frequencies", "frequency", self.frequencies),
+                                   ("loss_factors", "loss factor", self.loss_factors)):
             if values.shape != self.masses.shape:
-                raise ConfigError(f"{prefix}.{name}", values.tolist(), f"{self.masses.size} values, one per mass")
+                count, masses = values.size, self.masses.size
+                raise ConfigError(f"{prefix}.{name}", values.tolist(), f"{count} value{'s' * (count != 1)} for "
+                                  f"{masses} mass{'es' * (masses != 1)} ({prefix}.masses): give one {what} per mass")
         if np.any(self.masses <= 0) or np.any(self.masses > 200):
             raise ConfigError(f"{prefix}.masses", self.masses.tolist(), "masses in kg, > 0 and at most 200")
         if np.any(self.frequencies < 10) or np.any(self.frequencies > 20000):
