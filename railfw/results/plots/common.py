@@ -98,23 +98,26 @@ def save_png(fig, path, dpi: float = DPI) -> None:
     fig.savefig(path, dpi=dpi, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
-def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6, legend: float = 0.0, title_lines: int = 1):
+def new_figure(rows: int, width: float = 8.0, row_height: float = 2.6, legend: float = 0.0, title_lines: int = 1,
+               below: float = 0.0):
     """A figure on an Agg canvas with ``rows`` stacked axes sharing x; returns (figure, axes array).
 
     ``legend``: inches kept free right of the axes (the figure is that much wider) for legends placed
-    outside them by :func:`legend_outside`; ``title_lines``: lines of the title above the axes.
+    outside them by :func:`legend_outside` (or a right-hand axis's labels); ``title_lines``: lines of
+    the title above the axes; ``below``: inches kept free below the axes (the figure is that much
+    taller) for panels the caller places there.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     top = 0.4 + 0.16 * (title_lines - 1)
-    height = row_height * rows + 0.5 + top
+    height = row_height * rows + 0.5 + top + below
     width = width + legend
     fig = Figure(figsize=(width, height))
     FigureCanvasAgg(fig)
     axes = np.atleast_1d(fig.subplots(rows, 1, sharex=True))
-    fig.subplots_adjust(left=0.9 / width, right=1 - (0.2 + legend) / width, bottom=0.55 / height, top=1 - top / height,
-                        hspace=0.12)
+    fig.subplots_adjust(left=0.9 / width, right=1 - (0.2 + legend) / width, bottom=(0.55 + below) / height,
+                        top=1 - top / height, hspace=0.12)
     return fig, axes
 
 
@@ -204,10 +207,18 @@ def receptance_figure(ds: xr.Dataset, title: str | None = None):
     ax_phase.set_ylim(-185, 5)
     ax_phase.grid(True, which="both", alpha=0.3)
     ax_decay.semilogx(f, ds["decay_rate"].values, color="k", label=ds["decay_rate"].attrs["long_name"])
+    band = _quantile_band(ds)
+    if "decay_rate_quantiles" in ds:  # study.uncertainty: the outer quantiles of the samples
+        q = ds["decay_rate_quantiles"].values
+        ax_decay.fill_between(f, q[0], q[-1], color="k", alpha=0.15, lw=0, label=f"decay rate, {band}")
     if "decay_rate_unloaded" in ds:
         ax_decay.semilogx(f, ds["decay_rate_unloaded"].values, color="0.5", ls=":", label="without wheels")
     if "tdr" in ds:
         ax_decay.step(ds["band"].values, ds["tdr"].values, where="mid", color="C3", label="TDR, one-third octaves")
+        if "tdr_quantiles" in ds:
+            q = ds["tdr_quantiles"].values
+            ax_decay.fill_between(ds["band"].values, q[0], q[-1], step="mid", color="C3", alpha=0.2, lw=0,
+                                  label=f"TDR, {band}")
     ax_decay.set_yscale("log")
     ax_decay.set_xlim(f[0], f[-1])  # the axes end where the computed frequencies do (shared x)
     ax_decay.set_ylabel("decay (dB/m)")
@@ -249,7 +260,21 @@ def plot_receptance(ds: xr.Dataset, path: str | Path, title: str | None = None) 
     return path
 
 
+def _quantile_band(ds: xr.Dataset) -> str:
+    """``5–95 % of 200 samples``: the band a Monte Carlo run's shading spans."""
+    from railfw.results.plots.uncertainty import quantile_range
+
+    return (f"{quantile_range(ds)} of {int(ds.attrs.get('uncertainty_samples', 0))} samples"
+            if "quantile" in ds.coords else "")
+
+
 def _title(ds: xr.Dataset) -> str:
+    from railfw.results.plots.uncertainty import with_notes
+
+    return with_notes(_bare_title(ds), ds)
+
+
+def _bare_title(ds: xr.Dataset) -> str:
     attrs = ds.attrs
     n = attrs.get("num_supports")
     discrete = attrs.get("support") == "discrete"
