@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from threadpoolctl import threadpool_limits
@@ -11,6 +14,12 @@ from railfw.interfaces import SupportValues
 from railfw.models.rails.timoshenko import TimoshenkoRail
 from railfw.models.supports.pad_sleeper_ballast import PadSleeperBallast
 from railfw.solvers import TrackProblem
+
+# the session-wide MLflow store of the tests of railfw.app (a 2 x 2 sweep and a plain run, made once per
+# session): a fixture of this root conftest, since a second conftest.py would shadow this one's helpers
+# (``from conftest import ...``) under pytest's default import mode
+sys.path.insert(0, str(Path(__file__).resolve().parent / "app"))
+from sweep_store import sweep_store  # noqa: E402, F401
 
 CH5_RAIL = dict(E=2.1e11, G=0.77e11, density=8000.0, area=7.69e-3, second_moment=30.55e-6,
                 shear_coefficient=0.4, loss_factor=0.01)
