@@ -156,3 +156,26 @@ def test_api_quickstart_runs_as_written(capsys):
     first = float(re.search(r"at 1000 Hz: (\S+) m/N", out).group(1))
     assert 1e-10 < first < 1e-8
     assert "reopened: 4951 frequencies" in out
+
+
+def _documented_commands() -> list[list[str]]:
+    """Every `railfw ...` command of examples/README.md's table, split as a shell would."""
+    import shlex
+
+    text = (EXAMPLES / "README.md").read_text()
+    return [shlex.split(cmd)[1:] for cmd in re.findall(r"`(railfw [^`]+)`", text)]
+
+
+def test_every_command_of_the_examples_readme_runs_as_written(tmp_path):
+    """Each documented command, untouched but for tracking off and one process; all in one railfw call
+    per command (the train-noise ones on their documented grid)."""
+    commands = _documented_commands()
+    assert len(commands) >= 6
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+           "RAILFW_RUNS_DIR": str(tmp_path / "runs")}
+    started = [subprocess.Popen([sys.executable, "-m", "railfw", *args, "tracking.enabled=false", "n_jobs=1"],
+                                cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+               for args in commands]
+    for args, proc in zip(commands, started, strict=True):
+        out, _ = proc.communicate(timeout=300)
+        assert proc.returncode == 0, (args, out[-2000:])

@@ -92,9 +92,26 @@ def main() -> None:
     from railfw.app.jobstatus import SWEEP_FAILURES
 
     if SWEEP_FAILURES:
-        print(f"railfw: error: {len(SWEEP_FAILURES)} sweep job(s) failed: {'; '.join(SWEEP_FAILURES)} "
-              "(see the jobs' cli.log files)", file=sys.stderr)
+        print(f"railfw: error: {sweep_failure_line(SWEEP_FAILURES)}", file=sys.stderr)
         raise SystemExit(1)
+
+
+#: failed jobs a sweep's last line names one by one; the rest are counted
+SHOWN_FAILURES = 3
+
+
+def sweep_failure_line(failures: list[str]) -> str:
+    """The one line a sweep with failures ends with: the failed jobs counted apart from its parent
+    run's failure, at most :data:`SHOWN_FAILURES` of them named."""
+    parent = [f for f in failures if f.startswith("sweep parent run:")]
+    jobs = [f for f in failures if not f.startswith("sweep parent run:")]
+    parts = []
+    if jobs:
+        more = f"; and {len(jobs) - SHOWN_FAILURES} more" if len(jobs) > SHOWN_FAILURES else ""
+        parts.append(f"{len(jobs)} sweep job(s) failed: {'; '.join(jobs[:SHOWN_FAILURES])}{more} "
+                     "(see the jobs' cli.log files)")
+    parts += parent[:1]
+    return "; ".join(parts)
 
 
 def console_main() -> None:
@@ -254,8 +271,10 @@ def _compute(prepared: PreparedStudy, output_dir: Path,
     if config_file.exists():
         artifacts.append(config_file)
     shown = list(metrics)[:8]  # the study's order: headline figures first, then bands by frequency
-    for key in shown:
-        log.info("  %s = %.6g", key, metrics[key])
+    from railfw.app.mlflow_names import metric_name
+
+    for key in shown:  # as MLflow names them: with their unit
+        log.info("  %s = %.6g", metric_name(key), metrics[key])
     if len(metrics) > len(shown):
         log.info("  ... and %d more metrics (MLflow, or the study's summary of result.nc)", len(metrics) - len(shown))
     from railfw.app.mlflow_names import tracked_metrics  # MLflow's names (with units), curves, compute_seconds

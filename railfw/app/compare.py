@@ -134,7 +134,19 @@ def differing_params(runs: Sequence[Any]) -> list[str]:
     keys = sorted({k for r in runs for k in r.data.params})
     quiet = tuple(run_naming.QUIET_KEYS)
     return [k for k in keys if not k.startswith(tuple(f"{q}." for q in quiet)) and k not in quiet
-            and len({r.data.params.get(k) for r in runs}) > 1]
+            and len({_set_value(r.data.params.get(k)) for r in runs}) > 1]
+
+
+def _set_value(value: Any) -> Any:
+    """A param's value with every way of saying "not set" (missing, None, null) made one."""
+    return None if value in (None, "None", "null", "") else value
+
+
+def _natural(key: str) -> list[Any]:
+    """Sort key that orders numbers inside names by value (tdr_100Hz before tdr_1000Hz)."""
+    import re
+
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", key)]
 
 
 def _labels(runs: Sequence[Any], keys: Sequence[str]) -> list[str]:
@@ -142,13 +154,15 @@ def _labels(runs: Sequence[Any], keys: Sequence[str]) -> list[str]:
         return [r.info.run_name or r.info.run_id[:8] for r in runs]
     short = [run_naming.short_key(k) for k in keys]
     shown = [s if short.count(s) == 1 else k for s, k in zip(short, keys, strict=True)]
-    return [" ".join(f"{s}={run_naming.short_value(r.data.params.get(k, '-'))}" for s, k in zip(shown, keys,
-                                                                                               strict=True))
-            for r in runs]
+    def value(run: Any, key: str) -> str:
+        given = _set_value(run.data.params.get(key))
+        return "null" if given is None else run_naming.short_value(given)
+
+    return [" ".join(f"{s}={value(r, k)}" for s, k in zip(shown, keys, strict=True)) for r in runs]
 
 
 def _rows(runs: Sequence[Any], keys: Sequence[str], labels: Sequence[str]) -> list[dict[str, str]]:
-    metrics = sorted({k for r in runs for k in r.data.metrics if not k.startswith("curve/")})
+    metrics = sorted({k for r in runs for k in r.data.metrics if not k.startswith("curve/")}, key=_natural)
     rows = []
     for run, label in zip(runs, labels, strict=True):
         row = {"run_id": run.info.run_id, "run_name": run.info.run_name or "", "label": label}

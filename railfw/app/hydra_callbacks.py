@@ -54,6 +54,15 @@ class SweepCallback(Callback):
         SWEEP_FAILURES.extend(failed)
         if failed:
             log.error("%d sweep job(s) failed: %s", len(failed), "; ".join(failed))
+        if self._sweep is not None and self._sweep[0].startswith(("http://", "https://")):
+            from railfw.app.tracking import StoreError, probe_server
+
+            try:  # a server gone during the sweep: neither compare nor close against it (each would wait)
+                probe_server(self._sweep[0], timeout=2.0)
+            except StoreError as exc:
+                log.error("could not close the sweep's MLflow run: %s", exc)
+                SWEEP_FAILURES.append(f"sweep parent run: {exc}")
+                self._sweep = None
         sweep_hooks.at_end(self._sweep, self._sweep_dir)  # the comparison figure; never raises
         if self._sweep is not None:
             from railfw.app.tracking import finish_sweep

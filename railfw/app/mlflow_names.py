@@ -179,16 +179,20 @@ def experiment_id(uri: str, experiment: str) -> str | None:
     return None if row is None else str(row[0])
 
 
-def where_logged(uri: str, experiment: str, run_name: str, what: str = "run", ident: str | None = None) -> str:
+def where_logged(uri: str, experiment: str, run_name: str, what: str = "run", ident: str | None = None,
+                 run_id: str | None = None) -> str:
     """Two lines: where the run went, and how to browse it (the ``mlflow ui`` command for a sqlite
     store; the runs table of the experiment, which MLflow 3's UI shows at ``#/experiments/<id>/runs``).
-    ``ident``: the experiment's id where known (else read from a sqlite store)."""
+    ``ident``: the experiment's id where known (else read from a sqlite store); ``run_id``: the run's,
+    where known (a sweep's: then also the ``railfw-compare`` command of its jobs)."""
     from railfw.config.resolve import strip_userinfo
 
     shown = strip_userinfo(uri)
     ident = ident or experiment_id(uri, experiment)
     page = f"#/experiments/{ident}/runs" if ident else "#/experiments (then the experiment, Runs)"
-    first = f"MLflow: {what} '{run_name}' in experiment '{experiment}' of {shown}"
+    first = f"MLflow: {what} '{run_name}'{f' (id {run_id})' if run_id else ''} in experiment '{experiment}' of {shown}"
+    if run_id and what == "sweep run":
+        first += f"\n  compare its jobs: railfw-compare {run_id}"
     if uri.startswith("sqlite:"):
         return (f"{first}\n  browse: mlflow ui --backend-store-uri {shown}   then open "
                 f"http://127.0.0.1:5000/{page}")

@@ -88,6 +88,7 @@ def at_end(sweep: tuple[str, str] | None, sweep_dir: Path | None) -> None:
 
         mlflow = client(uri)
         ident = mlflow.get_run(run_id).info.experiment_id
-        log.info("%s", where_logged(uri, mlflow.get_experiment(ident).name, "sweep", what="sweep run", ident=ident))
+        log.info("%s", where_logged(uri, mlflow.get_experiment(ident).name, "sweep", what="sweep run", ident=ident,
+                                    run_id=run_id))
     except Exception as exc:  # noqa: BLE001 - the comparison's warning, or closing the run, says what is wrong
         log.debug("could not read the sweep's MLflow run back: %s: %s", type(exc).__name__, exc)

@@ -31,13 +31,27 @@ def damper_node(track_node: Mapping[str, Any]) -> Any:
     if not isinstance(node, Mapping):
         return node
     if node.get("model") is not None:
-        return node
+        return _without_foreign_nulls(node)
     given = [(key, value) for key, value in node.items() if key != "model" and value is not None]
     if given:
         key, value = given[0]
         raise ConfigError(f"track.damper.{key}", value, "set track.damper.model (tuned_mass or a railfw.dampers "
                           "plugin) for the damper, or drop it")
     return None
+
+
+def _without_foreign_nulls(node: Mapping[str, Any]) -> Mapping[str, Any]:
+    """``node`` without the null keys its model does not read: the presets' defaults for the built-in
+    model (``masses: null``, ...), so that a plugin damper is set with ``+track.damper.<its key>=...``."""
+    from railfw import registry
+
+    try:
+        declared = registry.load("dampers", str(node["model"])).parameter_names
+    except Exception:  # an unknown model: the plugin builder refuses it, naming the key
+        return node
+    if declared is None:
+        return node
+    return {k: v for k, v in node.items() if k == "model" or v is not None or k in declared}
 
 
 def shortest_span(track_node: Mapping[str, Any], spacing: float) -> tuple[float, bool, str]:

@@ -233,8 +233,9 @@ def seed(plain: Mapping[str, Any]) -> int:
     return p.integer(plain, "seed", low=0, high=2**32 - 1)
 
 
-#: ``parallel.address``: a Dask scheduler, ``tcp://`` or ``tls://`` host (name, IPv4 or [IPv6]) and port
-_ADDRESS = re.compile(r"(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})")
+#: ``parallel.address``: a Dask scheduler, ``tcp://`` host (name, IPv4 or [IPv6]) and port (``tls://`` needs a
+#: security context railfw has no keys for: refused, docs/scaling.md)
+_ADDRESS = re.compile(r"(tcp)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})")
 
 
 def parallel_settings(plain: Mapping[str, Any]) -> tuple[str, str | None]:
@@ -250,6 +251,10 @@ def parallel_settings(plain: Mapping[str, Any]) -> tuple[str, str | None]:
     address = node.get("address")
     if address is not None:
         match = _ADDRESS.fullmatch(address) if isinstance(address, str) else None
+        if isinstance(address, str) and address.startswith("tls://"):
+            raise ConfigError("parallel.address", address, "tls:// needs a Dask security context (certificates) "
+                              "railfw does not configure: reach the scheduler over tcp:// through an SSH tunnel "
+                              "or a private network (docs/scaling.md)")
         if match is None or not 1 <= int(match.group(4)) <= 65535:
             raise ConfigError("parallel.address", address, "a Dask scheduler's tcp://host:port (port 1-65535), "
                               "or null for a local cluster")

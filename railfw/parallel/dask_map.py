@@ -212,6 +212,10 @@ def local_cluster(jobs: int) -> DaskRunner:
     import dask
     from distributed import Client, LocalCluster
 
+    for name in ["distributed", *[n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]]:
+        quiet = logging.getLogger(name)  # its INFO lines (state start, workers joining) are not the run's news
+        if quiet.getEffectiveLevel() < logging.WARNING:
+            quiet.setLevel(logging.WARNING)
     saved = dict(os.environ)  # a nanny writes its pre-spawn environment into this process's
     settings = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
     try:

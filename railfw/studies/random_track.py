@@ -266,7 +266,7 @@ class RandomTrackStudy(Study):
         note = sparse_bands_note(bands[0].size, counts)
         if note:
             log.warning("random_track: frequency grid too coarse for one-third-octave bands: %s; raise "
-                        "frequency.num (now %d)", note, f.size)
+                        "frequency.num (now %d frequencies; or give more frequency.values)", note, f.size)
         banded = band_average(f, np.stack([square.mean(axis=0), np.abs(uniform.point) ** 2]), lower, upper)
         ds.coords["band"] = data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)")
         ds.coords["band_label"] = data_array([nominal_label(c) for c in centre], ("band",), "Hz", "nominal band")

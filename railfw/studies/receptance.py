@@ -512,7 +512,7 @@ class ReceptanceStudy(Study):
         note = sparse_bands_note(bands[0].size, counts)
         if note:
             log.warning("tdr: frequency grid too coarse for one-third-octave bands: %s (see tdr_points); raise "
-                        "frequency.num (now %d)", note, frequency.size)
+                        "frequency.num (now %d frequencies; or give more frequency.values)", note, frequency.size)
         banded = band_average(frequency, squared.T, lower, upper).T  # (B, 29)
         coords = {
             "band": data_array(centre, ("band",), "Hz", "one-third-octave band centre frequency (exact)"),

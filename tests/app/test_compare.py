@@ -41,6 +41,8 @@ def test_the_sweep_logs_its_comparison_figure_and_table_to_the_parent_run(sweep_
     assert {(r["track.pad.stiffness"], r["track.ballast.stiffness"]) for r in rows} == {
         (str(float(p)), str(float(b))) for p in PADS for b in BALLASTS}
     assert "sweep comparison of 4 runs (receptance)" in sweep_store.sweep_log
+    assert f"(id {parent.info.run_id})" in sweep_store.sweep_log  # the id to paste into railfw-compare
+    assert f"compare its jobs: railfw-compare {parent.info.run_id}" in sweep_store.sweep_log
 
 
 def test_compare_overlays_each_job_of_a_sweep_with_its_own_data(sweep_store, tmp_path):
@@ -120,3 +122,24 @@ def test_overlay_draws_one_curve_per_run_and_entry_with_its_units(tmp_path):
     assert not levels.log_y and levels.figure.axes[0].get_xscale() == "log"  # levels in dB: linear y
     with pytest.raises(KeyError, match="'nope' is not in the result of a"):
         overlay([result(1.0)], "nope", ["a"])
+
+
+def test_unset_params_do_not_make_a_difference_and_metrics_sort_by_number():
+    from types import SimpleNamespace
+
+    from railfw.app import compare as cmp
+
+    def run(params, metrics=None):
+        return SimpleNamespace(data=SimpleNamespace(params=params, metrics=metrics or {}),
+                               info=SimpleNamespace(run_id="0" * 32, run_name="r"))
+
+    runs = [run({"track.pad.stiffness": "1e8", "frequency.file": "None"}, {"tdr_1000Hz": 1.0, "tdr_100Hz": 2.0}),
+            run({"track.pad.stiffness": "3e8"}, {"tdr_125Hz": 3.0}),
+            run({"track.pad.stiffness": "3e8", "frequency.file": "null", "vehicle.wheel_loads": "x.csv"})]
+    keys = cmp.differing_params(runs)
+    assert keys == ["track.pad.stiffness", "vehicle.wheel_loads"]  # frequency.file is unset in all three
+    labels = cmp._labels(runs, keys)
+    assert labels[0].endswith("=null") and "x.csv" in labels[2]
+    rows = cmp._rows(runs, keys, labels)
+    metrics = [k for k in rows[0] if k.startswith("tdr_")]
+    assert metrics == ["tdr_100Hz", "tdr_125Hz", "tdr_1000Hz"]

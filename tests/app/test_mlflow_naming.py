@@ -146,8 +146,8 @@ def test_metrics_with_units_compute_seconds_and_curve_histories(sweep_store):
     assert 0.0 < metrics["compute_seconds"] < 60.0
     assert {"first_peak_frequency_hz", "mean_decay_rate_db_per_m", "tdr_1000Hz_db_per_m", "max_receptance_db"} <= set(
         metrics)
-    assert "first_peak_frequency" not in metrics  # railfw's own name stays in the printed log only
-    assert "first_peak_frequency = " in sweep_store.single_log
+    assert "first_peak_frequency" not in metrics  # railfw's own name stays in the Dataset's summary
+    assert "first_peak_frequency_hz = " in sweep_store.single_log  # the console prints MLflow's names
     from railfw.results.netcdf import open_result
 
     ds = open_result(sweep_store.runs_dir.glob("*/*/result.nc").__next__())

@@ -217,7 +217,11 @@ def test_a_server_gone_mid_sweep_fails_its_jobs_in_one_line_each(servers, tmp_pa
     failures = [line for line in sweep.lines if "][railfw][ERROR] - job " in line]
     assert len(failures) == 2 and all(f"tracking.uri={gone.uri}: the MLflow tracking server" in line
                                       for line in failures), output
-    assert sweep.errors[-1].startswith("railfw: error: 3 sweep job(s) failed: "), sweep.errors  # 2 jobs, the parent
+    last = sweep.errors[-1]
+    assert last.startswith("railfw: error: 2 sweep job(s) failed: "), sweep.errors  # the jobs, not the parent
+    assert last.endswith("the MLflow tracking server does not answer (connection refused); start it or point "
+                         "tracking.uri at a running one (docs/tracking_server.md), or set tracking.enabled=false"), last
+    assert last.count("sweep parent run:") == 1 and len(last) < 1500, last
     [first] = [p for p in runs.rglob("multirun/*/*/0/result.nc")]
     assert first.with_name("result.nc.sha256").is_file()
     assert took < 60, took

@@ -130,3 +130,43 @@ def test_the_documented_tdr_rise_of_the_1_khz_damper():
         assert float(bare["tdr"].values[k]) == pytest.approx(before, abs=0.006), band
         assert float(damped["tdr"].values[k]) == pytest.approx(after, abs=0.006), band
         assert re.search(rf"\| {band} \| {before:.2f} \| {after:.2f} \|", doc), band  # the table states them
+
+
+PLUGIN = '''
+import numpy as np
+from railfw.interfaces import DamperModel
+from railfw.parameter_tables import check_keys
+
+
+class MassOnly(DamperModel):
+    """A rigid mass clamped to the rail: Z = -m omega^2 (kg)."""
+
+    name = "mass_only"
+    description = "a rigid mass on the rail"
+    parameter_names = ("mass",)
+
+    def __init__(self, params, prefix="track.damper"):
+        super().__init__(params, prefix)
+        check_keys(params, (*self.parameter_names, "offsets"), prefix)
+        self.mass = float(params["mass"])
+
+    def dynamic_stiffness(self, omega):
+        return -self.mass * np.asarray(omega, dtype=float) ** 2 + 0j
+'''
+
+
+def test_a_plugin_damper_is_set_with_its_own_dotted_keys(tmp_path):
+    """The presets' null tuned_mass keys (masses, frequencies, loss_factors) do not stand in the way."""
+    from railfw.testing.distribution import temporary_plugin
+
+    with temporary_plugin(tmp_path, "mass-damper", {"mass_damper.py": PLUGIN},
+                          {"railfw.dampers": {"mass_only": "mass_damper:MassOnly"}}):
+        prepared = railfw.prepare(railfw.compose(["n_jobs=1", "frequency.num=20", "track.damper.model=mass_only",
+                                                  "+track.damper.mass=5.0", "track.damper.offsets=[0.3]"]))
+        damper = prepared.plan.problem.damper
+        assert type(damper).__name__ == "MassOnly" and damper.mass == 5.0
+        with pytest.raises(ConfigError) as info:  # a key the model does not read, given a value: refused
+            railfw.prepare(railfw.compose(["n_jobs=1", "frequency.num=20", "track.damper.model=mass_only",
+                                           "+track.damper.mass=5.0", "track.damper.offsets=[0.3]",
+                                           "track.damper.masses=[5.0]"]))
+        assert info.value.key == "track.damper.masses"

@@ -236,6 +236,8 @@ def test_a_cluster_of_its_own_processes_and_a_killed_worker(scheduler, monkeypat
     (["parallel.backend=dask", "parallel.address=tcp://127.0.0.1:99999"], r"^parallel\.address='tcp://127\.0\.0\."
                                                                           r"1:99999': a Dask scheduler's"),
     (["parallel.address=tcp://127.0.0.1:8786"], r"is read by parallel\.backend=dask only"),
+    (["parallel.backend=dask", "parallel.address=tls://127.0.0.1:1"], r"^parallel\.address='tls://127\.0\.0\.1:1': "
+                                                                       r"tls:// needs a Dask security context"),
     (["+parallel.workers=4"], r"^parallel\.workers=4: unknown key"),
 ])
 def test_bad_parallel_values_are_refused_in_one_line(overrides, message):

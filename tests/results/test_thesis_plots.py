@@ -73,3 +73,27 @@ def test_comparison_top_axis_has_several_tick_labels(tmp_path):
               if t.get_text() and top.get_ylim()[0] <= t.get_position()[1] <= top.get_ylim()[1]]
     assert len(labels) >= 3, labels
     assert "1 × 75 kN, varying foundation" in fig.texts[0].get_text()
+
+
+def test_cases_figure_keeps_a_negative_decay_rate_on_a_linear_axis_and_the_legend_below_the_label():
+    import xarray as xr
+
+    from railfw.results.plots.cases import cases_figure
+
+    f = np.linspace(50.0, 1500.0, 40)
+
+    def case(shift: float) -> xr.Dataset:
+        ds = xr.Dataset({"receptance": ("frequency", (1e-9 + 0j) * (1 + shift) * np.ones(f.size)),
+                         "decay_rate": ("frequency", np.linspace(-0.4, 5.0, f.size) + shift)},
+                        coords={"frequency": f}, attrs={"study": "receptance"})
+        return ds
+
+    fig = cases_figure([("a", case(0.0)), ("b", case(0.5))])
+    axes = fig.axes
+    assert axes[0].get_yscale() == "log"  # |receptance| > 0
+    assert axes[-1].get_yscale() == "linear"  # the decay rate dips below 0 (thesis fig4_11)
+    fig.canvas.draw()  # the axis label is placed at drawing
+    renderer = fig.canvas.get_renderer()
+    label = axes[-1].xaxis.label.get_window_extent(renderer)
+    legend = fig.legends[0].get_window_extent(renderer)
+    assert legend.y1 <= label.y0 + 1  # the legend sits below the axis label, not on it

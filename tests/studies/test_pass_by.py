@@ -110,5 +110,5 @@ def test_a_speed_sweep_on_the_command_line(tmp_path):
                            "study.points_per_band=6", "n_jobs=1", "tracking.enabled=false"], cwd=tmp_path, env=env,
                           capture_output=True, text=True, timeout=300, check=False)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert (proc.stdout + proc.stderr).count("pass_by_level_a = ") == 2
+    assert (proc.stdout + proc.stderr).count("pass_by_level_a_dba = ") == 2
     assert len(list(Path(tmp_path / "runs").rglob("cnossos_transfer.csv"))) == 2

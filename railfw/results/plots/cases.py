@@ -105,14 +105,15 @@ def cases_figure(cases: Sequence[tuple[str, xr.Dataset]], title: str = ""):
     panels, columns = panels_for(first), _columns(first)
     width = max(9.0, 6.0 * len(columns) + 1.2)
     legend_rows = (len(cases) + 1) // 2
-    height = 2.4 * len(panels) + 1.25 + 0.22 * legend_rows
+    height = 2.4 * len(panels) + 1.5 + 0.24 * legend_rows
     fig = Figure(figsize=(width, height))
     FigureCanvasAgg(fig)
     axes = np.atleast_2d(fig.subplots(len(panels), len(columns), sharex="col", squeeze=False))
-    bottom = (0.6 + 0.22 * legend_rows) / height
+    bottom = (0.85 + 0.24 * legend_rows) / height  # the x label, then the legend rows below it
     fig.subplots_adjust(left=0.9 / width, right=1 - 0.25 / width, bottom=bottom, top=1 - 0.8 / height,
                         hspace=0.12, wspace=0.28)
     study = str(first.attrs.get("study", "receptance"))
+    positive = np.ones(len(panels), dtype=bool)  # a log y axis only where every plotted value is > 0
     for k, (label, case) in enumerate(cases):
         ds = case.isel(ballast_class=0) if case.sizes.get("ballast_class") == 1 else case  # one class a run (fig8_9)
         style = {"color": f"C{k % 10}", "ls": STYLES[k % len(STYLES)], "lw": 1.1}
@@ -122,13 +123,15 @@ def cases_figure(cases: Sequence[tuple[str, xr.Dataset]], title: str = ""):
                 if var not in part:
                     continue
                 x, y = values(part)
+                finite = np.asarray(y)[np.isfinite(y)]
+                positive[r] &= bool(finite.size == 0 or finite.min() > 0)
                 axes[r, c].plot(x, y, label=label if (r, c) == (0, 0) else None, **style)
     for c, exc in enumerate(columns):
         if exc is not None:
             axes[0, c].set_title(_COLUMN_TITLES.get(exc, exc), fontsize=9)
         for r, (_, ylabel, _, log) in enumerate(panels):
             ax = axes[r, c]
-            if log:
+            if log and positive[r]:  # e.g. a decay rate that dips below 0 stays on a linear axis
                 ax.set_yscale("log")
             if study in LOG_FREQUENCY:
                 ax.set_xscale("log")
