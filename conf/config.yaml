@@ -45,7 +45,8 @@ hydra:
         railfw +experiment=thesis/tab8_2 +tab8_2/position=B +tab8_2/type=I
                                                 a cell of Table 8.2 (the README: all 48 as one sweep)
     footer: |
-      Installed plugins: railfw-plugins. Documentation: README.md and docs/ of the repository.
+      Installed plugins: railfw-plugins. Documentation: README.md and docs/ of the railfw repository (the project's
+      source distribution holds them too); thesis figures with their stated values: railfw-gallery --quick.
       Hydra's own options: railfw --hydra-help
     # $APP_CONFIG_GROUPS: Hydra's list of the groups; ${railfw_keys:}: every key with its unit (railfw.app.help)
     template: |

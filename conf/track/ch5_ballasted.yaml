@@ -2,7 +2,7 @@
 support: discrete          # discrete | continuous (per-length values = per-support / spacing)
 law: pad_sleeper_ballast   # support law plugin (railfw.supports)
 spacing: 0.6               # m
-num_supports: 200          # < 0.2 dB from the converged point receptance (docs/convergence.md)
+num_supports: 200          # number of supports N (200: < 0.2 dB from the converged point receptance, docs/convergence.md)
 pad:
   length: null             # m, pad length b along the rail: rotational stiffness b^2 K_p / 12 (Appendix A, vertical rails)
   stiffness: 68.8e6        # N/m per support

@@ -259,21 +259,21 @@ def run_gallery(presets: Sequence[Preset], runs_dir: Path, quick: bool, jobs: in
             handle = outcome.log.open("w", encoding="utf-8")
             proc = subprocess.Popen(_command(preset, folder.resolve(), runs_dir.resolve(), quick), stdout=handle,
                                     stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
-            running.append((proc, outcome, folder, time.perf_counter(), handle))
             launched += 1
+            running.append((proc, outcome, folder, time.perf_counter(), handle, launched))
             kind = f"multirun of {_expected_jobs(preset)} runs" if preset.sweep else "one run"
             print(f"railfw-gallery: [{launched}/{total}] {preset.name} started ({kind})", file=out, flush=True)
         time.sleep(0.1)
         for item in [r for r in running if r[0].poll() is not None]:
-            proc, outcome, folder, t0, handle = item
+            proc, outcome, folder, t0, handle, number = item
             running.remove(item)
             handle.close()
             outcome.seconds = time.perf_counter() - t0
             _finish(outcome, proc.returncode, folder)
             done.append(outcome)
             state = "ok" if outcome.ok else f"FAILED ({outcome.error}; log {outcome.log})"
-            print(f"railfw-gallery: [{len(done)}/{total}] {outcome.preset.name} {state} in {outcome.seconds:.1f} s",
-                  file=out, flush=True)
+            print(f"railfw-gallery: [{number}/{total}] {outcome.preset.name} {state} in {outcome.seconds:.1f} s "
+                  f"({len(done)} of {total} done)", file=out, flush=True)
     print(f"railfw-gallery: {total} preset(s) in {time.perf_counter() - started:.1f} s", file=out, flush=True)
     order = {p.name: i for i, p in enumerate(presets)}
     return sorted(done, key=lambda o: order[o.preset.name])

@@ -113,6 +113,8 @@ def run_name(overrides: Iterable[str], preset_in_experiment: bool = True, job: i
         if _quiet(key) or (key == "experiment" and preset_in_experiment and key not in swept):
             continue
         pairs.append((key, value if sep else None))
+    # the command line's rewrite of a whole plugin node (``~key`` then ``+key={...}``): the key once, as set
+    pairs = [(k, v) for i, (k, v) in enumerate(pairs) if not any(k2 == k for k2, _ in pairs[i + 1:])]
     if swept and any(k in swept for k, _ in pairs):
         pairs = [(k, v) for k, v in pairs if k in swept]
     shortened = [short_key(k) for k, _ in pairs]

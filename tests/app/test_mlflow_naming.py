@@ -37,6 +37,9 @@ def _runs(store, experiment):
     (["track.positions=[0.5,1.0,1.5,2.0,2.5,3.0,3.5,4.0,4.5]"], True, 7,
      "track.positions=[0.5,1.0,1.5,2.0,2.5,3.0,3.… #7"),
     (["track.pad.stiffness=1e8", "x.pad.stiffness=2"], True, None, "track.pad.stiffness=1e8 x.pad.stiffness=2"),
+    # the command line's rewrite of a plugin node: ~key then +key={...}, named once
+    (["~study.radiation.rail", "+study.radiation.rail={model: cylinder}"], True, None,
+     "radiation.rail={model: cylinder}"),
 ])
 def test_run_names_are_short_and_tell_runs_apart(monkeypatch, overrides, preset_in_experiment, job, name):
     monkeypatch.delenv(run_naming.SWEPT_KEYS_ENV, raising=False)
