@@ -105,13 +105,16 @@ def test_two_sweeps_at_once_on_a_fresh_experiment_lose_no_run(server, tmp_path):
     _two_sweeps_at_once(server.uri, "concurrent", tmp_path)
 
 
-def test_postgresql_backend_store_takes_two_sweeps_at_once(servers, tmp_path):
-    """The same on a PostgreSQL backend store (skipped, saying why, where PostgreSQL cannot run)."""
+def test_postgresql_backend_store_takes_two_sweeps_at_once(servers, tmp_path, capsys):
+    """The same on a PostgreSQL backend store (skipped, saying why, where PostgreSQL cannot run); the CI
+    log says which (the skip's reason under -rs, or the line printed here)."""
     pg_server = servers["postgres"]
     if isinstance(pg_server, str):
         pytest.skip(f"PostgreSQL backend store not tested: {pg_server.removeprefix('skip: ')}")
     assert pg_server.backend.startswith("postgresql+psycopg2://")
     _two_sweeps_at_once(pg_server.uri, "concurrent", tmp_path)
+    with capsys.disabled():
+        print(f"\n[PostgreSQL backend store tested: two sweeps at once on {pg_server.backend.split('@')[-1]}]")
 
 
 def test_processes_creating_one_experiment_at_once_all_get_it(server):
