@@ -194,6 +194,9 @@ def where_logged(uri: str, experiment: str, run_name: str, what: str = "run", id
     if run_id and what == "sweep run":
         first += f"\n  compare its jobs: railfw-compare {run_id}"
     if uri.startswith("sqlite:"):
+        import importlib.util
+
+        extra = "" if importlib.util.find_spec("flask") else "   (mlflow ui needs the ui extra: pip install 'railfw[ui]')"
         return (f"{first}\n  browse: mlflow ui --backend-store-uri {shown}   then open "
-                f"http://127.0.0.1:5000/{page}")
+                f"http://127.0.0.1:5000/{page}{extra}")
     return f"{first}\n  browse: {shown.rstrip('/')}/{page}"

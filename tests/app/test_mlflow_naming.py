@@ -160,3 +160,16 @@ def test_metrics_with_units_compute_seconds_and_curve_histories(sweep_store):
     assert [m.value for m in history] == pytest.approx(expected, abs=1e-9)
     decay = client.get_metric_history(run.info.run_id, "curve/decay_rate_db_per_m")
     assert [m.value for m in decay] == pytest.approx(ds["decay_rate"].values, rel=1e-12)
+
+
+def test_the_browse_line_names_the_ui_extra_where_mlflow_ui_cannot_run(monkeypatch):
+    import importlib.util
+
+    from railfw.app.mlflow_names import where_logged
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "flask" else real(name, *a))
+    skinny = where_logged("sqlite:////tmp/x.db", "receptance", "r", ident="3")
+    assert skinny.endswith("#/experiments/3/runs   (mlflow ui needs the ui extra: pip install 'railfw[ui]')")
+    monkeypatch.setattr(importlib.util, "find_spec", real)
+    assert where_logged("sqlite:////tmp/x.db", "receptance", "r", ident="3").endswith("#/experiments/3/runs")
