@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["GalleryError", "preset_names", "Preset", "Outcome", "QUICK_NUM", "QUICK_SAMPLES", "discover",
-           "quick_overrides", "case_label", "run_gallery", "exit_status", "main"]
+           "quick_overrides", "case_label", "sweep_cases", "run_gallery", "exit_status", "main"]
 
 #: ``--quick``: at most this many frequencies per preset
 QUICK_NUM = 160
@@ -228,6 +228,15 @@ def case_label(job: Path, preset: Preset) -> str:
         return job.name
     swept = [o for o in overrides if o.split("=", 1)[0] in preset.sweep]
     return ", ".join(_short(o) for o in swept) or job.name
+
+
+def sweep_cases(preset: Preset) -> list[str]:
+    """The labels :func:`case_label` gives the jobs of the preset's multirun (empty for a single run), e.g.
+    ``["wheel_positions=[1.8]", "wheel_positions=[3.6]"]``."""
+    import itertools
+
+    choices = [[f"{key}={value}" for value in values.split(",")] for key, values in preset.sweep.items()]
+    return [", ".join(_short(o) for o in case) for case in itertools.product(*choices)] if choices else []
 
 
 def _short(override: str) -> str:

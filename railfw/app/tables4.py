@@ -26,8 +26,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["TABLES", "CLASSES", "LAYOUTS", "THESIS_TABLES_4", "CORRECTIONS", "table_cells", "format_table",
-           "result_from_runs", "main", "console_main"]
+__all__ = ["TABLES", "CLASSES", "LAYOUTS", "THESIS_TABLES_4", "CORRECTIONS", "table_cells", "difference_unit",
+           "cell_differences", "class_differences", "format_table", "result_from_runs", "main", "console_main"]
 
 CLASSES = ("soft", "medium", "stiff")
 #: ``study.excitations`` value -> (title, the thesis's support numbers n)
@@ -159,14 +159,46 @@ def _cell(pair: tuple[float | None, float | None], digits: int) -> str:
     return f"{left} [{thesis:.{digits}f}]" if thesis is not None else left
 
 
+def difference_unit(name: str) -> str:
+    """The unit of :func:`cell_differences` for table ``name``: ``kN`` (preloads) or ``%`` (stiffnesses)."""
+    return "%" if TABLES[name][3] == "MN/m" else TABLES[name][3]
+
+
+def cell_differences(name: str, cells: Cells) -> dict[tuple[str, str, str, int], float]:
+    """railfw − thesis of each cell holding both values: kN for the preloads, per cent of the thesis's
+    value for the dynamic stiffnesses (:func:`difference_unit`)."""
+    relative = difference_unit(name) == "%"
+    return {key: (ours / thesis - 1) * 100 if relative else ours - thesis
+            for key, (ours, thesis) in cells.items() if ours is not None and thesis}
+
+
+def class_differences(name: str, cells: Cells) -> list[dict[str, Any]]:
+    """Per variable, ballast class and load position (``LAYOUTS``) with railfw values: ``largest`` (the
+    signed railfw − thesis of largest size), its ``support``, ``median`` (of the sizes) over ``count``
+    supports, in :func:`difference_unit`; keys also ``variable``, ``short``, ``class``, ``layout``."""
+    found = cell_differences(name, cells)
+    rows = []
+    for variable, short in TABLES[name][2]:
+        for cls in CLASSES:
+            for layout in LAYOUTS:
+                part = [(d, key[3]) for key, d in found.items() if key[:3] == (layout, variable, cls)]
+                if not part:
+                    continue
+                largest, support = max(part, key=lambda item: abs(item[0]))
+                rows.append({"variable": variable, "short": short, "class": cls, "layout": layout,
+                             "largest": largest, "support": support,
+                             "median": statistics.median(abs(d) for d, _ in part), "count": len(part)})
+    return rows
+
+
 def _differences(name: str, cells: Cells) -> list[str]:
     """Lines of the largest and median differences per variable (absolute, or relative for stiffnesses)."""
     _, _, variables, unit, _ = TABLES[name]
     relative = unit == "MN/m"
+    every = cell_differences(name, cells)
     lines = []
     for variable, short in variables:
-        found = [((ours / thesis - 1) * 100 if relative else ours - thesis, key)
-                 for key, (ours, thesis) in cells.items() if key[1] == variable and ours is not None and thesis]
+        found = [(d, key) for key, d in every.items() if key[1] == variable]
         if not found:
             continue
         worst, (layout, _, cls, n) = max(found, key=lambda item: abs(item[0]))

@@ -14,6 +14,7 @@ import os
 import re
 import select
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -22,13 +23,22 @@ from pathlib import Path
 import pytest
 
 import railfw
-from railfw.app import gallery
-from railfw.app.gallery_page import difference, metric_value, stated_values, write_page
+from railfw.app import gallery, tables4
+from railfw.app.gallery_page import (
+    difference,
+    feature_frequency,
+    metric_value,
+    stated_values,
+    tables4_comparison,
+    write_page,
+)
 
 REPO = Path(railfw.__file__).resolve().parent.parent
 SUBSET = ("ch5_uniform", "fig6_8", "fig4_11")
 #: the quick grid's largest |α_w/α| (160 frequencies, 31 Hz steps) against the stated 1.380 at 933 Hz
 RATIO_TOLERANCE = 0.03
+#: the quick grid's largest |P/F| against the stated 0.599 at 868 Hz
+FORCE_TOLERANCE = 0.05
 
 
 def _browser() -> str | None:
@@ -176,11 +186,17 @@ def test_page_in_headless_browser(gallery_run, tmp_path):
     assert len(seen["links"]) == 1 + 3 + 2 and all(re.fullmatch(r"http://127\.0\.0\.1:5000/#/experiments/\d+/runs/[0-9a-f]{32}",
                                                         h) for h in seen["links"]), seen["links"]
     assert seen["cases"] == 3
-    ratio = next(r for r in seen["rows"] if r and r[0] == "max |α_w/α|, wheel at 1.8 m")
+    rows = {r[0]: r for r in seen["rows"] if r and r[0] != "quantity"}
+    ratio = rows["max |α_w/α|, wheel at 1.8 m"]
     assert ratio[2:4] == ["1.38", "1.38"]  # thesis, railfw (stated)
-    cases = dict(part.split(": ") for part in ratio[5].split("; "))  # this sweep's metric, case by case
-    assert float(cases["wheel_positions=[1.8]"]) == pytest.approx(1.380, abs=RATIO_TOLERANCE)
-    assert float(cases["wheel_positions=[3.6]"]) == pytest.approx(1.23, abs=RATIO_TOLERANCE)  # ~1.23 (thesis text)
+    # each stated row shows the metric of its own case of the sweep, one number
+    assert float(ratio[5]) == pytest.approx(1.380, abs=RATIO_TOLERANCE)
+    far = rows["max |α_w/α|, wheel at 3.6 m"]
+    assert far[2:4] == ["1.25", "1.234"] and float(far[5]) == pytest.approx(1.234, abs=RATIO_TOLERANCE)
+    force = rows["max |P/F|, wheel at 1.8 m"]
+    assert float(force[5]) == pytest.approx(0.599, abs=FORCE_TOLERANCE)  # 3.6 m: 0.442, outside it
+    frequencies = [float(r[5]) for r in seen["rows"] if r and r[0] == "its frequency"]
+    assert frequencies == [pytest.approx(933, abs=40), pytest.approx(868, abs=40)]  # 31 Hz steps
 
 
 def test_failed_preset_is_shown_failed(tmp_path, monkeypatch):
@@ -267,3 +283,108 @@ def test_stated_values_agree_with_the_docs():
                 if value[side] is not None:
                     assert any(abs(value[side] - n) <= 1e-9 * max(1.0, abs(n)) for n in printed), \
                         (name, value["quantity"], side, value[side], printed)
+
+
+def test_cases_and_features_of_the_stated_values():
+    """A row's ``case`` is a case of its preset's multirun; a ``feature``'s band holds railfw's stated value."""
+    entries = [(name, e, v) for name, values in stated_values().items() for e in values for v in e["values"]]
+    cased = {name for name, e, v in entries if "case" in e or "case" in v}
+    presets = {p.name: p for p in gallery.discover(sorted(cased))}
+    assert cased == {"fig6_8"} and gallery.sweep_cases(presets["fig6_8"]) == ["wheel_positions=[1.8]",
+                                                                               "wheel_positions=[3.6]"]
+    for name, entry, value in entries:
+        case = value.get("case", entry.get("case"))
+        assert case is None or case in gallery.sweep_cases(presets[name]), (name, case)
+        feature = value.get("feature")
+        if feature:
+            assert feature["extremum"] in ("peak", "trough") and value["unit"] == "Hz", (name, value)
+            assert feature["band"][0] <= value["railfw"] <= feature["band"][1], (name, value)
+    assert sum(1 for name, e, v in entries if name == "fig2_12" and (v.get("metric") or v.get("feature"))) == 7
+
+
+def test_feature_frequency_on_a_synthetic_curve():
+    import numpy as np
+    import xarray as xr
+
+    f = np.arange(50.0, 2001.0, 5.0)
+
+    def mode(f0, eta):
+        return 1.0 / (1.0 - (f / f0) ** 2 + 1j * eta)
+
+    curve = np.stack([mode(300.0, 0.05) + mode(1200.0, 0.02), mode(700.0, 0.05)])
+    ds = xr.Dataset({"receptance": (("excitation", "frequency"), curve)},
+                    coords={"excitation": ["midspan", "sleeper"], "frequency": f})
+    peak = {"variable": "receptance", "excitation": "midspan", "extremum": "peak"}
+    assert feature_frequency(ds, {**peak, "band": [200, 400]}) == 300.0
+    assert feature_frequency(ds, {**peak, "band": [1000, 1400]}) == 1200.0
+    assert feature_frequency(ds, {**peak, "band": [100, 1400]}) == 1200.0  # the higher of the two (eta 0.02)
+    assert feature_frequency(ds, {**peak, "band": [500, 900]}) is None  # no peak there at mid-span
+    assert feature_frequency(ds, {**peak, "excitation": "sleeper", "band": [500, 900]}) == 700.0
+    antiresonance = feature_frequency(ds, {**peak, "extremum": "trough", "band": [400, 1100]})
+    level = np.abs(curve[0])
+    assert antiresonance == pytest.approx(f[np.argmin(np.where((f > 400) & (f < 1100), level, np.inf))])
+    assert 300.0 < antiresonance < 1200.0
+    assert feature_frequency(ds, {**peak, "variable": "foot_response", "band": [200, 400]}) is None
+    assert feature_frequency(ds, {**peak, "excitation": "nowhere", "band": [200, 400]}) is None
+
+
+@pytest.fixture(scope="module")
+def quick_results(tmp_path_factory):
+    """tab4_3 as the command line runs it (about 2 s) and fig2_12 on 160 frequencies, untracked."""
+    folder = tmp_path_factory.mktemp("results")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")]))}
+    runs = {"tab4_3": [], "fig2_12": ["frequency.num=160"]}
+    for name, extra in runs.items():
+        done = subprocess.run([sys.executable, "-m", "railfw", f"+experiment=thesis/{name}",
+                               f"hydra.run.dir={folder / name}", "tracking.enabled=false", "progress=false",
+                               "n_jobs=1", *extra],
+                              capture_output=True, text=True, env=env, timeout=120, cwd=folder, check=False)
+        assert done.returncode == 0, done.stdout + done.stderr
+    return folder
+
+
+def test_tables4_comparison_of_a_tab4_3_run(quick_results, tmp_path):
+    from railfw.results.netcdf import open_result
+
+    result = quick_results / "tab4_3" / "result.nc"
+    text = tables4_comparison("tab4_3", result)
+    rows = re.findall(r"<tr><td>(\w+)</td><td>(\w+)</td><td>([-+][\d.]+) \(support (\d)\)</td><td>([\d.]+)</td>"
+                      r"<td>([-+][\d.]+) \(support (\d)\)</td><td>([\d.]+)</td></tr>", text)
+    assert [(r[0], r[1]) for r in rows] == [(v, c) for v in ("pad", "ballast") for c in tables4.CLASSES]
+    with open_result(result) as ds:  # the same numbers from the Dataset and the thesis's table directly
+        for short, cls, largest, support, median, mid_largest, mid_support, mid_median in rows:
+            variable = f"{short}_preload"
+            for layout, shown, at, typical in (("sleeper", largest, support, median),
+                                               ("midspan", mid_largest, mid_support, mid_median)):
+                supports = tables4.LAYOUTS[layout][1]
+                part = ds[variable].sel(ballast_class=cls, excitation=layout)
+                ours = [float(part.sel(support=n)) / 1e3 for n in supports]
+                thesis = tables4.THESIS_TABLES_4[(75e3, layout)][variable][cls]
+                diff = [o - t for o, t in zip(ours, thesis, strict=True)]
+                worst = max(range(6), key=lambda i: abs(diff[i]))
+                assert float(shown) == pytest.approx(diff[worst], abs=0.006) and int(at) == supports[worst]
+                assert float(typical) == pytest.approx(statistics.median(abs(d) for d in diff), abs=0.006)
+                assert abs(float(shown)) < 1.0  # docs/theory/preload.md section 6: within 0.72 kN
+    assert "(kN)" in text and "railfw-table tab4_3" in text
+    wrong = tables4_comparison("tab4_4", result)  # a 75 kN run is no Table 4.4
+    assert 'class="failed"' in wrong and "125 kN" in wrong
+    (preset,) = gallery.discover(["tab4_5"])  # the page: a stiffness table in per cent, a missing result said
+    outcome = gallery.Outcome(preset, ok=False, error="exit status 1")
+    page = write_page([outcome], tmp_path / "gallery", quick=True, mlflow_ui="http://127.0.0.1:5000").read_text()
+    assert "No result.nc: nothing to compare" in page and "No thesis value stated" not in page
+
+
+def test_fig2_12_rows_read_from_the_result(quick_results, tmp_path):
+    (preset,) = gallery.discover(["fig2_12"])
+    job = quick_results / "fig2_12"
+    run = {"run_id": "0" * 32, "uri": "sqlite:///x.db", "experiment_id": "1", "folder": job, "name": "quick",
+           "status": "FINISHED", "metrics": {"midspan_first_peak_frequency_hz": 90.57}}
+    outcome = gallery.Outcome(preset, ok=True, jobs=[job], runs=[run], figure=job / "result.png")
+    page = write_page([outcome], tmp_path / "gallery", quick=True, mlflow_ui="http://127.0.0.1:5000").read_text()
+    cells = {m[0]: m[1] for m in re.findall(r"<tr><td>([^<]+)</td>(?:<td>[^<]*</td>){4}<td>([^<]*)</td>", page)}
+    step = 6450.0 / 159  # the quick grid's spacing (Hz)
+    stated = {"pinned-pinned peak, mid-span": 1066, "second resonance": 505, "trough, wavelength = span": 2841,
+              "third pinned-pinned": 4564, "foot-flapping peak, mid-span": 5611, "foot trough, mid-span": 5824}
+    for quantity, value in stated.items():
+        assert float(cells[quantity]) == pytest.approx(value, abs=step), quantity
+    assert float(cells["first resonance"]) == 90.57
