@@ -253,7 +253,7 @@ def _selection(items: Sequence[str]) -> dict[str, Any]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``railfw-compare``: exit status 0 done, 2 nothing to compare (one line ``railfw-compare: error: ...``)."""
-    parser = argparse.ArgumentParser(prog="railfw-compare", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="railfw-compare", description=__doc__.replace("``", "").splitlines()[0])
     parser.add_argument("targets", nargs="+", help="an experiment name, a sweep's parent run id, or run ids")
     parser.add_argument("--variable", default=None, help="result variable to overlay (default: the study's main curve)")
     parser.add_argument("--select", action="append", default=[], metavar="DIM=VALUE",

@@ -302,7 +302,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """The ``railfw-gallery`` command; returns its exit status."""
     from railfw.app.gallery_page import write_page
 
-    parser = argparse.ArgumentParser(prog="railfw-gallery", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="railfw-gallery", description=__doc__.replace("``", "").split("\n\n")[0])
     parser.add_argument("--quick", action="store_true",
                         help=f"coarse grids: at most {QUICK_NUM} frequencies, {QUICK_SAMPLES} random tracks")
     parser.add_argument("--only", default="", help="comma list of preset names, e.g. fig2_12,fig4_11")

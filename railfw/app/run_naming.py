@@ -79,6 +79,8 @@ def short_value(text: str) -> str:
     """A value as short as it can be shown exactly: ``344e6`` -> ``3.44e8``, ``0.25`` stays, long
     lists and strings are cut to 28 characters (ending with "…")."""
     text = str(text).strip()
+    if text in ("True", "False", "None"):  # Python's spelling of a sweep value: YAML's, as typed
+        return {"True": "true", "False": "false", "None": "null"}[text]
     value = _number(text)
     if value is not None and not re.fullmatch(r"[+-]?\d+", text):
         if value == 0 or 1e-3 <= abs(value) < 1e4:

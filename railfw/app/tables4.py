@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import os
 import statistics
 import sys
 import tempfile
@@ -268,6 +269,7 @@ def result_from_runs(name: str, uri: str, experiment: str, folder: Path) -> tupl
         except (ValueError, SyntaxError):
             continue
         if len(loads) == 1 and abs(loads[0] - load) <= 1.0:
+            os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # a local file: no bar
             path = MlflowClient(tracking_uri=uri).download_artifacts(run["run_id"], "result.nc", str(folder))
             return Path(path), str(run["run_id"])
     return None
@@ -280,8 +282,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         from railfw.app import table8_2
 
         return table8_2.main(argv[1:])
-    parser = argparse.ArgumentParser(prog="railfw-table", description=__doc__.splitlines()[0],
+    parser = argparse.ArgumentParser(prog="railfw-table", description=__doc__.replace("``", "").splitlines()[0],
                                      epilog="Table 8.2: railfw-table tab8_2 <experiment> [--runs-dir DIR | --uri URI]")
+    parser.usage = "railfw-table {tab4_3,tab4_4,tab4_5,tab4_6} [options] | railfw-table tab8_2 <experiment> [options]"
     parser.add_argument("table", choices=sorted(TABLES), help="the thesis table")
     parser.add_argument("--result", default=None, help="a preload run's result.nc (instead of MLflow)")
     parser.add_argument("--experiment", default=None,

@@ -173,3 +173,7 @@ def test_the_browse_line_names_the_ui_extra_where_mlflow_ui_cannot_run(monkeypat
     assert skinny.endswith("#/experiments/3/runs   (mlflow ui needs the ui extra: pip install 'railfw[ui]')")
     monkeypatch.setattr(importlib.util, "find_spec", real)
     assert where_logged("sqlite:////tmp/x.db", "receptance", "r", ident="3").endswith("#/experiments/3/runs")
+
+
+def test_sweep_values_in_python_spelling_are_named_as_yaml():
+    assert [run_naming.short_value(v) for v in ("True", "False", "None", "true")] == ["true", "false", "null", "true"]
